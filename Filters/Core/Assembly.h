@@ -1,0 +1,48 @@
+/**
+ * @file Assembly.h
+ * @brief Degrees of freedom and the fixed sparsity pattern of the tangent matrix.
+ *
+ * The pattern is analysed once per mesh; every later assembly only adds element values into
+ * precomputed slots of the compressed matrix.
+ */
+#ifndef strainmorph_Assembly_h
+#define strainmorph_Assembly_h
+
+#include "Mesh.h"
+
+#include <Eigen/SparseCore>
+
+#include <vector>
+
+namespace strainmorph
+{
+/// Numbering of the free degrees of freedom (x and y of every vertex, less the fixed ones).
+struct DofMap
+{
+  /// Size 2 #V: for dof 2v + axis, its index among the free dofs, or -1 when fixed.
+  std::vector<int> reduced;
+  /// Number of free dofs.
+  int freeCount = 0;
+};
+
+/// Numbers the 2 vertexCount dofs, leaving out fixedDofs (indices 2v + axis).
+DofMap makeDofMap(Eigen::Index vertexCount, const std::vector<int>& fixedDofs);
+
+/// Lower triangle of the reduced tangent matrix with, for each cell, the slot of each element
+/// matrix entry in its value array.
+struct TangentPattern
+{
+  /// #free by #free, lower triangle, compressed; values are overwritten by each assembly.
+  Eigen::SparseMatrix<double> matrix;
+  /// Offsets into slots: cell c owns slots[firstSlot[c] .. firstSlot[c + 1]). Size #C + 1.
+  std::vector<int> firstSlot;
+  /// For each cell with n vertices, (2n)^2 entries in row-major element order: the index into
+  /// matrix.valuePtr(), or -1 for a fixed dof or an entry above the diagonal.
+  std::vector<int> slots;
+};
+
+/// Analyses the pattern of the tangent of cells over dofs.
+TangentPattern analyseTangentPattern(const Cells& cells, const DofMap& dofs);
+} // namespace strainmorph
+
+#endif

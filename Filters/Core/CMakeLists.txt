@@ -1,0 +1,29 @@
+# The numerical core: plain C++ on Eigen, no VTK (checked by the strainmorph_core_is_vtk_free
+# test). Built position-independent so the shared VTK module can link it in.
+set(strainmorph_core_sources
+  Assembly.cxx
+  Energy.cxx
+  Interpolation.cxx
+  Mesh.cxx
+  MeshValidation.cxx
+  Morph.cxx
+  NewtonSolver.cxx
+  ReferenceGeometry.cxx
+  RigidMotion.cxx
+  Strain.cxx)
+
+set(strainmorph_warnings -Wall -Wextra -Wpedantic -Werror)
+
+function(strainmorph_add_core name)
+  add_library(${name} STATIC ${strainmorph_core_sources})
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${name} PUBLIC "${CMAKE_CURRENT_FUNCTION_LIST_DIR}")
+  target_link_libraries(${name} PUBLIC Eigen3::Eigen)
+  target_compile_options(${name} PRIVATE ${strainmorph_warnings} ${ARGN})
+endfunction()
+
+strainmorph_add_core(strainmorph_core)
+if(BUILD_TESTING AND STRAINMORPH_SANITIZED_CORE_TESTS)
+  strainmorph_add_core(strainmorph_core_sanitized -O1 -g ${strainmorph_sanitizer_flags})
+  target_link_options(strainmorph_core_sanitized PUBLIC ${strainmorph_sanitizer_flags})
+endif()

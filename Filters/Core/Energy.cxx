@@ -1,0 +1,143 @@
+#include "Energy.h"
+
+#include <Eigen/Eigenvalues>
+
+namespace strainmorph
+{
+namespace
+{
+/// W, gradient and tangent of one cell with N vertices.
+template <int N>
+struct ElementTerms
+{
+  double energy = 0.0;
+  Eigen::Matrix<double, 2 * N, 1> gradient = Eigen::Matrix<double, 2 * N, 1>::Zero();
+  Eigen::Matrix<double, 2 * N, 2 * N> tangent = Eigen::Matrix<double, 2 * N, 2 * N>::Zero();
+};
+
+template <int N>
+void elementTerms(const StrainTarget& target, const Points& V, Eigen::Index c, bool withTangent,
+  ElementTerms<N>& terms)
+{
+  const ReferenceGeometry& geometry = *target.geometry;
+  const double s = target.shearWeight;
+  for (int p = geometry.firstPoint[c]; p < geometry.firstPoint[c + 1]; ++p)
+  {
+    const QuadraturePoint& q = geometry.points[p];
+    const Eigen::Matrix2d F = deformationGradient(geometry, V, c, q);
+    const StrainVector r = greenLagrangeStrain(F) - target.strain->row(p).transpose();
+    const Eigen::Vector3d weightedResidual(r(0), r(1), s * r(2));
+    terms.energy += 0.5 * q.weight * r.dot(weightedResidual);
+
+    // Strain matrix B (Eq. 8): rows d(ex), d(ey), d(gxy) with respect to (x_j, y_j).
+    Eigen::Matrix<double, 3, 2 * N> B;
+    for (int j = 0; j < N; ++j)
+    {
+      const double gx = q.shapeGradients(j, 0);
+      const double gy = q.shapeGradients(j, 1);
+      B.template block<1, 2>(0, 2 * j) = gx * F.col(0).transpose();
+      B.template block<1, 2>(1, 2 * j) = gy * F.col(1).transpose();
+      B.template block<1, 2>(2, 2 * j) = gx * F.col(1).transpose() + gy * F.col(0).transpose();
+    }
+    terms.gradient.noalias() += q.weight * B.transpose() * weightedResidual;
+    if (!withTangent)
+    {
+      continue;
+    }
+    const Eigen::Vector3d shear(1.0, 1.0, s);
+    terms.tangent.noalias() += q.weight * B.transpose() * shear.asDiagonal() * B;
+    // Geometric term G^T (S' - S) G: the residual-weighted second derivatives of the strain.
+    Eigen::Matrix2d stress;
+    stress << weightedResidual(0), weightedResidual(2), weightedResidual(2), weightedResidual(1);
+    const Eigen::Matrix<double, N, 2> g = q.shapeGradients.template topRows<N>();
+    const Eigen::Matrix<double, N, N> geometric = q.weight * g * stress * g.transpose();
+    for (int i = 0; i < N; ++i)
+    {
+      for (int j = 0; j < N; ++j)
+      {
+        terms.tangent(2 * i, 2 * j) += geometric(i, j);
+        terms.tangent(2 * i + 1, 2 * j + 1) += geometric(i, j);
+      }
+    }
+  }
+}
+
+template <int N>
+void projectToPositiveSemidefinite(Eigen::Matrix<double, 2 * N, 2 * N>& matrix)
+{
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 2 * N, 2 * N>> eigen(matrix);
+  if (eigen.eigenvalues().minCoeff() >= 0.0)
+  {
+    return;
+  }
+  matrix = eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() *
+    eigen.eigenvectors().transpose();
+}
+
+template <int N>
+double accumulateCell(const StrainTarget& target, const Points& V, const DofMap& dofs,
+  Eigen::Index c, Eigen::VectorXd* gradient, TangentKind kind, TangentPattern* pattern)
+{
+  ElementTerms<N> terms;
+  elementTerms<N>(target, V, c, kind != TangentKind::None, terms);
+  const Cells& cells = target.geometry->cells;
+  if (gradient)
+  {
+    for (int j = 0; j < N; ++j)
+    {
+      for (int axis = 0; axis < 2; ++axis)
+      {
+        const int dof = dofs.reduced[2 * cells(c, j) + axis];
+        if (dof >= 0)
+        {
+          (*gradient)(dof) += terms.gradient(2 * j + axis);
+        }
+      }
+    }
+  }
+  if (kind == TangentKind::None)
+  {
+    return terms.energy;
+  }
+  if (kind == TangentKind::Projected)
+  {
+    projectToPositiveSemidefinite<N>(terms.tangent);
+  }
+  double* values = pattern->matrix.valuePtr();
+  const int* slot = pattern->slots.data() + pattern->firstSlot[c];
+  for (int a = 0; a < 2 * N; ++a)
+  {
+    for (int b = 0; b < 2 * N; ++b, ++slot)
+    {
+      if (*slot >= 0)
+      {
+        values[*slot] += terms.tangent(a, b);
+      }
+    }
+  }
+  return terms.energy;
+}
+} // namespace
+
+double evaluateObjective(const StrainTarget& target, const Points& V, const DofMap& dofs,
+  Eigen::VectorXd* gradient, TangentKind kind, TangentPattern* pattern)
+{
+  if (gradient)
+  {
+    gradient->setZero(dofs.freeCount);
+  }
+  if (kind != TangentKind::None)
+  {
+    std::fill_n(pattern->matrix.valuePtr(), pattern->matrix.nonZeros(), 0.0);
+  }
+  const Cells& cells = target.geometry->cells;
+  double energy = 0.0;
+  for (Eigen::Index c = 0; c < cells.rows(); ++c)
+  {
+    energy += cellSize(cells, c) == 3
+      ? accumulateCell<3>(target, V, dofs, c, gradient, kind, pattern)
+      : accumulateCell<4>(target, V, dofs, c, gradient, kind, pattern);
+  }
+  return energy;
+}
+} // namespace strainmorph

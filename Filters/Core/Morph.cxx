@@ -1,0 +1,265 @@
+#include "Morph.h"
+
+#include "MeshValidation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace strainmorph
+{
+namespace
+{
+constexpr int maximumBisections = 6;
+
+Status checkOptions(const MorphOptions& options)
+{
+  std::ostringstream message;
+  if (options.numberOfTimeSteps < 2)
+  {
+    message << "NumberOfTimeSteps must be at least 2 (source and target), not "
+            << options.numberOfTimeSteps;
+  }
+  else if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance))
+  {
+    message << "Tolerance must be a positive number, not " << options.tolerance;
+  }
+  else if (options.maximumIterations < 1)
+  {
+    message << "MaximumNumberOfIterations must be at least 1, not " << options.maximumIterations;
+  }
+  else if (options.continuationSteps < 1)
+  {
+    message << "ContinuationSteps must be at least 1, not " << options.continuationSteps;
+  }
+  return message.str().empty() ? Status::success() : Status::failure(message.str());
+}
+
+Status checkReference(const ReferencePoints& requested, const ReferencePoints& chosen,
+  const Points& source, const Points& target)
+{
+  const Eigen::Index count = source.rows();
+  for (const int id : { requested.a, requested.b })
+  {
+    if (id < -1 || id >= count)
+    {
+      std::ostringstream message;
+      message << "reference point id " << id << " is out of range: the meshes have " << count
+              << " points (use -1 for automatic)";
+      return Status::failure(message.str());
+    }
+  }
+  if (chosen.a == chosen.b)
+  {
+    return Status::failure("reference points A and B are the same point (id " +
+      std::to_string(chosen.a) + ")");
+  }
+  for (const auto& [V, name] : { std::pair{ &source, "source" }, std::pair{ &target, "target" } })
+  {
+    const double gap = (V->row(chosen.a) - V->row(chosen.b)).norm();
+    if (!(gap > 1e-9 * boundingBoxDiagonal(*V)))
+    {
+      std::ostringstream message;
+      message << "reference points A (id " << chosen.a << ") and B (id " << chosen.b
+              << ") coincide in the " << name;
+      return Status::failure(message.str());
+    }
+  }
+  return Status::success();
+}
+
+/// The configuration to start a solve at time t from: the previous solution extrapolated along
+/// the one before it when that keeps every cell valid.
+Points warmStart(const Morph& morph, const FrameSolution* older, const FrameSolution& previous,
+  double t)
+{
+  if (older && previous.time > older->time)
+  {
+    const double ratio = (t - previous.time) / (previous.time - older->time);
+    Points guess = previous.local + ratio * (previous.local - older->local);
+    if (countInvalidCells(guess, morph.cells) == 0)
+    {
+      return guess;
+    }
+  }
+  return previous.local;
+}
+
+FrameSolution solveAt(Morph& morph, const FrameSolution* older, const FrameSolution& previous,
+  double t)
+{
+  FrameSolution solution;
+  solution.time = t;
+  solution.local = warmStart(morph, older, previous, t);
+  const StrainField strain = interpolateStrains(morph.options.interpolation, morph.targetStrain, t);
+  const StrainTarget target{ &morph.geometry, &strain, shearWeight(morph.options.interpolation) };
+  NewtonOptions newton;
+  newton.stepTolerance = morph.stepTolerance;
+  newton.maximumIterations = morph.options.maximumIterations;
+  const NewtonResult result = solveNewton(target, newton, morph.workspace, solution.local);
+  solution.iterations = result.iterations;
+  solution.residual = result.residual;
+  solution.converged = result.status == NewtonStatus::Converged;
+  return solution;
+}
+
+/// Solves time t from previous (and older); a solve that fails is replaced by two half steps.
+FrameSolution solveTowards(Morph& morph, const FrameSolution* older,
+  const FrameSolution& previous, double t, int depth)
+{
+  FrameSolution attempt = solveAt(morph, older, previous, t);
+  if (attempt.converged || depth == maximumBisections)
+  {
+    return attempt;
+  }
+  const FrameSolution half =
+    solveTowards(morph, older, previous, 0.5 * (previous.time + t), depth + 1);
+  FrameSolution refined = solveTowards(morph, &previous, half, t, depth + 1);
+  refined.iterations += attempt.iterations + half.iterations;
+  refined.converged = refined.converged && half.converged;
+  return refined;
+}
+
+/// Solves time t from previous (and older) in options.continuationSteps sub-steps.
+FrameSolution advance(Morph& morph, const FrameSolution* older, const FrameSolution& previous,
+  double t)
+{
+  const int substeps = morph.options.continuationSteps;
+  FrameSolution before = older ? *older : FrameSolution{};
+  FrameSolution current = previous;
+  const FrameSolution* beforePtr = older;
+  int iterations = 0;
+  bool converged = true;
+  for (int s = 1; s <= substeps; ++s)
+  {
+    const double ts = s == substeps ? t : previous.time + (t - previous.time) * s / substeps;
+    FrameSolution next = solveTowards(morph, beforePtr, current, ts, 0);
+    iterations += next.iterations;
+    converged = converged && next.converged;
+    before = std::move(current);
+    beforePtr = &before;
+    current = std::move(next);
+  }
+  current.iterations = iterations;
+  current.converged = converged;
+  ++morph.framesSolved;
+  return current;
+}
+
+const FrameSolution& solvedStep(Morph& morph, int step)
+{
+  for (int k = 1; k <= step; ++k)
+  {
+    if (!morph.steps[k])
+    {
+      const FrameSolution* older = k >= 2 ? &*morph.steps[k - 2] : nullptr;
+      morph.steps[k] = advance(morph, older, *morph.steps[k - 1], stepTime(morph, k));
+    }
+  }
+  return *morph.steps[step];
+}
+
+/// The solution at t, from the cache or solved now.
+const FrameSolution& solution(Morph& morph, double t)
+{
+  const int last = morph.options.numberOfTimeSteps - 1;
+  const double scaled = t * last;
+  const int below = std::min(last, static_cast<int>(std::floor(scaled)));
+  if (scaled - below <= 1e-9 * last)
+  {
+    return solvedStep(morph, below);
+  }
+  const auto cached = morph.offStepFrames.find(t);
+  if (cached != morph.offStepFrames.end())
+  {
+    return cached->second;
+  }
+  const FrameSolution& previous = solvedStep(morph, below);
+  const FrameSolution* older = below >= 1 ? &*morph.steps[below - 1] : nullptr;
+  return morph.offStepFrames.emplace(t, advance(morph, older, previous, t)).first->second;
+}
+
+StrainField interpolatedTarget(const Morph& morph, double t)
+{
+  return interpolateStrains(morph.options.interpolation, morph.targetStrain, t);
+}
+} // namespace
+
+Status createMorph(const Points& source, const Points& target, const Cells& cells,
+  const MorphOptions& options, Morph& morph)
+{
+  Cells orientedCells;
+  Status status = checkOptions(options);
+  if (status.ok)
+  {
+    status = validateMeshPair(source, target, cells, orientedCells);
+  }
+  ReferencePoints chosen;
+  if (status.ok)
+  {
+    const bool inRange = options.reference.a < source.rows() && options.reference.b < source.rows();
+    chosen = inRange ? chooseReferencePoints(source, orientedCells, options.reference)
+                     : options.reference;
+    status = checkReference(options.reference, chosen, source, target);
+  }
+  if (!status.ok)
+  {
+    return status;
+  }
+
+  morph = Morph{};
+  morph.options = options;
+  morph.source = source;
+  morph.target = target;
+  morph.cells = orientedCells;
+  morph.reference = chosen;
+  morph.sourceFrame = rigidFrame(source, chosen);
+  morph.targetFrame = rigidFrame(target, chosen);
+  const Points sourceLocal = toFrame(source, morph.sourceFrame);
+  const Points targetLocal = toFrame(target, morph.targetFrame);
+  morph.geometry = buildReferenceGeometry(sourceLocal, orientedCells);
+  morph.targetStrain = quadratureStrains(morph.geometry, targetLocal);
+  morph.stepTolerance = options.tolerance * boundingBoxDiagonal(source);
+  // A is held at the origin and B on the x axis: the three rigid-motion dofs.
+  morph.workspace = makeNewtonWorkspace(
+    orientedCells, source.rows(), { 2 * chosen.a, 2 * chosen.a + 1, 2 * chosen.b + 1 });
+
+  const int last = options.numberOfTimeSteps - 1;
+  morph.steps.resize(options.numberOfTimeSteps);
+  morph.steps[0] = FrameSolution{ 0.0, sourceLocal, 0, 0.0, true };
+  morph.steps[last] = FrameSolution{ 1.0, targetLocal, 0, 0.0, true };
+  return Status::success();
+}
+
+double stepTime(const Morph& morph, int step)
+{
+  return static_cast<double>(step) / (morph.options.numberOfTimeSteps - 1);
+}
+
+Frame morphFrame(Morph& morph, double t)
+{
+  t = std::clamp(t, 0.0, 1.0);
+  Frame frame;
+  frame.time = t;
+  const StrainField target = interpolatedTarget(morph, t);
+  const StrainTarget strainTarget{ &morph.geometry, &target,
+    shearWeight(morph.options.interpolation) };
+  if (morph.options.method == MorphMethod::LinearVertex || t == 0.0 || t == 1.0)
+  {
+    frame.positions = (1.0 - t) * morph.source + t * morph.target;
+    frame.residual = evaluateObjective(strainTarget, frame.positions, morph.workspace.dofs, nullptr);
+  }
+  else
+  {
+    const FrameSolution& solved = solution(morph, t);
+    frame.positions =
+      fromFrame(solved.local, interpolateFrame(morph.sourceFrame, morph.targetFrame, t));
+    frame.iterations = solved.iterations;
+    frame.residual = solved.residual;
+    frame.converged = solved.converged;
+  }
+  frame.cellStrain = cellStrains(morph.geometry, frame.positions);
+  frame.invalidCells = countInvalidCells(frame.positions, morph.cells);
+  return frame;
+}
+} // namespace strainmorph

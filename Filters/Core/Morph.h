@@ -1,0 +1,115 @@
+/**
+ * @file Morph.h
+ * @brief A whole strain-field morph (paper, steps 1-5): setup once, then frames on request.
+ *
+ * Frames are solved in time order from the source, each warm-started from an extrapolation of
+ * the two before it, and cached; any frame therefore equals what a sequential run returns.
+ */
+#ifndef strainmorph_Morph_h
+#define strainmorph_Morph_h
+
+#include "Interpolation.h"
+#include "NewtonSolver.h"
+#include "RigidMotion.h"
+#include "Status.h"
+
+#include <map>
+#include <optional>
+#include <vector>
+
+namespace strainmorph
+{
+/// How in-between positions are made.
+enum class MorphMethod
+{
+  /// The paper's method: positions whose strain best matches the interpolated strain.
+  StrainField,
+  /// Baseline: V(t) = (1 - t) X + t Y.
+  LinearVertex
+};
+
+/// Everything a morph is configured by.
+struct MorphOptions
+{
+  MorphMethod method = MorphMethod::StrainField;
+  Interpolation interpolation = Interpolation::Modified;
+  /// Translation (a) and rotation (b) reference vertices; -1 chooses automatically.
+  ReferencePoints reference;
+  /// Frames including source and target, at uniform times k / (count - 1). At least 2.
+  int numberOfTimeSteps = 31;
+  /// Newton stops when its step is below tolerance times the source bounding-box diagonal.
+  double tolerance = 1e-6;
+  /// Newton steps allowed per solve before it is refined in time.
+  int maximumIterations = 50;
+  /// Sub-steps each frame interval is split into (a homotopy in time, in place of Eq. 12);
+  /// a sub-step that does not converge is halved again, up to 6 times.
+  int continuationSteps = 1;
+};
+
+/// A solved configuration, in the rigid-motion-free frame.
+struct FrameSolution
+{
+  double time = 0.0;
+  /// #V by 2 positions in the frame where A is the origin and B lies on +x.
+  Points local;
+  /// Newton steps spent on this frame, over all its sub-steps.
+  int iterations = 0;
+  /// W at local.
+  double residual = 0.0;
+  bool converged = true;
+};
+
+/// One frame as users see it.
+struct Frame
+{
+  double time = 0.0;
+  /// #V by 2 world positions.
+  Points positions;
+  /// Achieved strain of every cell relative to the source, in the rigid-normalized axes
+  /// (A -> B along +x): #C by 3.
+  StrainField cellStrain;
+  int iterations = 0;
+  double residual = 0.0;
+  bool converged = true;
+  /// Cells that are inverted or degenerate (only LinearVertex can produce them).
+  Eigen::Index invalidCells = 0;
+};
+
+/// Setup and solver state of one morph.
+struct Morph
+{
+  MorphOptions options;
+  Points source;
+  Points target;
+  /// Cells, reordered counter-clockwise if the input was clockwise.
+  Cells cells;
+  ReferencePoints reference;
+  RigidFrame sourceFrame;
+  RigidFrame targetFrame;
+  /// Source in its frame: the reference shape of all strains.
+  ReferenceGeometry geometry;
+  /// Target strain at every quadrature point, #Q by 3.
+  StrainField targetStrain;
+  double stepTolerance = 0.0;
+  NewtonWorkspace workspace;
+  /// Solution of each time step once solved.
+  std::vector<std::optional<FrameSolution>> steps;
+  /// Solutions at requested times between steps.
+  std::map<double, FrameSolution> offStepFrames;
+  /// Number of frame solves so far (each cached frame is solved once).
+  int framesSolved = 0;
+};
+
+/// Validates the inputs (see validateMeshPair; reference ids in range, distinct and apart in both
+/// shapes; options in range) and prepares morph.
+Status createMorph(const Points& source, const Points& target, const Cells& cells,
+  const MorphOptions& options, Morph& morph);
+
+/// Time of step k, k / (numberOfTimeSteps - 1).
+double stepTime(const Morph& morph, int step);
+
+/// The frame at time t (clamped to [0, 1]); t = 0 and t = 1 return source and target exactly.
+Frame morphFrame(Morph& morph, double t);
+} // namespace strainmorph
+
+#endif

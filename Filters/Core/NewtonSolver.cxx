@@ -1,0 +1,162 @@
+#include "NewtonSolver.h"
+
+#include <cmath>
+#include <limits>
+
+namespace strainmorph
+{
+namespace
+{
+/// Factorizes the assembled tangent; true when it is numerically positive definite.
+bool factorizePositiveDefinite(NewtonWorkspace& workspace)
+{
+  if (!workspace.patternAnalysed)
+  {
+    workspace.factorization->analyzePattern(workspace.pattern.matrix);
+    workspace.patternAnalysed = true;
+  }
+  workspace.factorization->factorize(workspace.pattern.matrix);
+  if (workspace.factorization->info() != Eigen::Success)
+  {
+    return false;
+  }
+  const Eigen::VectorXd& D = workspace.factorization->vectorD();
+  return D.size() == 0 || D.minCoeff() > 1e-13 * D.cwiseAbs().maxCoeff();
+}
+
+/// Adds shift to the diagonal of the assembled lower-triangular tangent.
+void shiftDiagonal(TangentPattern& pattern, double shift)
+{
+  for (int col = 0; col < pattern.matrix.cols(); ++col)
+  {
+    pattern.matrix.coeffRef(col, col) += shift;
+  }
+}
+
+/// Assembles and factorizes a positive definite tangent at V: the exact one when it is,
+/// else the projected one, shifted if need be. Returns whether projection was used.
+bool factorizeTangent(const StrainTarget& target, const Points& V, NewtonWorkspace& workspace,
+  Eigen::VectorXd& gradient, double& energy)
+{
+  energy = evaluateObjective(
+    target, V, workspace.dofs, &gradient, TangentKind::Exact, &workspace.pattern);
+  if (factorizePositiveDefinite(workspace))
+  {
+    return false;
+  }
+  evaluateObjective(target, V, workspace.dofs, nullptr, TangentKind::Projected, &workspace.pattern);
+  double meanDiagonal = workspace.pattern.matrix.diagonal().cwiseAbs().mean();
+  double shift = 1e-12 * (meanDiagonal > 0.0 ? meanDiagonal : 1.0);
+  while (!factorizePositiveDefinite(workspace) && std::isfinite(shift))
+  {
+    shiftDiagonal(workspace.pattern, shift);
+    shift *= 100.0;
+  }
+  return true;
+}
+
+/// V + alpha * step over the free dofs.
+void applyStep(const Points& V, const Eigen::VectorXd& step, double alpha, const DofMap& dofs,
+  Points& result)
+{
+  result = V;
+  double* values = result.data();
+  for (size_t d = 0; d < dofs.reduced.size(); ++d)
+  {
+    if (dofs.reduced[d] >= 0)
+    {
+      values[d] += alpha * step(dofs.reduced[d]);
+    }
+  }
+}
+} // namespace
+
+NewtonWorkspace makeNewtonWorkspace(
+  const Cells& cells, Eigen::Index vertexCount, const std::vector<int>& fixedDofs)
+{
+  NewtonWorkspace workspace;
+  workspace.dofs = makeDofMap(vertexCount, fixedDofs);
+  workspace.pattern = analyseTangentPattern(cells, workspace.dofs);
+  workspace.factorization =
+    std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower>>();
+  return workspace;
+}
+
+NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& options,
+  NewtonWorkspace& workspace, Points& V)
+{
+  constexpr double armijo = 1e-4;
+  constexpr int maximumHalvings = 40;
+  constexpr double shortStep = 1.0 / 64.0;
+  constexpr int maximumShortSteps = 5;
+  int shortSteps = 0;
+  const Cells& cells = target.geometry->cells;
+  NewtonResult result;
+  Eigen::VectorXd gradient;
+  Eigen::VectorXd trialGradient;
+  Points trial;
+  double energy = evaluateObjective(target, V, workspace.dofs, nullptr);
+  while (result.iterations < options.maximumIterations)
+  {
+    result.projectedIterations += factorizeTangent(target, V, workspace, gradient, energy) ? 1 : 0;
+    const Eigen::VectorXd step = -workspace.factorization->solve(gradient);
+    ++result.iterations;
+    const double stepNorm = step.norm();
+    result.stepNorms.push_back(stepNorm);
+    if (!std::isfinite(stepNorm))
+    {
+      result.status = NewtonStatus::LineSearchFailed;
+      break;
+    }
+    // Rounding makes W flat within a few ulps near the minimum: allow that much increase, and
+    // where W changes only at noise level, accept a full step that halves the gradient (what a
+    // quadratically converging step does).
+    const double slack = 64.0 * std::numeric_limits<double>::epsilon() * std::abs(energy);
+    const double slope = gradient.dot(step);
+    double alpha = 1.0;
+    double trialEnergy = energy;
+    bool accepted = false;
+    for (int halving = 0; halving <= maximumHalvings && !accepted; ++halving, alpha *= 0.5)
+    {
+      applyStep(V, step, alpha, workspace.dofs, trial);
+      if (countInvalidCells(trial, cells) > 0)
+      {
+        continue;
+      }
+      trialEnergy = evaluateObjective(
+        target, trial, workspace.dofs, halving == 0 ? &trialGradient : nullptr);
+      accepted = trialEnergy <= energy + armijo * alpha * slope + slack ||
+        (halving == 0 && std::abs(trialEnergy - energy) <= 1e-9 * std::abs(energy) &&
+          trialGradient.norm() <= 0.5 * gradient.norm());
+      if (accepted)
+      {
+        break;
+      }
+    }
+    if (!accepted)
+    {
+      // A step below tolerance that rounding keeps from decreasing W means we are there.
+      result.status =
+        stepNorm < options.stepTolerance ? NewtonStatus::Converged : NewtonStatus::LineSearchFailed;
+      break;
+    }
+    V.swap(trial);
+    energy = trialEnergy;
+    if (stepNorm < options.stepTolerance)
+    {
+      result.status = NewtonStatus::Converged;
+      break;
+    }
+    // Short steps again and again: stuck against a cell about to invert. Give up so that the
+    // caller can approach this target in smaller steps instead.
+    shortSteps = alpha < shortStep ? shortSteps + 1 : 0;
+    if (shortSteps == maximumShortSteps)
+    {
+      result.status = NewtonStatus::LineSearchFailed;
+      break;
+    }
+  }
+  result.residual = energy;
+  return result;
+}
+} // namespace strainmorph

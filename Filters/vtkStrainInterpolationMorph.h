@@ -1,0 +1,144 @@
+/**
+ * @class   vtkStrainInterpolationMorph
+ * @brief   morph one 2D mesh into another by strain-field interpolation
+ *
+ * vtkStrainInterpolationMorph produces the in-between shapes of a source mesh (input port 0)
+ * and a target mesh (input port 1) with the same points and identical cell connectivity, after
+ * Yan, Hu & Martin, "Morphing based on strain field interpolation". Rigid motion is removed with
+ * reference points A (translation) and B (rotation); the Green-Lagrange strain from source to
+ * target is interpolated in time; each frame is the configuration whose strain is closest to the
+ * interpolated one (Newton-Raphson, warm-started from the frames before, never inverting a cell);
+ * and the interpolated rigid motion is put back.
+ *
+ * Inputs are vtkPolyData or vtkUnstructuredGrid of triangles and/or quadrilaterals lying in a
+ * plane z = constant. The output is a temporal vtkUnstructuredGrid: it publishes
+ * NumberOfTimeSteps uniform times in [0, 1] (0 = source, 1 = target) and answers any requested
+ * time in that range. Solved frames are cached, so requests in any order return exactly what a
+ * sequential run does; the cache is dropped when an input or an option changes.
+ *
+ * Output arrays:
+ * - cell `epsilon_x`, `epsilon_y`, `gamma_xy`: the frame's strain relative to the source
+ *   (quadrature mean over a quadrilateral), in rigid-normalized axes where A -> B lies along +x;
+ * - point `Displacement`: frame position minus source position, in world axes;
+ * - the source's point and cell arrays, passed through;
+ * - field `Time`, `NewtonIterations`, `Residual` (W of Eq. 4), `Converged`,
+ *   `ReferencePointIds` (A, B as used).
+ *
+ * The Modified interpolation (Eq. 3, the default) depends on the A -> B axis; PrincipalStretch
+ * does not.
+ */
+
+#ifndef vtkStrainInterpolationMorph_h
+#define vtkStrainInterpolationMorph_h
+
+#include "StrainMorphFiltersModule.h" // For export macro
+#include "vtkUnstructuredGridAlgorithm.h"
+
+#include <memory> // For std::unique_ptr
+
+VTK_ABI_NAMESPACE_BEGIN
+class STRAINMORPHFILTERS_EXPORT vtkStrainInterpolationMorph : public vtkUnstructuredGridAlgorithm
+{
+public:
+  static vtkStrainInterpolationMorph* New();
+  vtkTypeMacro(vtkStrainInterpolationMorph, vtkUnstructuredGridAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Strain interpolation in time.
+  enum InterpolationModes
+  {
+    LINEAR = 0,           ///< Eq. 2: epsilon(t) = t epsilon_n
+    MODIFIED = 1,         ///< Eq. 3: x/y line lengths and shear angle linear in t
+    PRINCIPAL_STRETCH = 2 ///< principal stretches linear in t; frame-invariant
+  };
+
+  /// How in-between positions are made.
+  enum Methods
+  {
+    STRAIN_FIELD = 0, ///< the paper's strain-field morph
+    LINEAR_VERTEX = 1 ///< baseline: V(t) = (1 - t) X + t Y
+  };
+
+  /// Set the target mesh (input port 1); the source is input port 0.
+  void SetTargetConnection(vtkAlgorithmOutput* output);
+  void SetTargetData(vtkDataObject* target);
+
+  ///@{
+  /// Frames published, including source and target (at least 2; default 31).
+  vtkSetMacro(NumberOfTimeSteps, int);
+  vtkGetMacro(NumberOfTimeSteps, int);
+  ///@}
+
+  ///@{
+  /// Strain interpolation mode (default MODIFIED).
+  vtkSetMacro(Interpolation, int);
+  vtkGetMacro(Interpolation, int);
+  void SetInterpolationToLinear() { this->SetInterpolation(LINEAR); }
+  void SetInterpolationToModified() { this->SetInterpolation(MODIFIED); }
+  void SetInterpolationToPrincipalStretch() { this->SetInterpolation(PRINCIPAL_STRETCH); }
+  ///@}
+
+  ///@{
+  /// Morph method (default STRAIN_FIELD).
+  vtkSetMacro(Method, int);
+  vtkGetMacro(Method, int);
+  void SetMethodToStrainField() { this->SetMethod(STRAIN_FIELD); }
+  void SetMethodToLinearVertex() { this->SetMethod(LINEAR_VERTEX); }
+  ///@}
+
+  ///@{
+  /// Point ids of reference points A (translation) and B (rotation); -1 picks automatically:
+  /// A nearest the source's area centroid, B farthest from A. Default (-1, -1).
+  vtkSetVector2Macro(ReferencePointIds, vtkIdType);
+  vtkGetVector2Macro(ReferencePointIds, vtkIdType);
+  ///@}
+
+  ///@{
+  /// Newton stops when its step is below Tolerance times the source's bounding-box diagonal
+  /// (default 1e-6).
+  vtkSetMacro(Tolerance, double);
+  vtkGetMacro(Tolerance, double);
+  ///@}
+
+  ///@{
+  /// Newton steps allowed per solve before the time step is halved (default 50).
+  vtkSetMacro(MaximumNumberOfIterations, int);
+  vtkGetMacro(MaximumNumberOfIterations, int);
+  ///@}
+
+  ///@{
+  /// Sub-steps each frame interval is split into before Newton runs (continuation; default 1).
+  vtkSetMacro(ContinuationSteps, int);
+  vtkGetMacro(ContinuationSteps, int);
+  ///@}
+
+  /// Frames solved since the cache was last dropped (each cached frame counts once).
+  int GetNumberOfFrameSolves() const;
+
+  vtkStrainInterpolationMorph(const vtkStrainInterpolationMorph&) = delete;
+  void operator=(const vtkStrainInterpolationMorph&) = delete;
+
+protected:
+  vtkStrainInterpolationMorph();
+  ~vtkStrainInterpolationMorph() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int NumberOfTimeSteps = 31;
+  int Interpolation = MODIFIED;
+  int Method = STRAIN_FIELD;
+  vtkIdType ReferencePointIds[2] = { -1, -1 };
+  double Tolerance = 1e-6;
+  int MaximumNumberOfIterations = 50;
+  int ContinuationSteps = 1;
+
+private:
+  struct Internals;
+  std::unique_ptr<Internals> Internal;
+};
+VTK_ABI_NAMESPACE_END
+
+#endif

@@ -1,0 +1,4 @@
+add_subdirectory(Core)
+if(NOT STRAINMORPH_CORE_ONLY)
+  add_subdirectory(Python)
+endif()

@@ -1,0 +1,10 @@
+# Fails when a file of the numerical core includes a VTK header.
+file(GLOB core_files "${CORE_DIR}/*.h" "${CORE_DIR}/*.cxx")
+foreach(file IN LISTS core_files)
+  file(STRINGS "${file}" includes REGEX "^#include [<\"]vtk")
+  if(includes)
+    message(FATAL_ERROR "${file} includes VTK: ${includes}")
+  endif()
+endforeach()
+list(LENGTH core_files count)
+message(STATUS "${count} core files, none includes VTK")

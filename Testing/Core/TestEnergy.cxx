@@ -1,0 +1,147 @@
+// The objective W (Eq. 4), its gradient (Eq. 9) and tangent (Eq. 10) against finite differences.
+#include "Energy.h"
+#include "Interpolation.h"
+#include "TestMeshes.h"
+
+#include <catch2/catch.hpp>
+
+#include <Eigen/Eigenvalues>
+
+#include <random>
+
+using namespace strainmorph;
+using namespace strainmorph::test;
+
+namespace
+{
+/// A random configuration near an affine image of X, and a random target strain field.
+struct Problem
+{
+  ReferenceGeometry geometry;
+  StrainField strain;
+  Points V;
+};
+
+Problem randomProblem(const Grid& grid, double scale, std::mt19937& random)
+{
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Problem problem;
+  const Points X = scale * grid.points;
+  problem.geometry = buildReferenceGeometry(X, grid.cells);
+  Eigen::Matrix2d A;
+  A << 1.2, 0.3, -0.1, 0.9;
+  problem.V = affine(X, A, Eigen::Vector2d::Zero());
+  const double h = 0.05 * scale * boundingBoxDiagonal(grid.points) / std::sqrt(grid.points.rows());
+  for (Eigen::Index i = 0; i < problem.V.size(); ++i)
+  {
+    problem.V.data()[i] += h * unit(random);
+  }
+  problem.strain.resize(static_cast<Eigen::Index>(problem.geometry.points.size()), 3);
+  for (Eigen::Index i = 0; i < problem.strain.size(); ++i)
+  {
+    problem.strain.data()[i] = 0.4 * unit(random);
+  }
+  return problem;
+}
+
+Eigen::MatrixXd denseTangent(const TangentPattern& pattern)
+{
+  const Eigen::MatrixXd lower = Eigen::MatrixXd(pattern.matrix);
+  Eigen::MatrixXd full = lower + lower.transpose();
+  full.diagonal() = lower.diagonal();
+  return full;
+}
+} // namespace
+
+TEST_CASE("gradient and exact tangent match central differences on many meshes", "[energy]")
+{
+  std::mt19937 random(11);
+  for (const Grid& grid : sampleGrids())
+  {
+    for (const double scale : { 1e-2, 1.0, 50.0 })
+    {
+      for (const double shear : { 1.0, 0.5 })
+      {
+        Problem problem = randomProblem(grid, scale, random);
+        const StrainTarget target{ &problem.geometry, &problem.strain, shear };
+        const DofMap dofs = makeDofMap(problem.V.rows(), { 0, 1, 3 });
+        TangentPattern pattern = analyseTangentPattern(grid.cells, dofs);
+        Eigen::VectorXd gradient;
+        evaluateObjective(target, problem.V, dofs, &gradient, TangentKind::Exact, &pattern);
+        const Eigen::MatrixXd tangent = denseTangent(pattern);
+
+        const double h = 1e-6 * scale;
+        Eigen::VectorXd fdGradient(dofs.freeCount);
+        Eigen::MatrixXd fdTangent(dofs.freeCount, dofs.freeCount);
+        for (size_t d = 0; d < dofs.reduced.size(); ++d)
+        {
+          const int r = dofs.reduced[d];
+          if (r < 0)
+          {
+            continue;
+          }
+          Points plus = problem.V, minus = problem.V;
+          plus.data()[d] += h;
+          minus.data()[d] -= h;
+          Eigen::VectorXd gPlus, gMinus;
+          const double wPlus = evaluateObjective(target, plus, dofs, &gPlus);
+          const double wMinus = evaluateObjective(target, minus, dofs, &gMinus);
+          fdGradient(r) = (wPlus - wMinus) / (2.0 * h);
+          fdTangent.col(r) = (gPlus - gMinus) / (2.0 * h);
+        }
+        INFO("cells " << grid.cells.rows() << ", scale " << scale << ", shear weight " << shear);
+        CHECK((gradient - fdGradient).norm() <= 1e-6 * gradient.norm());
+        CHECK((tangent - fdTangent).norm() <= 1e-6 * tangent.norm());
+      }
+    }
+  }
+}
+
+TEST_CASE("W is zero exactly at a configuration with the target strain", "[energy]")
+{
+  for (const Grid& grid : sampleGrids())
+  {
+    const ReferenceGeometry geometry = buildReferenceGeometry(grid.points, grid.cells);
+    Eigen::Matrix2d A;
+    A << 0.7, -0.6, 0.4, 1.1;
+    const Points Y = affine(grid.points, A, Eigen::Vector2d(3.0, 1.0));
+    const StrainField strain = quadratureStrains(geometry, Y);
+    const StrainTarget target{ &geometry, &strain, 1.0 };
+    const DofMap dofs = makeDofMap(Y.rows(), {});
+    Eigen::VectorXd gradient;
+    CHECK(evaluateObjective(target, Y, dofs, &gradient) < 1e-28);
+    CHECK(gradient.norm() < 1e-13);
+  }
+}
+
+TEST_CASE("projected tangent is positive semi-definite and equals the exact one where that is",
+  "[energy]")
+{
+  std::mt19937 random(5);
+  for (const Grid& grid : sampleGrids())
+  {
+    Problem problem = randomProblem(grid, 1.0, random);
+    const DofMap dofs = makeDofMap(problem.V.rows(), {});
+    TangentPattern pattern = analyseTangentPattern(grid.cells, dofs);
+    // Targets far above the current strain make the geometric term indefinite.
+    StrainField stretched = problem.strain.array() + 1.0;
+    const StrainTarget stretchTarget{ &problem.geometry, &stretched, 1.0 };
+    evaluateObjective(
+      stretchTarget, problem.V, dofs, nullptr, TangentKind::Projected, &pattern);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> projected(denseTangent(pattern));
+    CHECK(projected.eigenvalues().minCoeff() >= -1e-10 * projected.eigenvalues().maxCoeff());
+    evaluateObjective(stretchTarget, problem.V, dofs, nullptr, TangentKind::Exact, &pattern);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> exact(denseTangent(pattern));
+    CHECK(exact.eigenvalues().minCoeff() < 0.0);
+
+    // Normal strains well below the current ones, same shear: S' - S = I, so every element
+    // tangent is already positive semi-definite.
+    StrainField relaxed = quadratureStrains(problem.geometry, problem.V);
+    relaxed.leftCols<2>().array() -= 1.0;
+    const StrainTarget relaxTarget{ &problem.geometry, &relaxed, 1.0 };
+    evaluateObjective(relaxTarget, problem.V, dofs, nullptr, TangentKind::Exact, &pattern);
+    const Eigen::MatrixXd exactRelaxed = denseTangent(pattern);
+    evaluateObjective(relaxTarget, problem.V, dofs, nullptr, TangentKind::Projected, &pattern);
+    CHECK((denseTangent(pattern) - exactRelaxed).norm() <= 1e-10 * exactRelaxed.norm());
+  }
+}

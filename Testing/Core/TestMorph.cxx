@@ -1,0 +1,342 @@
+// The whole morph: endpoints, rigid motions, analytic stretches, invariances, the bent bar.
+#include "Morph.h"
+#include "TestMeshes.h"
+
+#include <catch2/catch.hpp>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+using namespace strainmorph;
+using namespace strainmorph::test;
+
+namespace
+{
+constexpr double pi = 3.14159265358979323846;
+
+Morph makeMorph(const MeshPair& pair, const MorphOptions& options = {})
+{
+  Morph morph;
+  const Status status = createMorph(pair.source, pair.target, pair.cells, options, morph);
+  INFO(status.message);
+  REQUIRE(status.ok);
+  return morph;
+}
+
+std::vector<Frame> allFrames(Morph& morph)
+{
+  std::vector<Frame> frames;
+  for (int k = 0; k < morph.options.numberOfTimeSteps; ++k)
+  {
+    frames.push_back(morphFrame(morph, stepTime(morph, k)));
+  }
+  return frames;
+}
+
+Eigen::Matrix2d rotation(double angle)
+{
+  return Eigen::Rotation2Dd(angle).toRotationMatrix();
+}
+
+/// Positions Q aligned onto P by the best proper rigid motion (Kabsch), then max distance.
+double rigidMismatch(const Points& P, const Points& Q)
+{
+  const Eigen::RowVector2d cp = P.colwise().mean();
+  const Eigen::RowVector2d cq = Q.colwise().mean();
+  const Points p = P.rowwise() - cp;
+  const Points q = Q.rowwise() - cq;
+  const Eigen::Matrix2d H = q.transpose() * p;
+  const Eigen::JacobiSVD<Eigen::Matrix2d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix2d R = svd.matrixV() * svd.matrixU().transpose();
+  if (R.determinant() < 0)
+  {
+    Eigen::Matrix2d flip = Eigen::Matrix2d::Identity();
+    flip(1, 1) = -1;
+    R = svd.matrixV() * flip * svd.matrixU().transpose();
+  }
+  return ((q * R.transpose()) - p).rowwise().norm().maxCoeff();
+}
+
+std::vector<MeshPair> samplePairs()
+{
+  std::vector<MeshPair> pairs;
+  for (const CellKind kind : { CellKind::Triangles, CellKind::Quads, CellKind::Mixed })
+  {
+    pairs.push_back(bentBar(16, 2, kind));
+  }
+  Grid grid = makeGrid(5, 4, 2.0, 1.0, CellKind::Mixed);
+  std::mt19937 random(3);
+  jitterInterior(grid, 5, 4, 0.25, random);
+  Eigen::Matrix2d A;
+  A << 1.4, 0.5, -0.2, 0.8;
+  pairs.push_back({ "sheared mixed grid", grid.points,
+    affine(grid.points, rotation(2.0) * A, Eigen::Vector2d(3.0, -1.0)), grid.cells });
+  return pairs;
+}
+} // namespace
+
+TEST_CASE("frames at t = 0 and t = 1 are the source and the target", "[morph]")
+{
+  for (const MeshPair& pair : samplePairs())
+  {
+    for (const MorphMethod method : { MorphMethod::StrainField, MorphMethod::LinearVertex })
+    {
+      MorphOptions options;
+      options.method = method;
+      options.numberOfTimeSteps = 5;
+      Morph morph = makeMorph(pair, options);
+      const double diagonal = boundingBoxDiagonal(pair.source);
+      const std::vector<Frame> frames = allFrames(morph);
+      INFO(pair.name);
+      CHECK((frames.front().positions - pair.source).cwiseAbs().maxCoeff() <= 1e-9 * diagonal);
+      CHECK((frames.back().positions - pair.target).cwiseAbs().maxCoeff() <= 1e-9 * diagonal);
+      CHECK(frames.front().cellStrain.cwiseAbs().maxCoeff() < 1e-12);
+      CHECK((frames.back().cellStrain - cellStrains(morph.geometry, pair.target))
+              .cwiseAbs()
+              .maxCoeff() < 1e-12);
+    }
+  }
+}
+
+TEST_CASE("a rigid motion morphs through rigid motions in every mode", "[morph]")
+{
+  const Grid grid = makeGrid(4, 3, 3.0, 2.0, CellKind::Mixed);
+  for (const double angle : { 0.0, 1.0, -2.5, pi, 3.1 })
+  {
+    const Points target = affine(grid.points, rotation(angle), Eigen::Vector2d(-4.0, 7.0));
+    for (const Interpolation mode :
+      { Interpolation::Linear, Interpolation::Modified, Interpolation::PrincipalStretch })
+    {
+      MorphOptions options;
+      options.interpolation = mode;
+      options.numberOfTimeSteps = 7;
+      Morph morph = makeMorph({ "rigid", grid.points, target, grid.cells }, options);
+      for (const Frame& frame : allFrames(morph))
+      {
+        INFO("angle " << angle << ", t " << frame.time);
+        CHECK(frame.cellStrain.cwiseAbs().maxCoeff() <= 1e-10);
+        CHECK(rigidMismatch(grid.points, frame.positions) < 1e-10);
+      }
+      // The rotation is interpolated linearly in angle, taking the short way round.
+      const Frame middle = morphFrame(morph, 0.5);
+      const Eigen::Vector2d axis = (middle.positions.row(morph.reference.b) -
+        middle.positions.row(morph.reference.a)).transpose();
+      const Eigen::Vector2d axis0 =
+        (grid.points.row(morph.reference.b) - grid.points.row(morph.reference.a)).transpose();
+      const double turned = std::remainder(
+        std::atan2(axis(1), axis(0)) - std::atan2(axis0(1), axis0(0)), 2.0 * pi);
+      CHECK(std::abs(std::abs(turned) - std::abs(0.5 * angle)) < 1e-12);
+    }
+  }
+}
+
+TEST_CASE("uniform stretch with Modified changes edge lengths linearly", "[morph]")
+{
+  for (const CellKind kind : { CellKind::Triangles, CellKind::Quads })
+  {
+    const int nx = 4, ny = 2;
+    const Grid grid = makeGrid(nx, ny, 2.0, 1.0, kind);
+    const double sx = 2.5, sy = 0.6;
+    const Points target = affine(grid.points,
+      rotation(0.8) * Eigen::Matrix2d(Eigen::Vector2d(sx, sy).asDiagonal()),
+      Eigen::Vector2d(1.0, 2.0));
+    MorphOptions options;
+    options.numberOfTimeSteps = 11;
+    // A and B on one row of the grid: the reference x axis is the stretch axis.
+    options.reference = { 0, nx };
+    Morph morph = makeMorph({ "stretch", grid.points, target, grid.cells }, options);
+    for (const Frame& frame : allFrames(morph))
+    {
+      const double t = frame.time;
+      const double width = (frame.positions.row(nx) - frame.positions.row(0)).norm();
+      const double height = (frame.positions.row(ny * (nx + 1)) - frame.positions.row(0)).norm();
+      INFO("t " << t);
+      CHECK(width == Approx(2.0 * (1.0 + t * (sx - 1.0))).epsilon(1e-9));
+      CHECK(height == Approx(1.0 * (1.0 + t * (sy - 1.0))).epsilon(1e-9));
+      CHECK(frame.residual < 1e-18);
+    }
+  }
+}
+
+TEST_CASE("a strong shear in three frames converges by refining the time step", "[morph]")
+{
+  const Grid grid = makeGrid(6, 6, 1.0, 1.0, CellKind::Mixed);
+  Eigen::Matrix2d shear;
+  shear << 1.0, 2.5, 0.0, 1.0;
+  const Points target = affine(grid.points, shear, Eigen::Vector2d::Zero());
+  for (const Interpolation mode :
+    { Interpolation::Linear, Interpolation::Modified, Interpolation::PrincipalStretch })
+  {
+    MorphOptions options;
+    options.interpolation = mode;
+    options.numberOfTimeSteps = 3;
+    options.reference = { 0, 6 };
+    Morph morph = makeMorph({ "shear", grid.points, target, grid.cells }, options);
+    const Frame middle = morphFrame(morph, 0.5);
+    INFO("mode " << static_cast<int>(mode));
+    CHECK(middle.converged);
+    CHECK(middle.invalidCells == 0);
+    // Every interpolated strain here is uniform, hence compatible: W reaches zero.
+    CHECK(middle.residual < 1e-16);
+    const StrainVector expected = interpolateStrain(
+      mode, greenLagrangeStrain(shear), 0.5);
+    CHECK((middle.cellStrain.rowwise() - expected.transpose()).cwiseAbs().maxCoeff() < 1e-7);
+  }
+}
+
+TEST_CASE("scaling and translating both inputs scales and translates the frames", "[morph]")
+{
+  for (const MeshPair& pair : samplePairs())
+  {
+    MorphOptions options;
+    options.numberOfTimeSteps = 6;
+    Morph reference = makeMorph(pair, options);
+    const std::vector<Frame> expected = allFrames(reference);
+    for (const double scale : { 1e-3, 7.0, 1e4 })
+    {
+      const Eigen::Vector2d offset(-3.0 * scale, 100.0);
+      const Eigen::Matrix2d S = scale * Eigen::Matrix2d::Identity();
+      Morph scaled = makeMorph(
+        { pair.name, affine(pair.source, S, offset), affine(pair.target, S, offset), pair.cells },
+        options);
+      const std::vector<Frame> frames = allFrames(scaled);
+      const double diagonal = boundingBoxDiagonal(scaled.source);
+      for (size_t k = 0; k < frames.size(); ++k)
+      {
+        INFO(pair.name << ", scale " << scale << ", frame " << k);
+        CHECK((frames[k].positions - affine(expected[k].positions, S, offset))
+                .cwiseAbs()
+                .maxCoeff() <= 1e-8 * diagonal);
+        CHECK((frames[k].cellStrain - expected[k].cellStrain).cwiseAbs().maxCoeff() < 1e-8);
+      }
+    }
+  }
+}
+
+TEST_CASE("frames requested in any order equal the sequential ones and are solved once",
+  "[morph]")
+{
+  const MeshPair pair = bentBar(16, 2, CellKind::Triangles);
+  MorphOptions options;
+  options.numberOfTimeSteps = 9;
+  Morph sequential = makeMorph(pair, options);
+  const std::vector<Frame> expected = allFrames(sequential);
+  const int solves = sequential.framesSolved;
+  CHECK(solves == options.numberOfTimeSteps - 2);
+  allFrames(sequential);
+  CHECK(sequential.framesSolved == solves);
+
+  Morph shuffled = makeMorph(pair, options);
+  std::vector<int> order = { 6, 2, 8, 0, 7, 3, 1, 5, 4 };
+  for (const int k : order)
+  {
+    const Frame frame = morphFrame(shuffled, stepTime(shuffled, k));
+    CHECK(frame.positions == expected[k].positions);
+  }
+  CHECK(shuffled.framesSolved == solves);
+
+  // A time between steps is solved once from the step below it.
+  const Frame between = morphFrame(shuffled, 0.3);
+  CHECK(morphFrame(shuffled, 0.3).positions == between.positions);
+  CHECK(shuffled.framesSolved == solves + 1);
+  CHECK(countInvalidCells(between.positions, pair.cells) == 0);
+}
+
+TEST_CASE("PrincipalStretch shapes do not depend on the reference points", "[morph]")
+{
+  for (const MeshPair& pair : { bentBar(16, 2, CellKind::Triangles),
+         bentBar(8, 2, CellKind::Quads), samplePairs().back() })
+  {
+    MorphOptions options;
+    options.interpolation = Interpolation::PrincipalStretch;
+    options.numberOfTimeSteps = 5;
+    options.tolerance = 1e-10;
+    Morph automatic = makeMorph(pair, options);
+    options.reference = { 1, static_cast<int>(pair.source.rows()) - 2 };
+    Morph chosen = makeMorph(pair, options);
+    REQUIRE(chosen.reference.a != automatic.reference.a);
+    for (int k = 0; k < options.numberOfTimeSteps; ++k)
+    {
+      INFO(pair.name << ", frame " << k);
+      CHECK(rigidMismatch(morphFrame(automatic, stepTime(automatic, k)).positions,
+              morphFrame(chosen, stepTime(chosen, k)).positions) <
+        1e-7 * boundingBoxDiagonal(pair.source));
+    }
+  }
+}
+
+namespace
+{
+/// Fraction of cells whose three strain curves never step the wrong way by more than
+/// 1e-3 of the largest target strain component.
+double monotoneFraction(const std::vector<Frame>& frames)
+{
+  const StrainField& last = frames.back().cellStrain;
+  const double slack = 1e-3 * last.cwiseAbs().maxCoeff();
+  int monotone = 0;
+  for (Eigen::Index c = 0; c < last.rows(); ++c)
+  {
+    bool ok = true;
+    for (int component = 0; component < 3; ++component)
+    {
+      const double direction = last(c, component) >= 0.0 ? 1.0 : -1.0;
+      for (size_t k = 1; k < frames.size(); ++k)
+      {
+        const double step =
+          frames[k].cellStrain(c, component) - frames[k - 1].cellStrain(c, component);
+        ok = ok && direction * step >= -slack;
+      }
+    }
+    monotone += ok ? 1 : 0;
+  }
+  return static_cast<double>(monotone) / last.rows();
+}
+
+/// Smallest ratio over cells and frames of a cell's area to min(source area, target area).
+double smallestAreaRatio(const std::vector<Frame>& frames, const Cells& cells)
+{
+  double smallest = std::numeric_limits<double>::infinity();
+  for (Eigen::Index c = 0; c < cells.rows(); ++c)
+  {
+    const double bound = std::min(signedCellArea(frames.front().positions, cells, c),
+      signedCellArea(frames.back().positions, cells, c));
+    for (const Frame& frame : frames)
+    {
+      smallest = std::min(smallest, signedCellArea(frame.positions, cells, c) / bound);
+    }
+  }
+  return smallest;
+}
+} // namespace
+
+TEST_CASE("the bent bar: monotone strains, no inversion, no squeezing", "[morph][bar]")
+{
+  for (const CellKind kind : { CellKind::Triangles, CellKind::Quads })
+  {
+    for (const auto [nx, ny] : { std::pair{ 16, 2 }, std::pair{ 32, 4 } })
+    {
+      const MeshPair pair = bentBar(nx, ny, kind);
+      MorphOptions options;
+      options.numberOfTimeSteps = 31;
+      Morph morph = makeMorph(pair, options);
+      const std::vector<Frame> frames = allFrames(morph);
+      INFO(pair.name << (kind == CellKind::Quads ? " quads" : " triangles"));
+      for (const Frame& frame : frames)
+      {
+        CHECK(frame.converged);
+        CHECK(frame.invalidCells == 0);
+      }
+      CHECK(monotoneFraction(frames) >= 0.99);
+      CHECK(smallestAreaRatio(frames, pair.cells) >= 0.95);
+
+      options.method = MorphMethod::LinearVertex;
+      Morph linear = makeMorph(pair, options);
+      CHECK(smallestAreaRatio(allFrames(linear), pair.cells) < 0.95);
+    }
+  }
+}

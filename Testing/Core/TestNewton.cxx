@@ -1,0 +1,105 @@
+// Newton-Raphson (Eq. 11): convergence rate, fallback on indefinite tangents, validity.
+#include "Interpolation.h"
+#include "NewtonSolver.h"
+#include "RigidMotion.h"
+#include "TestMeshes.h"
+
+#include <catch2/catch.hpp>
+
+using namespace strainmorph;
+using namespace strainmorph::test;
+
+namespace
+{
+/// The bar problem at time t in its rigid-normalized frame, reference points A = 0, B = nx.
+struct BarProblem
+{
+  ReferenceGeometry geometry;
+  StrainField targetStrain;
+  Points source;
+  Points target;
+  std::vector<int> fixedDofs;
+};
+
+BarProblem barProblem(const MeshPair& pair, int b)
+{
+  BarProblem problem;
+  const ReferencePoints reference{ 0, b };
+  problem.source = toFrame(pair.source, rigidFrame(pair.source, reference));
+  problem.target = toFrame(pair.target, rigidFrame(pair.target, reference));
+  problem.geometry = buildReferenceGeometry(problem.source, pair.cells);
+  problem.targetStrain = quadratureStrains(problem.geometry, problem.target);
+  problem.fixedDofs = { 0, 1, 2 * b + 1 };
+  return problem;
+}
+} // namespace
+
+TEST_CASE("Newton converges quadratically near the solution", "[newton]")
+{
+  for (const CellKind kind : { CellKind::Triangles, CellKind::Quads })
+  {
+    const MeshPair pair = bentBar(16, 2, kind);
+    const BarProblem problem = barProblem(pair, 16);
+    const StrainField strain =
+      interpolateStrains(Interpolation::Modified, problem.targetStrain, 0.5);
+    const StrainTarget target{ &problem.geometry, &strain, 1.0 };
+    NewtonWorkspace workspace =
+      makeNewtonWorkspace(pair.cells, pair.source.rows(), problem.fixedDofs);
+    NewtonOptions options;
+    options.stepTolerance = 1e-13;
+    // The midway shape of the linear blend is a rough start; the tail shows the rate.
+    Points V = 0.5 * (problem.source + problem.target);
+    REQUIRE(countInvalidCells(V, pair.cells) == 0);
+    const NewtonResult result = solveNewton(target, options, workspace, V);
+    REQUIRE(result.status == NewtonStatus::Converged);
+    const std::vector<double>& steps = result.stepNorms;
+    REQUIRE(steps.size() >= 4);
+    INFO("step norms: " << Catch::Detail::stringify(steps));
+    // Quadratic: |d_{k+1}| <= C |d_k|^2 over the last steps above rounding level.
+    int quadraticSteps = 0;
+    for (size_t k = 0; k + 1 < steps.size(); ++k)
+    {
+      if (steps[k] < 1e-1 && steps[k + 1] > 1e-12)
+      {
+        CHECK(steps[k + 1] <= 10.0 * steps[k] * steps[k]);
+        ++quadraticSteps;
+      }
+    }
+    CHECK(quadraticSteps >= 1);
+    CHECK(countInvalidCells(V, pair.cells) == 0);
+  }
+}
+
+TEST_CASE("Newton falls back to a projected tangent and never inverts a cell", "[newton]")
+{
+  // Strong simple shears of a square, asked for in one jump from the undeformed state: the exact
+  // tangent is indefinite there, and the straight way to the target folds cells.
+  const Grid grid = makeGrid(6, 6, 1.0, 1.0, CellKind::Triangles);
+  const ReferenceGeometry geometry = buildReferenceGeometry(grid.points, grid.cells);
+  for (const double amount : { 0.5, 1.0, 2.5 })
+  {
+    Eigen::Matrix2d shear;
+    shear << 1.0, amount, 0.0, 1.0;
+    const Points target = affine(grid.points, shear, Eigen::Vector2d::Zero());
+    const StrainField strain = quadratureStrains(geometry, target);
+    const StrainTarget problem{ &geometry, &strain, 1.0 };
+    NewtonWorkspace workspace = makeNewtonWorkspace(grid.cells, grid.points.rows(), { 0, 1, 13 });
+    NewtonOptions options;
+    options.stepTolerance = 1e-10;
+    Points V = grid.points;
+    const DofMap& dofs = workspace.dofs;
+    const double initial = evaluateObjective(problem, V, dofs, nullptr);
+    const NewtonResult result = solveNewton(problem, options, workspace, V);
+    INFO("shear " << amount << ", status " << static_cast<int>(result.status));
+    CHECK(result.projectedIterations > 0);
+    CHECK(countInvalidCells(V, grid.cells) == 0);
+    CHECK(result.residual < initial);
+    CHECK(result.residual == Approx(evaluateObjective(problem, V, dofs, nullptr)));
+    if (result.status == NewtonStatus::Converged)
+    {
+      // The minimizer is the target up to the rigid motion fixed by dofs 0, 1 and 13 (vertex 6
+      // on the x axis), which the shear leaves alone: the target itself.
+      CHECK((V - target).cwiseAbs().maxCoeff() < 1e-8);
+    }
+  }
+}

@@ -1,0 +1,1 @@
+# filter tests added below
