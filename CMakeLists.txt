@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(StrainMorph VERSION 0.1.0 LANGUAGES CXX)
+project(StrainMorph VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -2,6 +2,6 @@ add_subdirectory(Core)
 
 vtk_module_add_module(StrainMorph::Filters
   CLASSES vtkStrainInterpolationMorph
-  PRIVATE_SOURCES vtkStrainMorphConversion.cxx
+  SOURCES vtkStrainMorphConversion.cxx
   PRIVATE_HEADERS vtkStrainMorphConversion.h)
 vtk_module_link(StrainMorph::Filters PRIVATE strainmorph_core)

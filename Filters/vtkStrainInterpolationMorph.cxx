@@ -60,7 +60,7 @@ void addCellStrain(vtkCellData* cellData, const strainmorph::StrainField& strain
   }
 }
 
-strainmorph::MorphOptions coreOptions(const vtkStrainInterpolationMorph* filter)
+strainmorph::MorphOptions coreOptions(vtkStrainInterpolationMorph* filter)
 {
   strainmorph::MorphOptions options;
   options.method = filter->GetMethod() == vtkStrainInterpolationMorph::LINEAR_VERTEX
@@ -77,7 +77,7 @@ strainmorph::MorphOptions coreOptions(const vtkStrainInterpolationMorph* filter)
     default:
       options.interpolation = strainmorph::Interpolation::Modified;
   }
-  const vtkIdType* ids = const_cast<vtkStrainInterpolationMorph*>(filter)->GetReferencePointIds();
+  const vtkIdType* ids = filter->GetReferencePointIds();
   options.reference = { static_cast<int>(ids[0]), static_cast<int>(ids[1]) };
   options.numberOfTimeSteps = filter->GetNumberOfTimeSteps();
   options.tolerance = filter->GetTolerance();

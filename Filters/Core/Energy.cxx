@@ -1,6 +1,6 @@
 #include "Energy.h"
 
-#include <Eigen/Eigenvalues>
+#include "SymmetricEigen.h"
 
 namespace strainmorph
 {
@@ -65,13 +65,15 @@ void elementTerms(const StrainTarget& target, const Points& V, Eigen::Index c, b
 template <int N>
 void projectToPositiveSemidefinite(Eigen::Matrix<double, 2 * N, 2 * N>& matrix)
 {
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 2 * N, 2 * N>> eigen(matrix);
-  if (eigen.eigenvalues().minCoeff() >= 0.0)
+  Eigen::Matrix<double, 2 * N, 2 * N> diagonalized = matrix;
+  Eigen::Matrix<double, 2 * N, 2 * N> vectors;
+  jacobiEigenDecomposition(diagonalized, vectors);
+  const Eigen::Matrix<double, 2 * N, 1> values = diagonalized.diagonal();
+  if (values.minCoeff() >= 0.0)
   {
     return;
   }
-  matrix = eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() *
-    eigen.eigenvectors().transpose();
+  matrix = vectors * values.cwiseMax(0.0).asDiagonal() * vectors.transpose();
 }
 
 template <int N>

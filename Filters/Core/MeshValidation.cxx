@@ -147,13 +147,14 @@ Status validateMeshPair(
   {
     return failure("source has ", source.rows(), " points but target has ", target.rows());
   }
-  for (const Status& s : { checkIds(cells, source.rows()), checkFinite(source, "source"),
-         checkFinite(target, "target"), checkConnected(cells, source.rows()) })
+  // In order: each check relies on the ones before it (ids in range before connectivity).
+  Status status = checkIds(cells, source.rows());
+  status = status.ok ? checkFinite(source, "source") : status;
+  status = status.ok ? checkFinite(target, "target") : status;
+  status = status.ok ? checkConnected(cells, source.rows()) : status;
+  if (!status.ok)
   {
-    if (!s.ok)
-    {
-      return s;
-    }
+    return status;
   }
 
   const double sourceScale = 1e-12 * std::pow(boundingBoxDiagonal(source), 2);

@@ -5,7 +5,7 @@
 
 #include <catch2/catch.hpp>
 
-#include <Eigen/Eigenvalues>
+#include "SymmetricEigen.h"
 
 #include <random>
 
@@ -128,11 +128,10 @@ TEST_CASE("projected tangent is positive semi-definite and equals the exact one 
     const StrainTarget stretchTarget{ &problem.geometry, &stretched, 1.0 };
     evaluateObjective(
       stretchTarget, problem.V, dofs, nullptr, TangentKind::Projected, &pattern);
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> projected(denseTangent(pattern));
-    CHECK(projected.eigenvalues().minCoeff() >= -1e-10 * projected.eigenvalues().maxCoeff());
+    const Eigen::VectorXd projected = symmetricEigenvalues(denseTangent(pattern));
+    CHECK(projected.minCoeff() >= -1e-10 * projected.maxCoeff());
     evaluateObjective(stretchTarget, problem.V, dofs, nullptr, TangentKind::Exact, &pattern);
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> exact(denseTangent(pattern));
-    CHECK(exact.eigenvalues().minCoeff() < 0.0);
+    CHECK(symmetricEigenvalues(denseTangent(pattern)).minCoeff() < 0.0);
 
     // Normal strains well below the current ones, same shear: S' - S = I, so every element
     // tangent is already positive semi-definite.

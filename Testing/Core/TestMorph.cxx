@@ -4,9 +4,7 @@
 
 #include <catch2/catch.hpp>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
@@ -43,22 +41,18 @@ Eigen::Matrix2d rotation(double angle)
   return Eigen::Rotation2Dd(angle).toRotationMatrix();
 }
 
-/// Positions Q aligned onto P by the best proper rigid motion (Kabsch), then max distance.
+/// Positions Q aligned onto P by the best proper rigid motion (2D Kabsch), then max distance.
 double rigidMismatch(const Points& P, const Points& Q)
 {
-  const Eigen::RowVector2d cp = P.colwise().mean();
-  const Eigen::RowVector2d cq = Q.colwise().mean();
-  const Points p = P.rowwise() - cp;
-  const Points q = Q.rowwise() - cq;
-  const Eigen::Matrix2d H = q.transpose() * p;
-  const Eigen::JacobiSVD<Eigen::Matrix2d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix2d R = svd.matrixV() * svd.matrixU().transpose();
-  if (R.determinant() < 0)
+  const Points p = P.rowwise() - P.colwise().mean();
+  const Points q = Q.rowwise() - Q.colwise().mean();
+  double dot = 0.0, cross = 0.0;
+  for (Eigen::Index i = 0; i < p.rows(); ++i)
   {
-    Eigen::Matrix2d flip = Eigen::Matrix2d::Identity();
-    flip(1, 1) = -1;
-    R = svd.matrixV() * flip * svd.matrixU().transpose();
+    dot += q(i, 0) * p(i, 0) + q(i, 1) * p(i, 1);
+    cross += q(i, 0) * p(i, 1) - q(i, 1) * p(i, 0);
   }
+  const Eigen::Matrix2d R = rotation(std::atan2(cross, dot));
   return ((q * R.transpose()) - p).rowwise().norm().maxCoeff();
 }
 

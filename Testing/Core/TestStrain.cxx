@@ -2,14 +2,14 @@
 #include "Interpolation.h"
 #include "ReferenceGeometry.h"
 #include "Strain.h"
+#include "SymmetricEigen.h"
 #include "TestMeshes.h"
 
 #include <catch2/catch.hpp>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace strainmorph;
@@ -108,14 +108,15 @@ TEST_CASE("PrincipalStretch blends principal stretches linearly and is frame-inv
   Eigen::Matrix2d F;
   F << 1.6, 0.5, -0.3, 0.9;
   const StrainVector target = greenLagrangeStrain(F);
-  const Eigen::JacobiSVD<Eigen::Matrix2d> svd(F);
+  Eigen::Vector2d singularValues = symmetricEigenvalues(Eigen::Matrix2d(F.transpose() * F)).cwiseSqrt();
+  std::sort(singularValues.data(), singularValues.data() + 2);
   for (const double t : { 0.2, 0.5, 0.75 })
   {
     const StrainVector e = interpolateStrain(Interpolation::PrincipalStretch, target, t);
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(rightCauchyGreen(e));
-    const Eigen::Vector2d stretches = eigen.eigenvalues().cwiseSqrt();
+    Eigen::Vector2d stretches = symmetricEigenvalues(rightCauchyGreen(e)).cwiseSqrt();
+    std::sort(stretches.data(), stretches.data() + 2);
     const Eigen::Vector2d expected =
-      Eigen::Vector2d::Ones() + t * (svd.singularValues().reverse() - Eigen::Vector2d::Ones());
+      Eigen::Vector2d::Ones() + t * (singularValues - Eigen::Vector2d::Ones());
     CHECK((stretches - expected).norm() < 1e-13);
 
     // Rotating the reference axes by Q rotates the interpolated tensor the same way.
