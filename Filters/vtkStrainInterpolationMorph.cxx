@@ -173,6 +173,12 @@ int vtkStrainInterpolationMorph::RequestData(
     {
       status = strainmorph::readPlanarMesh(target, "target", targetMesh);
     }
+    if (status.ok && sourceMesh.points.rows() != targetMesh.points.rows())
+    {
+      status = strainmorph::Status::failure("source has " +
+        std::to_string(sourceMesh.points.rows()) + " points but target has " +
+        std::to_string(targetMesh.points.rows()));
+    }
     if (status.ok && sourceMesh.cells.rows() != targetMesh.cells.rows())
     {
       status = strainmorph::Status::failure("source has " +

@@ -1,7 +1,9 @@
 # Puts the pure-Python part of the strainmorph package beside the wrapped module, in the build
 # tree and in the install tree.
 set(strainmorph_python_files
-  __init__.py)
+  __init__.py
+  __main__.py
+  series.py)
 set(strainmorph_package_dir "${CMAKE_BINARY_DIR}/lib/python3/dist-packages/strainmorph")
 set(strainmorph_python_outputs)
 foreach(file IN LISTS strainmorph_python_files)

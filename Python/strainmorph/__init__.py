@@ -1,9 +1,23 @@
 """StrainMorph: morph 2D shapes by strain-field interpolation (Yan, Hu & Martin).
 
-The VTK filters are wrapped C++; this package re-exports them with a few helpers.
+The VTK filters are wrapped C++; this package re-exports them with helpers for scripts::
+
+    from strainmorph import read_mesh, morph, write_series
+    alg = morph(read_mesh("source.vtu"), read_mesh("target.vtu"), frames=31)
+    write_series(alg, "out/morph.pvd")
 """
 import vtkmodules.vtkCommonExecutionModel  # noqa: F401  (the filters' base classes)
 
 from .StrainMorphFilters import vtkStrainInterpolationMorph
+from .series import INTERPOLATIONS, METHODS, MorphError, morph, read_mesh, time_steps, write_series
 
-__all__ = ["vtkStrainInterpolationMorph"]
+__all__ = [
+    "INTERPOLATIONS",
+    "METHODS",
+    "MorphError",
+    "morph",
+    "read_mesh",
+    "time_steps",
+    "vtkStrainInterpolationMorph",
+    "write_series",
+]

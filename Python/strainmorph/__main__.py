@@ -1,0 +1,80 @@
+"""Command line: morph two meshes with identical connectivity and write the frames.
+
+    python3 -m strainmorph SOURCE TARGET -o out/morph.pvd [options]
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import List, Optional
+
+from vtkmodules.vtkCommonCore import vtkCommand, vtkLogger, vtkOutputWindow, vtkStringOutputWindow
+
+from .series import INTERPOLATIONS, METHODS, MorphError, morph, read_mesh, vtk_message_text, write_series
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="strainmorph",
+        description="Morph a source mesh into a target mesh (same points, same cells) by "
+        "strain-field interpolation and write the frames as a .pvd + .vtu series.",
+    )
+    parser.add_argument("source", help="source mesh (.vtu, .vtp or .vtk)")
+    parser.add_argument("target", help="target mesh with the same points and cells")
+    parser.add_argument("-o", "--output", required=True, help="the .pvd file to write")
+    parser.add_argument("--frames", type=int, default=31, help="frames including source and target (default 31)")
+    parser.add_argument("--interpolation", choices=list(INTERPOLATIONS), default="modified",
+                        help="strain interpolation in time (default modified, Eq. 3)")
+    parser.add_argument("--method", choices=list(METHODS), default="strain-field",
+                        help="strain-field (the paper) or linear-vertex (baseline)")
+    parser.add_argument("--reference", type=int, nargs=2, metavar=("A", "B"), default=(-1, -1),
+                        help="point ids of the translation and rotation references (-1 = automatic)")
+    parser.add_argument("--tolerance", type=float, default=1e-6,
+                        help="Newton step tolerance relative to the bounding-box diagonal (default 1e-6)")
+    parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    return parser
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    args = _parser().parse_args(argv)
+    if not args.output.endswith(".pvd"):
+        print(f"strainmorph: error: the output must be a .pvd file, not {args.output!r}", file=sys.stderr)
+        return 2
+    # Errors reach the user through MorphError and warnings through observers, not through
+    # VTK's output window.
+    vtkOutputWindow.SetInstance(vtkStringOutputWindow())
+    vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_OFF)
+    try:
+        source = read_mesh(args.source)
+        target = read_mesh(args.target)
+        alg = morph(source, target, frames=args.frames, interpolation=args.interpolation,
+                    method=args.method, reference=args.reference, tolerance=args.tolerance)
+
+        def warn(_caller, _event, message=None) -> None:
+            print(f"strainmorph: warning: {vtk_message_text(str(message))}", file=sys.stderr)
+
+        warn.CallDataType = 13  # VTK_STRING
+        alg.AddObserver(vtkCommand.WarningEvent, warn)
+
+        def report(k: int, count: int, t: float, frame) -> None:
+            if args.quiet:
+                return
+            fields = frame.GetFieldData()
+            iterations = fields.GetArray("NewtonIterations").GetValue(0)
+            residual = fields.GetArray("Residual").GetValue(0)
+            converged = fields.GetArray("Converged").GetValue(0)
+            note = "" if converged else "  NOT CONVERGED"
+            print(f"frame {k + 1:4d}/{count}  t = {t:.4f}  Newton iterations {iterations:3d}  "
+                  f"residual W = {residual:.3e}{note}", flush=True)
+
+        written = write_series(alg, args.output, progress=report)
+    except MorphError as error:
+        print(f"strainmorph: error: {error}", file=sys.stderr)
+        return 1
+    if not args.quiet:
+        print(f"wrote {args.output} ({len(written)} frames)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

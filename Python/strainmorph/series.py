@@ -1,0 +1,164 @@
+"""Reading meshes, running a morph, and writing its frames as a .pvd + .vtu series."""
+from __future__ import annotations
+
+import os
+import pathlib
+from typing import Callable, Iterable, List, Optional, Sequence
+from xml.sax.saxutils import quoteattr
+
+from vtkmodules.vtkCommonCore import vtkCommand
+from vtkmodules.vtkCommonDataModel import vtkPointSet
+from vtkmodules.vtkCommonExecutionModel import vtkAlgorithm, vtkStreamingDemandDrivenPipeline
+from vtkmodules.vtkIOLegacy import vtkDataSetReader
+from vtkmodules.vtkIOXML import (
+    vtkXMLPolyDataReader,
+    vtkXMLUnstructuredGridReader,
+    vtkXMLUnstructuredGridWriter,
+)
+
+from .StrainMorphFilters import vtkStrainInterpolationMorph
+
+#: Names accepted for ``interpolation`` and the filter's mode for each.
+INTERPOLATIONS = {
+    "linear": vtkStrainInterpolationMorph.LINEAR,
+    "modified": vtkStrainInterpolationMorph.MODIFIED,
+    "principal-stretch": vtkStrainInterpolationMorph.PRINCIPAL_STRETCH,
+}
+
+#: Names accepted for ``method`` and the filter's method for each.
+METHODS = {
+    "strain-field": vtkStrainInterpolationMorph.STRAIN_FIELD,
+    "linear-vertex": vtkStrainInterpolationMorph.LINEAR_VERTEX,
+}
+
+
+class MorphError(RuntimeError):
+    """A mesh could not be read or a morph could not be built; the message says why."""
+
+
+def read_mesh(path: os.PathLike | str) -> vtkPointSet:
+    """Reads a mesh from a ``.vtu``, ``.vtp`` or legacy ``.vtk`` file.
+
+    Raises MorphError when the file is missing, of another format, or holds no points.
+    """
+    path = pathlib.Path(path)
+    if not path.is_file():
+        raise MorphError(f"cannot read {path}: no such file")
+    readers = {".vtu": vtkXMLUnstructuredGridReader, ".vtp": vtkXMLPolyDataReader, ".vtk": vtkDataSetReader}
+    reader_type = readers.get(path.suffix.lower())
+    if reader_type is None:
+        raise MorphError(f"cannot read {path}: unknown format {path.suffix!r} (use .vtu, .vtp or .vtk)")
+    reader = reader_type()
+    errors = _collect_errors(reader)
+    reader.SetFileName(str(path))
+    reader.Update()
+    data = reader.GetOutputDataObject(0)
+    if errors or not isinstance(data, vtkPointSet) or data.GetNumberOfPoints() == 0:
+        detail = errors[0] if errors else "it holds no points"
+        raise MorphError(f"cannot read {path}: {detail}")
+    mesh = data.NewInstance()
+    mesh.ShallowCopy(data)
+    return mesh
+
+
+def morph(
+    source: vtkPointSet,
+    target: vtkPointSet,
+    *,
+    frames: int = 31,
+    interpolation: str = "modified",
+    method: str = "strain-field",
+    reference: Sequence[int] = (-1, -1),
+    tolerance: float = 1e-6,
+    max_iterations: int = 50,
+    continuation_steps: int = 1,
+) -> vtkStrainInterpolationMorph:
+    """Returns a vtkStrainInterpolationMorph of source into target, set up but not yet run.
+
+    ``interpolation`` is one of INTERPOLATIONS, ``method`` one of METHODS; ``reference`` holds
+    the point ids of A and B (-1 = automatic). Raises MorphError for an unknown name.
+    """
+    if interpolation not in INTERPOLATIONS:
+        raise MorphError(f"unknown interpolation {interpolation!r}: choose one of {', '.join(INTERPOLATIONS)}")
+    if method not in METHODS:
+        raise MorphError(f"unknown method {method!r}: choose one of {', '.join(METHODS)}")
+    alg = vtkStrainInterpolationMorph()
+    alg.SetInputData(0, source)
+    alg.SetInputData(1, target)
+    alg.SetNumberOfTimeSteps(frames)
+    alg.SetInterpolation(INTERPOLATIONS[interpolation])
+    alg.SetMethod(METHODS[method])
+    alg.SetReferencePointIds(*reference)
+    alg.SetTolerance(tolerance)
+    alg.SetMaximumNumberOfIterations(max_iterations)
+    alg.SetContinuationSteps(continuation_steps)
+    return alg
+
+
+def time_steps(alg: vtkAlgorithm, port: int = 0) -> List[float]:
+    """The TIME_STEPS an algorithm publishes on an output port (after updating its information)."""
+    alg.UpdateInformation()
+    info = alg.GetOutputInformation(port)
+    key = vtkStreamingDemandDrivenPipeline.TIME_STEPS()
+    return list(info.Get(key)) if info.Has(key) else []
+
+
+def write_series(
+    alg: vtkAlgorithm,
+    path: os.PathLike | str,
+    progress: Optional[Callable[[int, int, float, vtkPointSet], None]] = None,
+) -> List[pathlib.Path]:
+    """Writes every time step of alg's output as ``.vtu`` files and a ``.pvd`` collection.
+
+    Frames go to ``<stem>_<k>.vtu`` beside ``path``; ``progress(k, count, t, frame)`` is called
+    after each frame. Raises MorphError with the filter's own message when a frame fails.
+    Returns the paths of the frame files.
+    """
+    path = pathlib.Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    errors = _collect_errors(alg)
+    times = time_steps(alg)
+    if errors:
+        raise MorphError(errors[0])
+    written = []
+    for k, t in enumerate(times):
+        if not alg.UpdateTimeStep(t) or errors:
+            raise MorphError(errors[0] if errors else f"the morph failed at t = {t}")
+        frame = alg.GetOutputDataObject(0)
+        frame_path = path.with_name(f"{path.stem}_{k:04d}.vtu")
+        writer = vtkXMLUnstructuredGridWriter()
+        writer.SetFileName(str(frame_path))
+        writer.SetInputData(frame)
+        if not writer.Write():
+            raise MorphError(f"cannot write {frame_path}")
+        written.append(frame_path)
+        if progress:
+            progress(k, len(times), t, frame)
+    _write_pvd(path, zip(times, written))
+    return written
+
+
+def _write_pvd(path: pathlib.Path, frames: Iterable) -> None:
+    lines = ['<?xml version="1.0"?>', '<VTKFile type="Collection" version="0.1">', "  <Collection>"]
+    for t, frame_path in frames:
+        lines.append(f'    <DataSet timestep="{t!r}" part="0" file={quoteattr(frame_path.name)}/>')
+    lines += ["  </Collection>", "</VTKFile>", ""]
+    path.write_text("\n".join(lines))
+
+
+def _collect_errors(obj) -> List[str]:
+    """Starts collecting the VTK error messages of obj; returns the (live) list."""
+    errors: List[str] = []
+
+    def on_error(_caller, _event, message=None):
+        errors.append(vtk_message_text(str(message)))
+
+    on_error.CallDataType = 13  # VTK_STRING: deliver the message text
+    obj.AddObserver(vtkCommand.ErrorEvent, on_error)
+    return errors
+
+
+def vtk_message_text(message: str) -> str:
+    """The text of a VTK error or warning message, without its file, line and object prefix."""
+    last = message.strip().splitlines()[-1] if message.strip() else message
+    return last.split("): ", 1)[1] if "): " in last else last

@@ -1,0 +1,273 @@
+"""vtkStrainInterpolationMorph from Python: time steps, arrays, endpoints, cache, bad input."""
+import math
+import random
+
+import numpy as np
+import pytest
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkIntArray, vtkPoints
+from vtkmodules.vtkCommonDataModel import VTK_LINE, vtkPolyData, vtkUnstructuredGrid
+from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline as SDDP
+from vtkmodules.vtkFiltersGeometry import vtkGeometryFilter
+
+from strainmorph import morph, read_mesh, time_steps, vtkStrainInterpolationMorph
+
+
+def points_of(data):
+    return vtk_to_numpy(data.GetPoints().GetData()).copy()
+
+
+def diagonal(xyz):
+    return float(np.linalg.norm(xyz.max(axis=0) - xyz.min(axis=0)))
+
+
+def frame(alg, t):
+    assert alg.UpdateTimeStep(t)
+    out = vtkUnstructuredGrid()
+    out.DeepCopy(alg.GetOutput())
+    return out
+
+
+@pytest.fixture
+def bar(data):
+    return read_mesh(data / "bar_source.vtu"), read_mesh(data / "bar_target.vtu")
+
+
+def test_publishes_uniform_time_steps_and_range(bar):
+    alg = morph(*bar, frames=11)
+    times = time_steps(alg)
+    assert times == pytest.approx([k / 10 for k in range(11)], abs=1e-15)
+    assert list(alg.GetOutputInformation(0).Get(SDDP.TIME_RANGE())) == [0.0, 1.0]
+
+
+def test_walks_all_steps_with_arrays_and_exact_endpoints(bar):
+    source, target = bar
+    alg = vtkStrainInterpolationMorph()
+    alg.SetInputData(0, source)
+    alg.SetTargetData(target)
+    times = time_steps(alg)
+    assert len(times) == 31
+    scale = diagonal(points_of(source))
+    for t in times:
+        out = frame(alg, t)
+        assert alg.GetOutputDataObject(0).GetInformation().Get(out.DATA_TIME_STEP()) == t
+        assert out.GetNumberOfCells() == source.GetNumberOfCells()
+        for name in ("epsilon_x", "epsilon_y", "gamma_xy"):
+            assert out.GetCellData().GetArray(name).GetNumberOfTuples() == source.GetNumberOfCells()
+        displacement = vtk_to_numpy(out.GetPointData().GetArray("Displacement"))
+        assert np.allclose(points_of(source) + displacement, points_of(out), atol=1e-12 * scale)
+        fields = out.GetFieldData()
+        assert fields.GetArray("Time").GetValue(0) == t
+        assert fields.GetArray("Converged").GetValue(0) == 1
+        assert fields.GetArray("ReferencePointIds").GetNumberOfTuples() == 2
+        assert fields.GetArray("NewtonIterations").GetValue(0) >= 0
+        assert fields.GetArray("Residual").GetValue(0) >= 0.0
+    assert np.abs(points_of(frame(alg, 0.0)) - points_of(source)).max() <= 1e-9 * scale
+    assert np.abs(points_of(frame(alg, 1.0)) - points_of(target)).max() <= 1e-9 * scale
+    strain_end = frame(alg, 1.0).GetCellData().GetArray("epsilon_x")
+    assert np.abs(vtk_to_numpy(frame(alg, 0.0).GetCellData().GetArray("epsilon_x"))).max() < 1e-12
+    assert np.abs(vtk_to_numpy(strain_end)).max() > 0.05  # the bend stretches and compresses
+
+
+def test_random_order_equals_sequential_and_never_resolves(bar):
+    sequential = morph(*bar, frames=13)
+    times = time_steps(sequential)
+    expected = [points_of(frame(sequential, t)) for t in times]
+    solves = sequential.GetNumberOfFrameSolves()
+    assert solves == len(times) - 2
+
+    shuffled = morph(*bar, frames=13)
+    order = list(range(len(times)))
+    random.Random(4).shuffle(order)
+    for k in order:
+        assert np.array_equal(points_of(frame(shuffled, times[k])), expected[k])
+    assert shuffled.GetNumberOfFrameSolves() == solves
+    for k in reversed(order):
+        frame(shuffled, times[k])
+    assert shuffled.GetNumberOfFrameSolves() == solves
+
+
+def test_time_between_steps_gets_its_own_frame(bar):
+    alg = morph(*bar, frames=5)
+    between = frame(alg, 0.3)
+    assert between.GetFieldData().GetArray("Time").GetValue(0) == 0.3
+    before, after = points_of(frame(alg, 0.25)), points_of(frame(alg, 0.5))
+    mid = points_of(between)
+    assert not np.allclose(mid, before) and not np.allclose(mid, after)
+    assert np.array_equal(points_of(frame(alg, 0.3)), mid)
+
+
+def test_option_change_drops_the_cache(bar):
+    alg = morph(*bar, frames=7)
+    modified = points_of(frame(alg, 0.5))
+    alg.SetInterpolationToLinear()
+    linear = points_of(frame(alg, 0.5))
+    assert alg.GetNumberOfFrameSolves() == 3  # steps 1..3 solved again from scratch
+    assert not np.allclose(linear, modified)
+    alg.SetInterpolationToModified()
+    assert np.array_equal(points_of(frame(alg, 0.5)), modified)
+
+
+def test_input_change_drops_the_cache(bar):
+    source, target = bar
+    alg = morph(source, target, frames=5)
+    first = points_of(frame(alg, 0.5))
+    moved = vtkUnstructuredGrid()
+    moved.DeepCopy(target)
+    xyz = points_of(moved)
+    xyz[:, 0] += 10.0
+    moved.GetPoints().SetData(numpy_to_vtk(xyz, deep=True))
+    alg.SetInputData(1, moved)
+    second = points_of(frame(alg, 0.5))
+    assert np.allclose(second[:, 0], first[:, 0] + 5.0, atol=1e-9)  # half the translation
+
+
+def test_polydata_inputs_and_passed_arrays(bar):
+    source, target = bar
+    ids = vtkIntArray()
+    ids.SetName("Label")
+    for p in range(source.GetNumberOfPoints()):
+        ids.InsertNextValue(p * 3)
+    source.GetPointData().AddArray(ids)
+
+    def as_polydata(grid):
+        geometry = vtkGeometryFilter()
+        geometry.SetInputData(grid)
+        geometry.MergingOff()
+        geometry.Update()
+        return geometry.GetOutput()
+
+    grid_alg = morph(source, target, frames=5)
+    poly_alg = morph(as_polydata(source), as_polydata(target), frames=5)
+    a, b = frame(grid_alg, 0.5), frame(poly_alg, 0.5)
+    assert np.allclose(points_of(a), points_of(b), atol=1e-12)
+    labels = vtk_to_numpy(a.GetPointData().GetArray("Label"))
+    assert list(labels) == [p * 3 for p in range(source.GetNumberOfPoints())]
+
+
+def test_quad_mesh_morphs(data):
+    alg = morph(read_mesh(data / "bar_quad_source.vtu"), read_mesh(data / "bar_quad_target.vtu"))
+    for t in time_steps(alg):
+        out = frame(alg, t)
+        assert out.GetFieldData().GetArray("Converged").GetValue(0) == 1
+        assert out.GetCellType(0) == 9  # VTK_QUAD kept
+
+
+def test_principal_stretch_does_not_depend_on_reference_points(bar):
+    automatic = morph(*bar, frames=5, interpolation="principal-stretch", tolerance=1e-10)
+    chosen = morph(*bar, frames=5, interpolation="principal-stretch", tolerance=1e-10, reference=(1, 30))
+    for t in (0.25, 0.5, 0.75):
+        p, q = points_of(frame(automatic, t))[:, :2], points_of(frame(chosen, t))[:, :2]
+        p, q = p - p.mean(axis=0), q - q.mean(axis=0)
+        angle = math.atan2((q[:, 0] * p[:, 1] - q[:, 1] * p[:, 0]).sum(), (q * p).sum())
+        rotation = np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
+        assert np.abs(q @ rotation.T - p).max() < 1e-7
+
+
+# ---- bad input: each produces its own error and an empty output -------------------------------
+
+def grid_copy(mesh):
+    copy = vtkUnstructuredGrid()
+    copy.DeepCopy(mesh)
+    return copy
+
+
+def set_point(mesh, index, xyz):
+    points = points_of(mesh)
+    points[index] = xyz
+    mesh.GetPoints().SetData(numpy_to_vtk(points, deep=True))
+
+
+def error_of(source, target, messages, **options):
+    alg = morph(source, target, **options)
+    captured = messages(alg)
+    assert not alg.UpdateTimeStep(0.5)
+    assert alg.GetOutput().GetNumberOfPoints() == 0
+    assert captured.errors, "no error reported"
+    return captured.errors[0]
+
+
+def test_bad_point_counts(bar, messages):
+    source, target = bar
+    smaller = vtkUnstructuredGrid()
+    points = vtkPoints()
+    for p in range(3):
+        points.InsertNextPoint(p, p * p, 0)
+    smaller.SetPoints(points)
+    smaller.InsertNextCell(5, 3, [0, 1, 2])
+    assert "source has 51 points but target has 3" in error_of(source, smaller, messages)
+
+
+def test_bad_connectivity(bar, data, messages):
+    source, _ = bar
+    other = grid_copy(read_mesh(data / "bar_target.vtu"))
+    ids = other.GetCells().GetConnectivityArray()
+    first, second = ids.GetValue(0), ids.GetValue(1)
+    ids.SetValue(0, second)
+    ids.SetValue(1, first)
+    other.Modified()
+    assert "cell 0 has different points in source and target" in error_of(source, other, messages)
+
+
+def test_bad_cell_type(bar, messages):
+    source, target = bar
+    source, target = grid_copy(source), grid_copy(target)
+    for mesh in (source, target):
+        mesh.InsertNextCell(VTK_LINE, 2, [0, 1])
+    assert "unsupported cell type: cell 64 is a line" in error_of(source, target, messages)
+
+
+def test_bad_degenerate_cell(bar, messages):
+    source, target = bar
+    target = grid_copy(target)
+    cell = target.GetCell(0)
+    a, b, c = (cell.GetPointId(k) for k in range(3))
+    xyz = points_of(target)
+    set_point(target, c, (xyz[a] + xyz[b]) / 2)
+    assert "degenerate" in error_of(source, target, messages)
+
+
+def test_bad_mirrored_target(bar, messages):
+    source, target = bar
+    target = grid_copy(target)
+    xyz = points_of(target)
+    xyz[:, 0] *= -1
+    target.GetPoints().SetData(numpy_to_vtk(xyz, deep=True))
+    assert "reversed (mirrored) between source and target" in error_of(source, target, messages)
+
+
+def test_bad_non_finite(bar, messages):
+    source, target = bar
+    target = grid_copy(target)
+    set_point(target, 7, (float("nan"), 0.0, 0.0))
+    assert "target point 7 has a non-finite coordinate" in error_of(source, target, messages)
+
+
+def test_bad_non_planar(bar, messages):
+    source, target = bar
+    source = grid_copy(source)
+    set_point(source, 3, (1.5, -0.5, 0.25))
+    assert "source mesh is not planar" in error_of(source, target, messages)
+
+
+def test_bad_reference_ids(bar, messages):
+    assert "reference point id 51 is out of range" in error_of(*bar, messages, reference=(0, 51))
+    assert "A and B are the same point" in error_of(*bar, messages, reference=(4, 4))
+
+
+def test_bad_options(bar, messages):
+    assert "NumberOfTimeSteps must be at least 2" in error_of(*bar, messages, frames=1)
+    assert "Tolerance must be a positive number" in error_of(*bar, messages, tolerance=0.0)
+    alg = morph(*bar)
+    alg.SetInterpolation(7)
+    captured = messages(alg)
+    assert not alg.UpdateTimeStep(0.5)
+    assert "Interpolation must be 0 (Linear)" in captured.errors[0]
+
+
+def test_missing_target(bar, messages):
+    alg = vtkStrainInterpolationMorph()
+    alg.SetInputData(0, bar[0])
+    captured = messages(alg)
+    alg.UpdateTimeStep(0.5)
+    assert alg.GetOutput().GetNumberOfPoints() == 0

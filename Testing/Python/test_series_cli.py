@@ -1,0 +1,77 @@
+"""write_series round trip and the command line on the sample data and on bad input."""
+import os
+import pathlib
+import subprocess
+import sys
+import xml.etree.ElementTree as ElementTree
+
+import numpy as np
+from vtkmodules.util.numpy_support import vtk_to_numpy
+
+import strainmorph
+from strainmorph import morph, read_mesh, time_steps, write_series
+
+
+def read_pvd(path):
+    root = ElementTree.parse(path).getroot()
+    return [(float(d.get("timestep")), path.parent / d.get("file")) for d in root.iter("DataSet")]
+
+
+def test_write_series_round_trip(data, tmp_path):
+    alg = morph(read_mesh(data / "bar_source.vtu"), read_mesh(data / "bar_target.vtu"), frames=6)
+    seen = []
+    written = write_series(alg, tmp_path / "bar.pvd", progress=lambda k, n, t, f: seen.append((k, n, t)))
+    assert [s[0] for s in seen] == list(range(6)) and all(s[1] == 6 for s in seen)
+    entries = read_pvd(tmp_path / "bar.pvd")
+    assert [t for t, _ in entries] == time_steps(alg)
+    assert [p for _, p in entries] == written
+    for t, path in entries:
+        frame = read_mesh(path)
+        alg.UpdateTimeStep(t)
+        expected = vtk_to_numpy(alg.GetOutput().GetPoints().GetData())
+        assert np.array_equal(vtk_to_numpy(frame.GetPoints().GetData()), expected)
+        for name in ("epsilon_x", "epsilon_y", "gamma_xy"):
+            assert np.array_equal(vtk_to_numpy(frame.GetCellData().GetArray(name)),
+                                  vtk_to_numpy(alg.GetOutput().GetCellData().GetArray(name)))
+        assert frame.GetPointData().GetArray("Displacement") is not None
+
+
+def run_cli(*args):
+    env = dict(os.environ)
+    package_dir = pathlib.Path(strainmorph.__file__).resolve().parents[1]
+    env["PYTHONPATH"] = os.pathsep.join([str(package_dir), env.get("PYTHONPATH", "")])
+    return subprocess.run([sys.executable, "-m", "strainmorph", *map(str, args)],
+                          capture_output=True, text=True, env=env, timeout=300)
+
+
+def test_cli_morphs_the_bar(data, tmp_path):
+    result = run_cli(data / "bar_source.vtu", data / "bar_target.vtu", "-o", tmp_path / "out" / "bar.pvd",
+                     "--frames", "9")
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.count("Newton iterations") == 9
+    assert "residual W" in result.stdout
+    entries = read_pvd(tmp_path / "out" / "bar.pvd")
+    assert len(entries) == 9 and all(path.is_file() for _, path in entries)
+
+
+def test_cli_rejects_bad_input(data, tmp_path):
+    out = tmp_path / "x.pvd"
+    cases = [
+        ((data / "missing.vtu", data / "bar_target.vtu", "-o", out), "no such file"),
+        ((data / "make_bar.py", data / "bar_target.vtu", "-o", out), "unknown format"),
+        ((data / "bar_source.vtu", data / "bar_quad_target.vtu", "-o", out), "identical connectivity"),
+        ((data / "bar_source.vtu", data / "bar_target.vtu", "-o", out, "--frames", "1"),
+         "NumberOfTimeSteps must be at least 2"),
+        ((data / "bar_source.vtu", data / "bar_target.vtu", "-o", out, "--reference", "0", "0"),
+         "same point"),
+        ((data / "bar_source.vtu", data / "bar_target.vtu", "-o", tmp_path / "x.txt"), "must be a .pvd"),
+    ]
+    for args, expected in cases:
+        result = run_cli(*args)
+        assert result.returncode != 0, args
+        assert expected in result.stderr, result.stderr
+        assert "Traceback" not in result.stderr
+    garbage = tmp_path / "garbage.vtu"
+    garbage.write_text("not xml at all")
+    result = run_cli(garbage, data / "bar_target.vtu", "-o", out)
+    assert result.returncode != 0 and "cannot read" in result.stderr and "Traceback" not in result.stderr
