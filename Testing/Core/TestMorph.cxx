@@ -264,6 +264,38 @@ TEST_CASE("PrincipalStretch shapes do not depend on the reference points", "[mor
   }
 }
 
+TEST_CASE("Modified depends on the reference axis (documented), PrincipalStretch does not",
+  "[morph]")
+{
+  const Grid grid = makeGrid(6, 6, 1.0, 1.0, CellKind::Triangles);
+  Eigen::Matrix2d shear;
+  shear << 1.0, 2.0, 0.0, 1.0;
+  const MeshPair pair{ "sheared square", grid.points,
+    affine(grid.points, shear, Eigen::Vector2d::Zero()), grid.cells };
+  for (const Interpolation mode : { Interpolation::Modified, Interpolation::PrincipalStretch })
+  {
+    MorphOptions options;
+    options.interpolation = mode;
+    options.numberOfTimeSteps = 3;
+    options.tolerance = 1e-10;
+    options.reference = { 0, 6 }; // A -> B along the bottom edge
+    Morph alongEdge = makeMorph(pair, options);
+    options.reference = { 0, 48 }; // A -> B along the diagonal, 45 degrees off
+    Morph alongDiagonal = makeMorph(pair, options);
+    const double mismatch = rigidMismatch(
+      morphFrame(alongEdge, 0.5).positions, morphFrame(alongDiagonal, 0.5).positions);
+    INFO("mode " << static_cast<int>(mode) << ", mid-frame mismatch " << mismatch);
+    if (mode == Interpolation::Modified)
+    {
+      CHECK(mismatch > 0.02);
+    }
+    else
+    {
+      CHECK(mismatch < 1e-7);
+    }
+  }
+}
+
 namespace
 {
 /// Fraction of cells whose three strain curves never step the wrong way by more than
