@@ -2,6 +2,11 @@
 # test). Built position-independent so the shared VTK module can link it in.
 set(strainmorph_core_sources
   Assembly.cxx
+  BoundaryCorrespondence.cxx
+  ConstrainedTriangulation.cxx
+  IsomorphicMesh.cxx
+  MeanValueEmbedding.cxx
+  Shape.cxx
   Energy.cxx
   Interpolation.cxx
   Mesh.cxx
@@ -12,13 +17,15 @@ set(strainmorph_core_sources
   RigidMotion.cxx
   Strain.cxx)
 
+find_package(CGAL 5 REQUIRED)
+
 set(strainmorph_warnings -Wall -Wextra -Wpedantic -Werror)
 
 function(strainmorph_add_core name)
   add_library(${name} STATIC ${strainmorph_core_sources})
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_include_directories(${name} PUBLIC "${CMAKE_CURRENT_FUNCTION_LIST_DIR}")
-  target_link_libraries(${name} PUBLIC Eigen3::Eigen)
+  target_link_libraries(${name} PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL)
   target_compile_options(${name} PRIVATE ${strainmorph_warnings} ${ARGN})
 endfunction()
 

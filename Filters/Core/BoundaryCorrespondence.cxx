@@ -1,0 +1,404 @@
+#include "BoundaryCorrespondence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace strainmorph
+{
+namespace
+{
+constexpr int alignmentSamples = 128;
+
+/// Cumulative arc length at each point of a closed loop, normalized to [0, 1), from point start.
+std::vector<double> arcParameters(const Points& loop, Eigen::Index start)
+{
+  const Eigen::Index n = loop.rows();
+  std::vector<double> s(static_cast<size_t>(n));
+  double length = 0.0;
+  for (Eigen::Index k = 0; k < n; ++k)
+  {
+    s[k] = length;
+    length += (loop.row((start + k + 1) % n) - loop.row((start + k) % n)).norm();
+  }
+  for (double& value : s)
+  {
+    value /= length;
+  }
+  return s;
+}
+
+/// The point at normalized arc length u along loop, starting at point start.
+Eigen::Vector2d pointAtParameter(
+  const Points& loop, Eigen::Index start, const std::vector<double>& s, double u)
+{
+  const Eigen::Index n = loop.rows();
+  const auto next = std::upper_bound(s.begin(), s.end(), u);
+  const Eigen::Index k = std::max<Eigen::Index>(0, (next - s.begin()) - 1);
+  const double end = k + 1 < n ? s[k + 1] : 1.0;
+  const double w = end > s[k] ? (u - s[k]) / (end - s[k]) : 0.0;
+  return (1.0 - w) * loop.row((start + k) % n).transpose() +
+    w * loop.row((start + k + 1) % n).transpose();
+}
+
+/// alignmentSamples points at equal arc length along loop from point 0.
+Points resample(const Points& loop)
+{
+  const std::vector<double> s = arcParameters(loop, 0);
+  Points samples(alignmentSamples, 2);
+  for (int i = 0; i < alignmentSamples; ++i)
+  {
+    samples.row(i) = pointAtParameter(loop, 0, s, static_cast<double>(i) / alignmentSamples);
+  }
+  return samples;
+}
+
+/// A similarity placing a loop's area centroid at the origin with unit RMS radius.
+struct Normalization
+{
+  Eigen::Vector2d centroid;
+  double scale;
+};
+
+Normalization normalization(const Points& loop)
+{
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  double area = 0.0;
+  for (Eigen::Index i = 0; i < loop.rows(); ++i)
+  {
+    const Eigen::Vector2d p = loop.row(i);
+    const Eigen::Vector2d q = loop.row((i + 1) % loop.rows());
+    const double a = p(0) * q(1) - q(0) * p(1);
+    centroid += a * (p + q);
+    area += a;
+  }
+  centroid /= 3.0 * area;
+  const Points samples = resample(loop);
+  const double rms = std::sqrt((samples.rowwise() - centroid.transpose()).rowwise().squaredNorm().mean());
+  return { centroid, rms };
+}
+
+Points normalized(const Points& loop, const Normalization& n)
+{
+  return (loop.rowwise() - n.centroid.transpose()) / n.scale;
+}
+
+/// The normalized arc length on target that best matches point 0 of source, over cyclic shifts,
+/// with the best rotation (or the given one when rotation is fixed). Both loops are normalized.
+double bestShift(const Points& source, const Points& target, bool rotate, double& angle)
+{
+  const Points p = resample(source);
+  const Points q = resample(target);
+  double best = std::numeric_limits<double>::infinity();
+  int bestShift = 0;
+  double bestAngle = angle;
+  for (int shift = 0; shift < alignmentSamples; ++shift)
+  {
+    double dot = 0.0, crossSum = 0.0, squares = 0.0;
+    for (int i = 0; i < alignmentSamples; ++i)
+    {
+      const Eigen::Vector2d a = p.row(i);
+      const Eigen::Vector2d b = q.row((i + shift) % alignmentSamples);
+      dot += a.dot(b);
+      crossSum += b(0) * a(1) - b(1) * a(0);
+      squares += a.squaredNorm() + b.squaredNorm();
+    }
+    const double theta = rotate ? std::atan2(crossSum, dot) : angle;
+    const double residual = squares - 2.0 * (std::cos(theta) * dot + std::sin(theta) * crossSum);
+    if (residual < best)
+    {
+      best = residual;
+      bestShift = shift;
+      bestAngle = theta;
+    }
+  }
+  angle = bestAngle;
+  return static_cast<double>(bestShift) / alignmentSamples;
+}
+
+Points rotated(const Points& V, double angle)
+{
+  Eigen::Matrix2d R;
+  R << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+  return V * R.transpose();
+}
+
+/// Index of the point of loop nearest normalized arc length u from point 0.
+Eigen::Index nearestPointAt(const Points& loop, double u)
+{
+  const std::vector<double> s = arcParameters(loop, 0);
+  Eigen::Index best = 0;
+  double distance = 2.0;
+  for (Eigen::Index k = 0; k < loop.rows(); ++k)
+  {
+    const double d = std::min(std::abs(s[k] - u), 1.0 - std::abs(s[k] - u));
+    if (d < distance)
+    {
+      distance = d;
+      best = k;
+    }
+  }
+  return best;
+}
+
+struct AnchorPair
+{
+  Eigen::Index source;
+  Eigen::Index target;
+  int id;
+};
+
+/// The points of loop from point start over count edges, as an open polyline.
+Points segmentOf(const Points& loop, Eigen::Index start, Eigen::Index count)
+{
+  Points points(count + 1, 2);
+  for (Eigen::Index k = 0; k <= count; ++k)
+  {
+    points.row(k) = loop.row((start + k) % loop.rows());
+  }
+  return points;
+}
+
+/// Normalized arc length at each point of an open polyline.
+std::vector<double> polylineParameters(const Points& points)
+{
+  std::vector<double> s(static_cast<size_t>(points.rows()), 0.0);
+  for (Eigen::Index k = 1; k < points.rows(); ++k)
+  {
+    s[k] = s[k - 1] + (points.row(k) - points.row(k - 1)).norm();
+  }
+  for (double& value : s)
+  {
+    value /= s.back();
+  }
+  return s;
+}
+
+Eigen::RowVector2d polylinePoint(const Points& points, const std::vector<double>& s, double u)
+{
+  const auto next = std::upper_bound(s.begin(), s.end(), u);
+  const size_t k = std::clamp<size_t>((next - s.begin()) - 1, 0, s.size() - 2);
+  const double w = (u - s[k]) / (s[k + 1] - s[k]);
+  return (1.0 - w) * points.row(k) + w * points.row(k + 1);
+}
+
+void appendPoint(LoopPair& pair, const Eigen::RowVector2d& a, const Eigen::RowVector2d& b,
+  bool aInput, bool bInput, int anchor)
+{
+  const Eigen::Index row = pair.source.rows();
+  pair.source.conservativeResize(row + 1, 2);
+  pair.target.conservativeResize(row + 1, 2);
+  pair.source.row(row) = a;
+  pair.target.row(row) = b;
+  pair.sourceInput.push_back(aInput);
+  pair.targetInput.push_back(bInput);
+  pair.anchors.push_back(anchor);
+}
+
+LoopPair pairLoops(const Points& source, const Points& target, std::vector<AnchorPair> anchors)
+{
+  std::sort(anchors.begin(), anchors.end(),
+    [](const AnchorPair& a, const AnchorPair& b) { return a.source < b.source; });
+  LoopPair pair;
+  for (size_t a = 0; a < anchors.size(); ++a)
+  {
+    const AnchorPair& from = anchors[a];
+    const AnchorPair& to = anchors[(a + 1) % anchors.size()];
+    const Eigen::Index ns = source.rows(), nt = target.rows();
+    Eigen::Index sourceCount = (to.source - from.source + ns) % ns;
+    Eigen::Index targetCount = (to.target - from.target + nt) % nt;
+    if (anchors.size() == 1)
+    {
+      sourceCount = ns;
+      targetCount = nt;
+    }
+    appendPoint(pair, source.row(from.source), target.row(from.target), true, true, from.id);
+    appendMergedPolyline(segmentOf(source, from.source, sourceCount),
+      segmentOf(target, from.target, targetCount), pair);
+  }
+  return pair;
+}
+
+} // namespace
+
+void appendMergedPolyline(const Points& source, const Points& target, LoopPair& pair)
+{
+  const std::vector<double> ss = polylineParameters(source);
+  const std::vector<double> ts = polylineParameters(target);
+  const size_t sourceEnd = ss.size() - 1, targetEnd = ts.size() - 1;
+  // Two points merge into one when they are closer than a third of the local spacing and
+  // nothing of either polyline lies between them (so both stay in order).
+  auto gap = [](const std::vector<double>& s, size_t k) {
+    return std::min(s[k] - s[k - 1], s[k + 1] - s[k]);
+  };
+  size_t i = 1, j = 1;
+  while (i < sourceEnd || j < targetEnd)
+  {
+    const double si = i < sourceEnd ? ss[i] : 2.0;
+    const double tj = j < targetEnd ? ts[j] : 2.0;
+    const bool mergeable = i < sourceEnd && j < targetEnd &&
+      std::abs(si - tj) < std::min(gap(ss, i), gap(ts, j)) / 3.0 && ss[i + 1] > tj &&
+      ts[j + 1] > si && ss[i - 1] < tj && ts[j - 1] < si;
+    if (mergeable)
+    {
+      appendPoint(pair, source.row(i++), target.row(j++), true, true, -1);
+    }
+    else if (si < tj)
+    {
+      appendPoint(pair, source.row(i), polylinePoint(target, ts, si), true, false, -1);
+      ++i;
+    }
+    else
+    {
+      appendPoint(pair, polylinePoint(source, ss, tj), target.row(j), false, true, -1);
+      ++j;
+    }
+  }
+}
+
+namespace
+{
+template <typename... Parts>
+Status failure(const Parts&... parts)
+{
+  std::ostringstream message;
+  (message << ... << parts);
+  return Status::failure(message.str());
+}
+} // namespace
+
+Status correspondBoundaries(
+  const Shape& source, const Shape& target, BoundaryCorrespondence& correspondence)
+{
+  const size_t loopCount = source.loops.size();
+  if (target.loops.size() != loopCount)
+  {
+    return failure("the source has ", loopCount - 1, " holes but the target has ",
+      target.loops.size() - 1, "; shapes with different numbers of holes are not supported yet");
+  }
+  // Anchor id -> (loop, point) on each shape.
+  using Location = std::pair<int, Eigen::Index>;
+  std::map<int, Location> sourceAnchors, targetAnchors;
+  for (const auto& [shape, anchors, name] :
+    { std::tuple{ &source, &sourceAnchors, "source" }, std::tuple{ &target, &targetAnchors, "target" } })
+  {
+    for (size_t l = 0; l < shape->loops.size(); ++l)
+    {
+      for (size_t i = 0; i < shape->anchors[l].size(); ++i)
+      {
+        const int id = shape->anchors[l][i];
+        if (id >= 0 && !anchors->emplace(id, Location(static_cast<int>(l), i)).second)
+        {
+          return failure("anchor id ", id, " appears twice on the ", name, " shape");
+        }
+      }
+    }
+  }
+  for (const auto& [anchors, other, name] : { std::tuple{ &sourceAnchors, &targetAnchors, "source" },
+         std::tuple{ &targetAnchors, &sourceAnchors, "target" } })
+  {
+    for (const auto& [id, location] : *anchors)
+    {
+      if (!other->count(id))
+      {
+        return failure("anchor id ", id, " is on the ", name, " shape only");
+      }
+    }
+  }
+
+  // Similarity alignment of the target to the source from the outer loops.
+  const Normalization sourceFrame = normalization(source.loops[0]);
+  const Normalization targetFrame = normalization(target.loops[0]);
+  double angle = 0.0;
+  const double outerShift = bestShift(normalized(source.loops[0], sourceFrame),
+    normalized(target.loops[0], targetFrame), true, angle);
+
+  // Pair loops: by anchors where a hole has them, else by centroid position after alignment.
+  std::vector<int> partner(loopCount, -1);
+  partner[0] = 0;
+  for (const auto& [id, location] : sourceAnchors)
+  {
+    const int other = targetAnchors[id].first;
+    if ((location.first == 0) != (other == 0) ||
+      (partner[location.first] >= 0 && partner[location.first] != other))
+    {
+      return failure("anchors of source loop ", location.first,
+        " lie on different loops of the target (anchor id ", id, ")");
+    }
+    partner[location.first] = other;
+  }
+  std::vector<bool> taken(loopCount, false);
+  for (const int p : partner)
+  {
+    if (p >= 0)
+    {
+      taken[p] = true;
+    }
+  }
+  for (size_t h = 1; h < loopCount; ++h)
+  {
+    if (partner[h] >= 0)
+    {
+      continue;
+    }
+    const Eigen::Vector2d centre =
+      (source.loops[h].colwise().mean().transpose() - sourceFrame.centroid) / sourceFrame.scale;
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t g = 1; g < loopCount; ++g)
+    {
+      if (taken[g])
+      {
+        continue;
+      }
+      const Points aligned = rotated(normalized(target.loops[g], targetFrame), angle);
+      const double d = (aligned.colwise().mean().transpose() - centre).squaredNorm();
+      if (d < best)
+      {
+        best = d;
+        partner[h] = static_cast<int>(g);
+      }
+    }
+    taken[partner[h]] = true;
+  }
+
+  correspondence.loops.clear();
+  for (size_t l = 0; l < loopCount; ++l)
+  {
+    const Points& sourceLoop = source.loops[l];
+    const Points& targetLoop = target.loops[partner[l]];
+    std::vector<AnchorPair> anchors;
+    for (const auto& [id, location] : sourceAnchors)
+    {
+      if (location.first == static_cast<int>(l))
+      {
+        anchors.push_back({ location.second, targetAnchors[id].second, id });
+      }
+    }
+    if (anchors.empty())
+    {
+      double holeAngle = angle;
+      const double shift = l == 0 ? outerShift
+                                  : bestShift(normalized(sourceLoop, sourceFrame),
+                                      rotated(normalized(targetLoop, targetFrame), angle), false,
+                                      holeAngle);
+      anchors.push_back({ 0, nearestPointAt(targetLoop, shift), -1 });
+    }
+    // Anchors must follow each other in the same cyclic order along both loops.
+    std::sort(anchors.begin(), anchors.end(),
+      [](const AnchorPair& a, const AnchorPair& b) { return a.source < b.source; });
+    int descents = 0;
+    for (size_t a = 0; a < anchors.size(); ++a)
+    {
+      descents += anchors[(a + 1) % anchors.size()].target < anchors[a].target ? 1 : 0;
+    }
+    if (anchors.size() > 2 && descents > 1)
+    {
+      return failure("anchors are in a different order along the boundary of the source and of "
+                     "the target (loop ", l, ")");
+    }
+    correspondence.loops.push_back(pairLoops(sourceLoop, targetLoop, anchors));
+  }
+  return Status::success();
+}
+} // namespace strainmorph

@@ -1,0 +1,94 @@
+#include "ConstrainedTriangulation.h"
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <list>
+
+namespace strainmorph
+{
+namespace
+{
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<int, Kernel>;
+/// Face info: nesting depth, the number of constraints crossed from the outside (-1 = unvisited).
+using FaceInfoBase = CGAL::Triangulation_face_base_with_info_2<int, Kernel>;
+using FaceBase = CGAL::Constrained_triangulation_face_base_2<Kernel, FaceInfoBase>;
+using DataStructure = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
+using Triangulation = CGAL::Constrained_Delaunay_triangulation_2<Kernel, DataStructure,
+  CGAL::No_constraint_intersection_requiring_constructions_tag>;
+
+/// Flood-fills nesting depths: faces reachable without crossing a constraint share a depth.
+void markDepths(Triangulation& triangulation)
+{
+  for (auto face : triangulation.all_face_handles())
+  {
+    face->info() = -1;
+  }
+  std::list<Triangulation::Face_handle> frontier{ triangulation.infinite_face() };
+  int depth = 0;
+  while (!frontier.empty())
+  {
+    std::list<Triangulation::Face_handle> next;
+    while (!frontier.empty())
+    {
+      std::list<Triangulation::Face_handle> queue{ frontier.front() };
+      frontier.pop_front();
+      while (!queue.empty())
+      {
+        const auto face = queue.front();
+        queue.pop_front();
+        if (face->info() != -1)
+        {
+          continue;
+        }
+        face->info() = depth;
+        for (int i = 0; i < 3; ++i)
+        {
+          const auto neighbour = face->neighbor(i);
+          if (neighbour->info() != -1)
+          {
+            continue;
+          }
+          (triangulation.is_constrained({ face, i }) ? next : queue).push_back(neighbour);
+        }
+      }
+    }
+    frontier.swap(next);
+    ++depth;
+  }
+}
+} // namespace
+
+Triangles constrainedDelaunay(const Points& V, const std::vector<std::pair<int, int>>& constraints)
+{
+  Triangulation triangulation;
+  std::vector<Triangulation::Vertex_handle> handles(static_cast<size_t>(V.rows()));
+  for (Eigen::Index v = 0; v < V.rows(); ++v)
+  {
+    handles[v] = triangulation.insert(Kernel::Point_2(V(v, 0), V(v, 1)));
+    handles[v]->info() = static_cast<int>(v);
+  }
+  for (const auto& [a, b] : constraints)
+  {
+    triangulation.insert_constraint(handles[a], handles[b]);
+  }
+  markDepths(triangulation);
+  std::vector<Eigen::Vector3i> kept;
+  for (auto face : triangulation.finite_face_handles())
+  {
+    if (face->info() % 2 == 1)
+    {
+      kept.emplace_back(face->vertex(0)->info(), face->vertex(1)->info(), face->vertex(2)->info());
+    }
+  }
+  Triangles triangles(static_cast<Eigen::Index>(kept.size()), 3);
+  for (size_t t = 0; t < kept.size(); ++t)
+  {
+    triangles.row(static_cast<Eigen::Index>(t)) = kept[t].transpose();
+  }
+  return triangles;
+}
+} // namespace strainmorph

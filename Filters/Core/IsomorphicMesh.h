@@ -1,0 +1,69 @@
+/**
+ * @file IsomorphicMesh.h
+ * @brief Two triangle meshes with identical connectivity, one over each of two shapes
+ * (Yan, Hu & Martin, "From objects to isomorphic meshes").
+ *
+ * Steps: consistent boundaries (BoundaryCorrespondence.h); interior points on a hexagonal
+ * lattice; constrained Delaunay triangulation of each shape (CGAL); each hole opened into the
+ * outer boundary by a cut, the same in both shapes, so that each shape is one genus-0 patch;
+ * mean-value parameterization of each patch onto the same regular n-gon; the interior points of
+ * both merged (closer than the merge threshold become one) and triangulated in the n-gon; the
+ * triangulation mapped back to both shapes by barycentric coordinates; triangles that come back
+ * inverted repaired by edge flips, else by more points and a redo; the cuts closed again; and
+ * both meshes optimized together (edge flips and interior vertex moves, each kept only when
+ * every triangle stays valid in both).
+ */
+#ifndef strainmorph_IsomorphicMesh_h
+#define strainmorph_IsomorphicMesh_h
+
+#include "ConstrainedTriangulation.h"
+#include "Shape.h"
+
+#include <vector>
+
+namespace strainmorph
+{
+/// Meshing options.
+struct IsomorphicMeshOptions
+{
+  /// Spacing of the interior points in each shape; 0 picks it so that each shape gets about as
+  /// many interior points as it has boundary points, and never finer than its boundary spacing.
+  double targetEdgeLength = 0.0;
+  /// Interior points of the two shapes closer in the n-gon than this fraction of the local
+  /// point spacing are merged into one.
+  double mergeThreshold = 0.5;
+  /// Improve both meshes together after meshing.
+  bool optimize = true;
+};
+
+/// The two meshes and what they are made of.
+struct IsomorphicMeshes
+{
+  /// #V by 2 positions in the source and in the target shape.
+  Points source;
+  Points target;
+  /// #T by 3 triangles, counter-clockwise and non-degenerate in both.
+  Triangles triangles;
+  /// Anchor id of each vertex, or -1.
+  std::vector<int> anchorIds;
+  /// Patch of each triangle.
+  std::vector<int> patchIds;
+  int patches = 0;
+  /// Input boundary points of each shape.
+  int sourceBoundaryPoints = 0;
+  int targetBoundaryPoints = 0;
+  /// Smallest triangle angle in each mesh, in degrees.
+  double sourceMinimumAngle = 0.0;
+  double targetMinimumAngle = 0.0;
+};
+
+/// Builds isomorphic meshes of source and target (loops in any orientation). Every input
+/// boundary point of a shape is a vertex of its mesh at its exact position.
+Status buildIsomorphicMeshes(const Shape& source, const Shape& target,
+  const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes);
+
+/// Smallest angle, in degrees, over the triangles T at positions V.
+double minimumAngle(const Points& V, const Triangles& T);
+} // namespace strainmorph
+
+#endif

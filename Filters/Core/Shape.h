@@ -1,0 +1,43 @@
+/**
+ * @file Shape.h
+ * @brief A planar shape given by its boundary loops, and checks that it is one.
+ */
+#ifndef strainmorph_Shape_h
+#define strainmorph_Shape_h
+
+#include "Mesh.h"
+#include "Status.h"
+
+#include <vector>
+
+namespace strainmorph
+{
+/// A shape: loop 0 is the outer boundary, the other loops are holes.
+struct Shape
+{
+  /// Each loop #P by 2, first point not repeated.
+  std::vector<Points> loops;
+  /// For each loop and point, its anchor id (>= 0) or -1. Empty vectors mean no anchors.
+  std::vector<std::vector<int>> anchors;
+};
+
+/// Signed area of a closed polygon (> 0 counter-clockwise).
+double polygonArea(const Points& loop);
+
+/// Perimeter of a closed polygon.
+double polygonPerimeter(const Points& loop);
+
+/// Whether p lies strictly inside the closed polygon loop (even-odd rule).
+bool insidePolygon(const Points& loop, const Eigen::Vector2d& p);
+
+/// Whether p lies inside shape (inside the outer loop, outside every hole).
+bool insideShape(const Shape& shape, const Eigen::Vector2d& p);
+
+/// Checks a shape (named name in messages): at least 3 distinct points per loop, finite
+/// coordinates, no repeated points, loops simple and not touching each other, holes inside the
+/// outer loop and not nested. Then orients the outer loop counter-clockwise and holes clockwise
+/// (reversing anchors with their points).
+Status normalizeShape(Shape& shape, const char* name);
+} // namespace strainmorph
+
+#endif
