@@ -123,6 +123,50 @@ std::vector<Eigen::Vector2d> latticePoints(const Shape& shape, double h)
       }
     }
   }
+  // The paper's inner points near concave corners: one on the bisector of each reflex angle,
+  // which keeps the mapped-back triangles there from folding.
+  auto clearance = [&](const Eigen::Vector2d& p) {
+    double nearest = std::numeric_limits<double>::infinity();
+    const Eigen::Array2i c = cellOf(p);
+    for (int gx = std::max(0, c(0) - 1); gx <= std::min(nx - 1, c(0) + 1); ++gx)
+    {
+      for (int gy = std::max(0, c(1) - 1); gy <= std::min(ny - 1, c(1) + 1); ++gy)
+      {
+        for (const auto& [a, b] : grid[gx * ny + gy])
+        {
+          nearest = std::min(nearest, segmentDistance(p, a, b));
+        }
+      }
+    }
+    return nearest;
+  };
+  for (const Points& loop : shape.loops)
+  {
+    const Eigen::Index n = loop.rows();
+    for (Eigen::Index i = 0; i < n; ++i)
+    {
+      const Eigen::Vector2d v = loop.row(i);
+      const Eigen::Vector2d in = v - loop.row((i + n - 1) % n).transpose();
+      const Eigen::Vector2d out = loop.row((i + 1) % n).transpose() - v;
+      if (cross(in, out) >= 0.0)
+      {
+        continue; // convex for the domain on the left
+      }
+      const Eigen::Vector2d bisector =
+        (Eigen::Vector2d(-in(1), in(0)).normalized() + Eigen::Vector2d(-out(1), out(0)).normalized())
+          .normalized();
+      const double d = 0.5 * std::min({ in.norm(), out.norm(), h });
+      const Eigen::Vector2d p = v + d * bisector;
+      if (!insideShape(shape, p) || clearance(p) < 0.4 * d)
+      {
+        continue;
+      }
+      points.erase(std::remove_if(points.begin(), points.end(),
+                     [&](const Eigen::Vector2d& q) { return (q - p).norm() < 0.6 * h; }),
+        points.end());
+      points.push_back(p);
+    }
+  }
   return points;
 }
 
@@ -559,6 +603,7 @@ double interiorSpacing(const Shape& shape, double requested)
     count += loop.rows();
   }
   const double boundarySpacing = perimeter / static_cast<double>(count);
+  // A hexagonal lattice of spacing h has one point per 0.866 h^2: aim at count points.
   return std::max(boundarySpacing, std::sqrt(std::abs(area) / (0.866 * static_cast<double>(count))));
 }
 
@@ -622,35 +667,12 @@ void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& t
     }
   }
 }
-} // namespace
 
-Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
-  const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes)
+/// Meshes two normalized shapes with corresponding boundaries; lattice spacings are the
+/// automatic (or requested) ones times spacingScale.
+Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence& correspondence,
+  const IsomorphicMeshOptions& options, double spacingScale, IsomorphicMeshes& meshes)
 {
-  if (!(options.targetEdgeLength >= 0.0) || !std::isfinite(options.targetEdgeLength))
-  {
-    return failure("the target edge length must be 0 (automatic) or positive, not ",
-      options.targetEdgeLength);
-  }
-  if (!(options.mergeThreshold >= 0.0 && options.mergeThreshold <= 1.0))
-  {
-    return failure("the merge threshold must lie in [0, 1], not ", options.mergeThreshold);
-  }
-  Shape shapes[2] = { sourceShape, targetShape };
-  for (int s = 0; s < 2; ++s)
-  {
-    const Status status = normalizeShape(shapes[s], s == 0 ? "source" : "target");
-    if (!status.ok)
-    {
-      return status;
-    }
-  }
-  BoundaryCorrespondence correspondence;
-  if (const Status status = correspondBoundaries(shapes[0], shapes[1], correspondence); !status.ok)
-  {
-    return status;
-  }
-
   // Boundary vertices: the corresponding loops one after the other, the same ids in both.
   ShapeMesh initial[2];
   std::vector<int> anchorIds;
@@ -686,7 +708,8 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   std::vector<std::vector<int>> neighbours[2];
   for (int s = 0; s < 2; ++s)
   {
-    lattice[s] = latticePoints(shapes[s], interiorSpacing(shapes[s], options.targetEdgeLength));
+    lattice[s] = latticePoints(
+      shapes[s], spacingScale * interiorSpacing(shapes[s], options.targetEdgeLength));
     ShapeMesh& mesh = initial[s];
     mesh.vertices.conservativeResize(boundaryCount + static_cast<Eigen::Index>(lattice[s].size()), 2);
     for (size_t k = 0; k < lattice[s].size(); ++k)
@@ -898,6 +921,7 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     1e-12 * std::pow(boundingBoxDiagonal(initial[1].vertices), 2) };
   MeshPair ngonMesh;
   std::vector<int> invalid;
+  size_t previousInvalid = std::numeric_limits<size_t>::max();
   for (int round = 0; round < maximumRefinementRounds; ++round)
   {
     Points disk(static_cast<Eigen::Index>(points.size()), 2);
@@ -930,11 +954,37 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     {
       break;
     }
+    // Split the longest n-gon edge of each inverted triangle at its midpoint (once per edge);
+    // when that stops reducing the inverted triangles, add their centroids instead.
+    const bool centroids = invalid.size() >= previousInvalid;
+    previousInvalid = invalid.size();
+    std::set<EdgeKey> split;
     for (const int t : invalid)
     {
       const Eigen::Vector3i& tri = ngonMesh.triangles[t];
+      int longest = 0;
+      for (int k = 1; k < 3; ++k)
+      {
+        if ((disk.row(tri(k)) - disk.row(tri((k + 1) % 3))).squaredNorm() >
+          (disk.row(tri(longest)) - disk.row(tri((longest + 1) % 3))).squaredNorm())
+        {
+          longest = k;
+        }
+      }
+      const int a = tri(longest), b = tri((longest + 1) % 3);
+      if (!split.insert(edgeKey(a, b)).second)
+      {
+        continue;
+      }
       NgonPoint p;
-      p.disk = (disk.row(tri(0)) + disk.row(tri(1)) + disk.row(tri(2))).transpose() / 3.0;
+      p.disk = 0.5 * (disk.row(a) + disk.row(b)).transpose();
+      // A boundary chord's midpoint would lie outside the shape: use the centroid there too.
+      const bool chord = a < static_cast<int>(walkLength) && b < static_cast<int>(walkLength) &&
+        (std::abs(a - b) == 1 || std::abs(a - b) == static_cast<int>(walkLength) - 1);
+      if (centroids || chord)
+      {
+        p.disk = (disk.row(tri(0)) + disk.row(tri(1)) + disk.row(tri(2))).transpose() / 3.0;
+      }
       for (int s = 0; s < 2; ++s)
       {
         p.position[s] = mapBack(locators[s], disks[s], p.disk);
@@ -993,17 +1043,77 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   std::copy(anchorIds.begin(), anchorIds.end(), meshes.anchorIds.begin());
   meshes.patches = 1;
   meshes.patchIds.assign(result.triangles.size(), 0);
-  for (const Points& loop : sourceShape.loops)
+  for (int s = 0; s < 2; ++s)
   {
-    meshes.sourceBoundaryPoints += static_cast<int>(loop.rows());
-  }
-  for (const Points& loop : targetShape.loops)
-  {
-    meshes.targetBoundaryPoints += static_cast<int>(loop.rows());
+    for (const Points& loop : shapes[s].loops)
+    {
+      (s == 0 ? meshes.sourceBoundaryPoints : meshes.targetBoundaryPoints) +=
+        static_cast<int>(loop.rows());
+    }
   }
   meshes.sourceMinimumAngle = minimumAngle(meshes.source, meshes.triangles);
   meshes.targetMinimumAngle = minimumAngle(meshes.target, meshes.triangles);
   return Status::success();
+}
+
+} // namespace
+
+Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
+  const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes)
+{
+  if (!(options.targetEdgeLength >= 0.0) || !std::isfinite(options.targetEdgeLength))
+  {
+    return failure("the target edge length must be 0 (automatic) or positive, not ",
+      options.targetEdgeLength);
+  }
+  if (!(options.mergeThreshold >= 0.0 && options.mergeThreshold <= 1.0))
+  {
+    return failure("the merge threshold must lie in [0, 1], not ", options.mergeThreshold);
+  }
+  Shape shapes[2] = { sourceShape, targetShape };
+  for (int s = 0; s < 2; ++s)
+  {
+    const Status status = normalizeShape(shapes[s], s == 0 ? "source" : "target");
+    if (!status.ok)
+    {
+      return status;
+    }
+  }
+  BoundaryCorrespondence correspondence;
+  if (const Status status = correspondBoundaries(shapes[0], shapes[1], correspondence); !status.ok)
+  {
+    return status;
+  }
+
+  // At the automatic density, coarsen the interior lattice until the meshes have at most twice
+  // as many points as the two boundaries together (the paper's economy), keeping the smallest.
+  const bool automatic = options.targetEdgeLength == 0.0;
+  int budget = 0;
+  for (const Shape& shape : shapes)
+  {
+    for (const Points& loop : shape.loops)
+    {
+      budget += 2 * static_cast<int>(loop.rows());
+    }
+  }
+  Status status = Status::failure("no meshing attempt was made");
+  IsomorphicMeshes attempt;
+  bool found = false;
+  for (const double scale : { 1.0, 1.4, 2.0, 2.8, 4.0 })
+  {
+    const Status tried = meshCorresponding(shapes, correspondence, options, scale, attempt);
+    if (tried.ok && (!found || attempt.source.rows() < meshes.source.rows()))
+    {
+      meshes = attempt;
+      found = true;
+    }
+    status = found ? Status::success() : tried;
+    if (!automatic || (found && meshes.source.rows() <= budget))
+    {
+      break;
+    }
+  }
+  return status;
 }
 
 double minimumAngle(const Points& V, const Triangles& T)

@@ -1,0 +1,237 @@
+// Isomorphic meshes of two shapes: validity in both, exact boundaries, anchors, sizes, errors.
+#include "IsomorphicMesh.h"
+#include "Morph.h"
+#include "TestShapes.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <set>
+
+using namespace strainmorph;
+using namespace strainmorph::test;
+using Catch::Matchers::Contains;
+
+namespace
+{
+double shapeArea(const Shape& shape)
+{
+  double area = std::abs(polygonArea(shape.loops[0]));
+  for (size_t h = 1; h < shape.loops.size(); ++h)
+  {
+    area -= std::abs(polygonArea(shape.loops[h]));
+  }
+  return area;
+}
+
+int pointCount(const Shape& shape)
+{
+  int count = 0;
+  for (const Points& loop : shape.loops)
+  {
+    count += static_cast<int>(loop.rows());
+  }
+  return count;
+}
+
+/// The properties every pair of isomorphic meshes must have.
+void checkMeshes(const Shape& source, const Shape& target, const IsomorphicMeshes& meshes)
+{
+  const Triangles& T = meshes.triangles;
+  REQUIRE(meshes.source.rows() == meshes.target.rows());
+  for (const auto& [V, shape, name] :
+    { std::tuple{ &meshes.source, &source, "source" }, std::tuple{ &meshes.target, &target, "target" } })
+  {
+    INFO(name << " mesh");
+    const double scale = boundingBoxDiagonal(shape->loops[0]);
+    double area = 0.0;
+    double smallest = std::numeric_limits<double>::infinity();
+    for (Eigen::Index t = 0; t < T.rows(); ++t)
+    {
+      const Eigen::Vector2d a = V->row(T(t, 0)), b = V->row(T(t, 1)), c = V->row(T(t, 2));
+      const double triangle = 0.5 * ((b - a)(0) * (c - a)(1) - (b - a)(1) * (c - a)(0));
+      smallest = std::min(smallest, triangle);
+      area += triangle;
+    }
+    // Positive triangles that add up to the shape's area cover it exactly once.
+    CHECK(smallest > 1e-12 * scale * scale);
+    CHECK(area == Approx(shapeArea(*shape)).epsilon(1e-9));
+    // Every input boundary point is a vertex at its exact position.
+    std::set<std::pair<double, double>> vertices;
+    for (Eigen::Index v = 0; v < V->rows(); ++v)
+    {
+      vertices.emplace((*V)(v, 0), (*V)(v, 1));
+    }
+    int missing = 0;
+    for (const Points& loop : shape->loops)
+    {
+      for (Eigen::Index p = 0; p < loop.rows(); ++p)
+      {
+        missing += vertices.count({ loop(p, 0), loop(p, 1) }) ? 0 : 1;
+      }
+    }
+    CHECK(missing == 0);
+  }
+  CHECK(meshes.source.rows() <= 2 * (pointCount(source) + pointCount(target)));
+  CHECK(meshes.sourceBoundaryPoints == pointCount(source));
+  CHECK(meshes.targetBoundaryPoints == pointCount(target));
+  CHECK(meshes.patchIds.size() == static_cast<size_t>(T.rows()));
+}
+
+IsomorphicMeshes mesh(const Shape& source, const Shape& target)
+{
+  IsomorphicMeshes meshes;
+  const Status status = buildIsomorphicMeshes(source, target, {}, meshes);
+  INFO(status.message);
+  REQUIRE(status.ok);
+  return meshes;
+}
+
+/// The meshes morph without any inverted cell.
+void checkMorph(const IsomorphicMeshes& meshes)
+{
+  Cells cells(meshes.triangles.rows(), 4);
+  cells.leftCols<3>() = meshes.triangles;
+  cells.col(3).setConstant(-1);
+  Morph morph;
+  MorphOptions options;
+  options.numberOfTimeSteps = 11;
+  const Status status = createMorph(meshes.source, meshes.target, cells, options, morph);
+  INFO(status.message);
+  REQUIRE(status.ok);
+  for (int k = 0; k < options.numberOfTimeSteps; ++k)
+  {
+    CHECK(morphFrame(morph, stepTime(morph, k)).invalidCells == 0);
+  }
+}
+
+std::vector<std::pair<std::string, Shape>> sampleShapes()
+{
+  std::mt19937 random(21);
+  std::vector<std::pair<std::string, Shape>> shapes;
+  shapes.emplace_back("circle", shapeOf(circle(48, 1.0)));
+  shapes.emplace_back("square", shapeOf(circle(4, 1.3)));
+  for (int k = 0; k < 3; ++k)
+  {
+    shapes.emplace_back("star " + std::to_string(k), shapeOf(randomStar(30 + 20 * k, 0.5, 1.0, random)));
+    shapes.emplace_back("comb " + std::to_string(k), shapeOf(randomComb(3 + k, random)));
+  }
+  return shapes;
+}
+} // namespace
+
+TEST_CASE("isomorphic meshes of star-shaped and comb-shaped pairs are valid", "[isomorphic]")
+{
+  const auto shapes = sampleShapes();
+  for (size_t i = 0; i < shapes.size(); ++i)
+  {
+    for (size_t j = 0; j < shapes.size(); ++j)
+    {
+      if (i == j)
+      {
+        continue;
+      }
+      INFO(shapes[i].first << " -> " << shapes[j].first);
+      checkMeshes(shapes[i].second, shapes[j].second, mesh(shapes[i].second, shapes[j].second));
+    }
+  }
+}
+
+TEST_CASE("isomorphic meshes of shapes with holes keep the holes", "[isomorphic]")
+{
+  const Shape ring = shapeOf(circle(40, 2.0), { circle(20, 0.7) });
+  const Shape squareRing = shapeOf(circle(4, 2.0), { circle(12, 0.5, Eigen::Vector2d(0.4, 0.3)) });
+  const Shape twoHoles =
+    shapeOf(circle(50, 3.0), { circle(16, 0.6, Eigen::Vector2d(-1.2, 0.0)), circle(16, 0.6, Eigen::Vector2d(1.2, 0.2)) });
+  const Shape twoHolesOther =
+    shapeOf(circle(8, 3.0), { circle(10, 0.8, Eigen::Vector2d(-1.0, 0.5)), circle(24, 0.5, Eigen::Vector2d(1.4, -0.3)) });
+  for (const auto& [a, b] : { std::pair{ ring, squareRing }, std::pair{ twoHoles, twoHolesOther } })
+  {
+    const IsomorphicMeshes meshes = mesh(a, b);
+    checkMeshes(a, b, meshes);
+    checkMorph(meshes);
+  }
+}
+
+TEST_CASE("isomorphic meshes morph without inverting a cell", "[isomorphic]")
+{
+  const auto shapes = sampleShapes();
+  for (size_t i = 0; i + 1 < shapes.size(); ++i)
+  {
+    INFO(shapes[i].first << " -> " << shapes[i + 1].first);
+    checkMorph(mesh(shapes[i].second, shapes[i + 1].second));
+  }
+}
+
+TEST_CASE("loops in any orientation and scale give valid meshes", "[isomorphic]")
+{
+  std::mt19937 random(5);
+  for (const double scale : { 1e-3, 1.0, 1e3 })
+  {
+    Shape star = shapeOf(scale * randomStar(40, 0.4, 1.0, random));
+    Shape comb = shapeOf(scale * randomComb(4, random));
+    comb.loops[0] = comb.loops[0].colwise().reverse().eval(); // clockwise
+    INFO("scale " << scale);
+    checkMeshes(star, comb, mesh(star, comb));
+  }
+}
+
+TEST_CASE("anchors land on one vertex in both meshes", "[isomorphic]")
+{
+  std::mt19937 random(8);
+  Shape source = shapeOf(randomStar(40, 0.5, 1.0, random));
+  Shape target = shapeOf(randomComb(4, random));
+  const int sourceAnchors[3] = { 0, 13, 27 };
+  const int targetAnchors[3] = { 2, 7, 12 };
+  source.anchors = { std::vector<int>(40, -1) };
+  target.anchors = { std::vector<int>(static_cast<size_t>(target.loops[0].rows()), -1) };
+  for (int a = 0; a < 3; ++a)
+  {
+    source.anchors[0][sourceAnchors[a]] = 10 + a;
+    target.anchors[0][targetAnchors[a]] = 10 + a;
+  }
+  const IsomorphicMeshes meshes = mesh(source, target);
+  checkMeshes(source, target, meshes);
+  for (int a = 0; a < 3; ++a)
+  {
+    const auto found = std::find(meshes.anchorIds.begin(), meshes.anchorIds.end(), 10 + a);
+    REQUIRE(found != meshes.anchorIds.end());
+    const Eigen::Index v = found - meshes.anchorIds.begin();
+    CHECK(meshes.source.row(v) == source.loops[0].row(sourceAnchors[a]));
+    CHECK(meshes.target.row(v) == target.loops[0].row(targetAnchors[a]));
+  }
+}
+
+TEST_CASE("bad shapes are refused with a message naming the problem", "[isomorphic]")
+{
+  auto errorOf = [](const Shape& source, const Shape& target) {
+    IsomorphicMeshes meshes;
+    const Status status = buildIsomorphicMeshes(source, target, {}, meshes);
+    return status.ok ? std::string("no error") : status.message;
+  };
+  const Shape good = shapeOf(circle(12, 1.0));
+  Points bowtie(4, 2);
+  bowtie << 0, 0, 2, 1, 2, 0, 0, 1.5;
+  CHECK_THAT(errorOf(shapeOf(bowtie), good), Contains("source shape boundary intersects itself"));
+  CHECK_THAT(errorOf(good, shapeOf(circle(12, 2.0), { circle(8, 0.5, Eigen::Vector2d(1.8, 0.0)) })),
+    Contains("target shape has loops that touch or cross"));
+  CHECK_THAT(errorOf(shapeOf(circle(12, 1.0), { circle(6, 0.2, Eigen::Vector2d(5.0, 0.0)) }), good),
+    Contains("hole outside its outer loop"));
+  Points two(2, 2);
+  two << 0, 0, 1, 0;
+  CHECK_THAT(errorOf(good, shapeOf(two)), Contains("fewer than 3 distinct points"));
+  Points nan = circle(5, 1.0);
+  nan(2, 0) = std::nan("");
+  CHECK_THAT(errorOf(shapeOf(nan), good), Contains("non-finite coordinate"));
+
+  Shape a = shapeOf(circle(12, 1.0)), b = shapeOf(circle(12, 1.0));
+  a.anchors = { std::vector<int>(12, -1) };
+  b.anchors = { std::vector<int>(12, -1) };
+  a.anchors[0][3] = 5;
+  CHECK_THAT(errorOf(a, b), Contains("anchor id 5 is on the source shape only"));
+  a.anchors[0][0] = 1, a.anchors[0][4] = 2, a.anchors[0][8] = 3, a.anchors[0][3] = -1;
+  b.anchors[0][0] = 1, b.anchors[0][4] = 3, b.anchors[0][8] = 2;
+  CHECK_THAT(errorOf(a, b), Contains("different order along the boundary"));
+  CHECK_THAT(errorOf(good, shapeOf(circle(12, 2.0), { circle(5, 0.5) })),
+    Contains("different numbers of holes"));
+}
