@@ -1,13 +1,20 @@
 #include "vtkStrainMorphConversion.h"
 
+#include "vtkCellArray.h"
+#include "vtkCellArrayIterator.h"
 #include "vtkCellType.h"
+#include "vtkDataArray.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
 #include "vtkIdList.h"
 #include "vtkNew.h"
 #include "vtkPointSet.h"
 #include "vtkPoints.h"
 
 #include <cmath>
+#include <list>
 #include <sstream>
+#include <vector>
 
 namespace strainmorph
 {
@@ -90,6 +97,151 @@ Status readPlanarMesh(vtkPointSet* dataset, const char* name, VtkPlanarMesh& mes
       // A pixel's points run 0, 1, 3, 2 around its boundary.
       const int source = type == VTK_PIXEL ? (k < 2 ? k : 5 - k) : k;
       mesh.cells(c, k) = k < n ? static_cast<int>(ids->GetId(source)) : -1;
+    }
+  }
+  return Status::success();
+}
+
+Status readShape(vtkPolyData* polydata, const char* name, Shape& shape, double& z)
+{
+  std::ostringstream message;
+  message << "the " << name << " shape ";
+  const vtkIdType pointCount = polydata->GetNumberOfPoints();
+  if (pointCount == 0)
+  {
+    message << "is empty";
+    return Status::failure(message.str());
+  }
+  double zMin = 0.0, zMax = 0.0;
+  double bounds[6];
+  polydata->GetBounds(bounds);
+  for (vtkIdType p = 0; p < pointCount; ++p)
+  {
+    const double zp = polydata->GetPoint(p)[2];
+    zMin = p == 0 ? zp : std::min(zMin, zp);
+    zMax = p == 0 ? zp : std::max(zMax, zp);
+  }
+  const double extent = std::hypot(bounds[1] - bounds[0], bounds[3] - bounds[2]);
+  if (std::isfinite(zMax - zMin) && zMax - zMin > 1e-9 * extent)
+  {
+    message << "is not planar: z ranges over [" << zMin << ", " << zMax << "]";
+    return Status::failure(message.str());
+  }
+  z = zMin;
+  vtkDataArray* anchorArray = polydata->GetPointData()->GetArray("AnchorId");
+  auto anchorOf = [anchorArray](vtkIdType p) {
+    return anchorArray ? static_cast<int>(anchorArray->GetComponent(p, 0)) : -1;
+  };
+  auto samePosition = [polydata](vtkIdType a, vtkIdType b) {
+    double pa[3], pb[3];
+    polydata->GetPoint(a, pa);
+    polydata->GetPoint(b, pb);
+    return a == b || (pa[0] == pb[0] && pa[1] == pb[1]);
+  };
+
+  std::vector<std::vector<vtkIdType>> loops;
+  auto addLoop = [&](std::vector<vtkIdType> ids) {
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    while (ids.size() > 1 && samePosition(ids.front(), ids.back()))
+    {
+      ids.pop_back();
+    }
+    loops.push_back(ids);
+  };
+  vtkIdType n;
+  const vtkIdType* ids;
+  for (auto it = vtk::TakeSmartPointer(polydata->GetPolys()->NewIterator()); !it->IsDoneWithTraversal();
+       it->GoToNextCell())
+  {
+    it->GetCurrentCell(n, ids);
+    addLoop(std::vector<vtkIdType>(ids, ids + n));
+  }
+  std::list<std::vector<vtkIdType>> open;
+  for (auto it = vtk::TakeSmartPointer(polydata->GetLines()->NewIterator()); !it->IsDoneWithTraversal();
+       it->GoToNextCell())
+  {
+    it->GetCurrentCell(n, ids);
+    std::vector<vtkIdType> line(ids, ids + n);
+    if (line.size() > 2 && samePosition(line.front(), line.back()))
+    {
+      addLoop(line);
+    }
+    else if (!line.empty())
+    {
+      open.push_back(line);
+    }
+  }
+  // Chain open polylines that share end points until they close.
+  while (!open.empty())
+  {
+    std::vector<vtkIdType> chain = open.front();
+    open.pop_front();
+    bool grown = true;
+    while (grown && !(chain.size() > 2 && samePosition(chain.front(), chain.back())))
+    {
+      grown = false;
+      for (auto it = open.begin(); it != open.end(); ++it)
+      {
+        if (samePosition(it->front(), chain.back()))
+        {
+          chain.insert(chain.end(), it->begin() + 1, it->end());
+        }
+        else if (samePosition(it->back(), chain.back()))
+        {
+          chain.insert(chain.end(), it->rbegin() + 1, it->rend());
+        }
+        else
+        {
+          continue;
+        }
+        open.erase(it);
+        grown = true;
+        break;
+      }
+    }
+    if (!(chain.size() > 2 && samePosition(chain.front(), chain.back())))
+    {
+      message << "has an open loop: the polyline from point " << chain.front() << " to point "
+              << chain.back() << " does not close";
+      return Status::failure(message.str());
+    }
+    addLoop(chain);
+  }
+  if (loops.empty())
+  {
+    message << "has no boundary loop (give polygons or closed polylines)";
+    return Status::failure(message.str());
+  }
+  shape = Shape{};
+  for (const std::vector<vtkIdType>& loop : loops)
+  {
+    Points points(static_cast<Eigen::Index>(loop.size()), 2);
+    std::vector<int> anchors(loop.size(), -1);
+    for (size_t k = 0; k < loop.size(); ++k)
+    {
+      const double* x = polydata->GetPoint(loop[k]);
+      points.row(static_cast<Eigen::Index>(k)) << x[0], x[1];
+      anchors[k] = anchorOf(loop[k]);
+    }
+    shape.loops.push_back(points);
+    shape.anchors.push_back(anchors);
+  }
+  for (auto it = vtk::TakeSmartPointer(polydata->GetVerts()->NewIterator()); !it->IsDoneWithTraversal();
+       it->GoToNextCell())
+  {
+    it->GetCurrentCell(n, ids);
+    for (vtkIdType k = 0; k < n; ++k)
+    {
+      if (anchorOf(ids[k]) < 0)
+      {
+        continue;
+      }
+      const double* x = polydata->GetPoint(ids[k]);
+      const bool inside = insideShape(shape, Eigen::Vector2d(x[0], x[1]));
+      message << (inside ? "has an inner anchor point (point " : "has an inner anchor outside the shape (point ")
+              << ids[k] << ", AnchorId " << anchorOf(ids[k]) << ")"
+              << (inside ? "; inner anchors are not supported yet" : "");
+      return Status::failure(message.str());
     }
   }
   return Status::success();

@@ -8,12 +8,14 @@
 #define vtkStrainMorphConversion_h
 
 #include "Core/Mesh.h"
+#include "Core/Shape.h"
 #include "Core/Status.h"
 
 #include "vtkType.h"
 
 class vtkPointSet;
 class vtkPoints;
+class vtkPolyData;
 
 namespace strainmorph
 {
@@ -31,6 +33,13 @@ struct VtkPlanarMesh
 /// Reads dataset (named name in messages): points must share one z; cells must be triangles,
 /// quadrilaterals or pixels (polygons of 3 or 4 points count as such).
 Status readPlanarMesh(vtkPointSet* dataset, const char* name, VtkPlanarMesh& mesh);
+
+/// Reads the boundary loops of a shape from polydata (named name in messages): polygon cells
+/// (last point may repeat the first), and line or polyline cells that close or chain into closed
+/// loops. The point array AnchorId, when present, gives the loops' anchors. Points must share one
+/// z, returned in z. Fails on open loops, non-planar points, and vertex cells with anchors
+/// (inner anchors are not supported yet; one outside the shape is named as such).
+Status readShape(vtkPolyData* polydata, const char* name, Shape& shape, double& z);
 
 /// Writes (x, y) rows of V at height z into points, resizing it.
 void writePoints(const Points& V, double z, vtkPoints* points);

@@ -377,11 +377,12 @@ Status correspondBoundaries(
     }
     if (anchors.empty())
     {
-      double holeAngle = angle;
+      // Holes: the target hole, already turned by the outer loops' rotation, is only shifted.
+      double noTurn = 0.0;
       const double shift = l == 0 ? outerShift
                                   : bestShift(normalized(sourceLoop, sourceFrame),
                                       rotated(normalized(targetLoop, targetFrame), angle), false,
-                                      holeAngle);
+                                      noTurn);
       anchors.push_back({ 0, nearestPointAt(targetLoop, shift), -1 });
     }
     // Anchors must follow each other in the same cyclic order along both loops.

@@ -16,6 +16,8 @@ namespace
 {
 constexpr double pi = 3.14159265358979323846;
 constexpr int maximumRefinementRounds = 40;
+/// Refinement gives up when the points outnumber the patch boundary this many times.
+constexpr size_t maximumGrowth = 12;
 
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
 {
@@ -799,6 +801,18 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     mesh.triangles = constrainedDelaunay(mesh.vertices, mesh.constraints);
     disks[s] = cutOpen(mesh, cuts);
     embeddings[s] = meanValueEmbedding(disks[s].vertices, disks[s].triangles, disks[s].walk);
+    int folded = 0;
+    for (Eigen::Index t = 0; t < disks[s].triangles.rows(); ++t)
+    {
+      const auto tri = disks[s].triangles.row(t);
+      folded += triangleArea(embeddings[s], tri(0), tri(1), tri(2)) > 0.0 ? 0 : 1;
+    }
+    if (!embeddings[s].allFinite() || folded > 0)
+    {
+      return failure("internal error: the mean-value parameterization of the ",
+        s == 0 ? "source" : "target", " patch folds ", folded, " of its ",
+        disks[s].triangles.rows(), " triangles");
+    }
   }
   if (disks[0].walk.size() != disks[1].walk.size())
   {
@@ -991,11 +1005,16 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
       }
       points.push_back(p);
     }
+    if (points.size() > maximumGrowth * walkLength)
+    {
+      break;
+    }
   }
   if (!invalid.empty())
   {
     return failure("could not make valid isomorphic meshes: ", invalid.size(),
-      " triangles stay inverted after ", maximumRefinementRounds, " refinements");
+      " triangles stay inverted after refinement; shapes this different in their concavities "
+      "need a dissection into several patches, which this version does not make yet");
   }
 
   // Close the cuts: n-gon points -> final vertex ids (boundary, cut points, then interior).

@@ -116,8 +116,15 @@ int TriangleLocator::locate(const Eigen::Vector2d& p, Eigen::Vector3d& barycentr
       barycentric = w;
     }
   };
-  for (int ring = 0; ring < Cells && bestScore < -1e-12; ++ring)
+  // Rings of grid cells outwards; a point outside every triangle stops two rings after the
+  // first candidate (its nearest triangle is close by).
+  int lastRing = Cells;
+  for (int ring = 0; ring < std::min(Cells, lastRing + 1) && bestScore < -1e-12; ++ring)
   {
+    if (best >= 0)
+    {
+      lastRing = std::min(lastRing, ring + 1);
+    }
     for (int x = std::max(0, cell(0) - ring); x <= std::min(Cells - 1, cell(0) + ring); ++x)
     {
       for (int y = std::max(0, cell(1) - ring); y <= std::min(Cells - 1, cell(1) + ring); ++y)

@@ -141,18 +141,12 @@ bool insidePolygon(const Points& loop, const Eigen::Vector2d& p)
 
 bool insideShape(const Shape& shape, const Eigen::Vector2d& p)
 {
-  if (!insidePolygon(shape.loops[0], p))
+  bool inside = false;
+  for (const Points& loop : shape.loops)
   {
-    return false;
+    inside = inside != insidePolygon(loop, p);
   }
-  for (size_t h = 1; h < shape.loops.size(); ++h)
-  {
-    if (insidePolygon(shape.loops[h], p))
-    {
-      return false;
-    }
-  }
-  return true;
+  return inside;
 }
 
 Status normalizeShape(Shape& shape, const char* name)

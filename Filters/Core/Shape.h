@@ -30,7 +30,8 @@ double polygonPerimeter(const Points& loop);
 /// Whether p lies strictly inside the closed polygon loop (even-odd rule).
 bool insidePolygon(const Points& loop, const Eigen::Vector2d& p);
 
-/// Whether p lies inside shape (inside the outer loop, outside every hole).
+/// Whether p lies inside shape: inside an odd number of its loops (so inside the outer loop and
+/// outside every hole, whatever the order of the loops).
 bool insideShape(const Shape& shape, const Eigen::Vector2d& p);
 
 /// Checks a shape (named name in messages): at least 3 distinct points per loop, finite

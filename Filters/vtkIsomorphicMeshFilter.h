@@ -1,0 +1,82 @@
+/**
+ * @class   vtkIsomorphicMeshFilter
+ * @brief   two triangle meshes with identical connectivity over two shapes
+ *
+ * vtkIsomorphicMeshFilter meshes a source shape (input port 0) and a target shape (input
+ * port 1) with the same triangles, so that vtkStrainInterpolationMorph can morph one into the
+ * other, after Yan, Hu & Martin, "Morphing based on strain field interpolation" (from objects to
+ * isomorphic meshes).
+ *
+ * Inputs are vtkPolyData whose closed boundary loops are polygon cells, or polylines that close
+ * (their last point repeats the first, by id or position) or chain into closed loops: one outer
+ * loop and any number of holes, in any orientation. An optional integer point array `AnchorId`
+ * marks corresponding boundary points (equal ids >= 0 on both shapes; -1 = none). Without
+ * anchors the correspondence is found automatically: the target is aligned to the source by a
+ * similarity and each loop pair is matched by the best cyclic arc-length shift; holes are paired
+ * by position.
+ *
+ * Output port 0 is the source mesh, port 1 the target mesh: vtkPolyData of triangles with the
+ * same points (by count and order) and identical connectivity. Every input boundary point is a
+ * vertex at its exact position; every triangle is counter-clockwise and non-degenerate in both.
+ * Point array `AnchorId`, cell array `PatchId`, and field data `InputBoundaryPoints`,
+ * `SteinerPoints`, `Triangles`, `Patches`, `MinimumAngle` (degrees) describe each mesh.
+ *
+ * Limits of this version: both shapes need the same number of holes, and inner anchor points
+ * (vertex cells) are refused.
+ */
+
+#ifndef vtkIsomorphicMeshFilter_h
+#define vtkIsomorphicMeshFilter_h
+
+#include "StrainMorphFiltersModule.h" // For export macro
+#include "vtkPolyDataAlgorithm.h"
+
+VTK_ABI_NAMESPACE_BEGIN
+class STRAINMORPHFILTERS_EXPORT vtkIsomorphicMeshFilter : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkIsomorphicMeshFilter* New();
+  vtkTypeMacro(vtkIsomorphicMeshFilter, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Set the target shape (input port 1); the source is input port 0.
+  void SetTargetConnection(vtkAlgorithmOutput* output);
+  void SetTargetData(vtkDataObject* target);
+
+  ///@{
+  /// Spacing of the interior points; 0 (default) chooses it from the boundary so that the
+  /// meshes have at most twice as many points as the two boundaries together.
+  vtkSetMacro(TargetEdgeLength, double);
+  vtkGetMacro(TargetEdgeLength, double);
+  ///@}
+
+  ///@{
+  /// Interior points of the two shapes closer in the common n-gon than this fraction of the
+  /// local spacing are merged (default 0.5, in [0, 1]).
+  vtkSetMacro(MergeThreshold, double);
+  vtkGetMacro(MergeThreshold, double);
+  ///@}
+
+  ///@{
+  /// Improve both meshes together by edge flips and interior vertex moves (default on).
+  vtkSetMacro(Optimize, vtkTypeBool);
+  vtkGetMacro(Optimize, vtkTypeBool);
+  vtkBooleanMacro(Optimize, vtkTypeBool);
+  ///@}
+
+  vtkIsomorphicMeshFilter(const vtkIsomorphicMeshFilter&) = delete;
+  void operator=(const vtkIsomorphicMeshFilter&) = delete;
+
+protected:
+  vtkIsomorphicMeshFilter();
+  ~vtkIsomorphicMeshFilter() override = default;
+
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  double TargetEdgeLength = 0.0;
+  double MergeThreshold = 0.5;
+  vtkTypeBool Optimize = 1;
+};
+VTK_ABI_NAMESPACE_END
+
+#endif
