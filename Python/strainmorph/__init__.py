@@ -8,7 +8,7 @@ The VTK filters are wrapped C++; this package re-exports them with helpers for s
 """
 import vtkmodules.vtkCommonExecutionModel  # noqa: F401  (the filters' base classes)
 
-from .StrainMorphFilters import vtkStrainInterpolationMorph
+from .StrainMorphFilters import vtkIsomorphicMeshFilter, vtkStrainInterpolationMorph
 from .series import INTERPOLATIONS, METHODS, MorphError, morph, read_mesh, time_steps, write_series
 
 __all__ = [
@@ -18,6 +18,7 @@ __all__ = [
     "morph",
     "read_mesh",
     "time_steps",
+    "vtkIsomorphicMeshFilter",
     "vtkStrainInterpolationMorph",
     "write_series",
 ]

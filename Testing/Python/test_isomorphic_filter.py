@@ -1,0 +1,167 @@
+"""vtkIsomorphicMeshFilter from Python: letter outlines to isomorphic meshes, then a morph."""
+import numpy as np
+import pytest
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkIntArray, vtkPoints
+from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+
+from strainmorph import morph, read_mesh, time_steps, vtkIsomorphicMeshFilter
+
+
+def triangles_of(mesh):
+    return vtk_to_numpy(mesh.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+
+
+def areas(mesh):
+    xy = vtk_to_numpy(mesh.GetPoints().GetData())[:, :2]
+    t = triangles_of(mesh)
+    a, b, c = xy[t[:, 0]], xy[t[:, 1]], xy[t[:, 2]]
+    return 0.5 * ((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0])
+
+
+def loop_points(shape):
+    return vtk_to_numpy(shape.GetPoints().GetData())[:, :2]
+
+
+def shape_area(shape):
+    total = 0.0
+    polys = shape.GetPolys()
+    polys.InitTraversal()
+    xy = loop_points(shape)
+    from vtkmodules.vtkCommonCore import vtkIdList
+    ids = vtkIdList()
+    signed = []
+    while polys.GetNextCell(ids):
+        p = xy[[ids.GetId(k) for k in range(ids.GetNumberOfIds())]]
+        signed.append(0.5 * float(np.dot(p[:, 0], np.roll(p[:, 1], -1)) - np.dot(np.roll(p[:, 0], -1), p[:, 1])))
+    outer = max(signed, key=abs)
+    return abs(outer) - sum(abs(s) for s in signed if s is not outer)
+
+
+def mesh_pair(data, a, b):
+    source, target = read_mesh(data / f"letter_{a}.vtp"), read_mesh(data / f"letter_{b}.vtp")
+    alg = vtkIsomorphicMeshFilter()
+    alg.SetInputData(0, source)
+    alg.SetTargetData(target)
+    alg.Update()
+    return source, target, alg.GetOutput(0), alg.GetOutput(1)
+
+
+@pytest.mark.parametrize("a,b", [("O", "D"), ("P", "O"), ("C", "S"), ("S", "Z"), ("A", "D")])
+def test_letter_pairs_give_valid_isomorphic_meshes(data, a, b):
+    source, target, source_mesh, target_mesh = mesh_pair(data, a, b)
+    assert source_mesh.GetNumberOfPoints() == target_mesh.GetNumberOfPoints() > 0
+    assert np.array_equal(triangles_of(source_mesh), triangles_of(target_mesh))
+    for shape, mesh in ((source, source_mesh), (target, target_mesh)):
+        assert areas(mesh).min() > 0.0
+        assert areas(mesh).sum() == pytest.approx(shape_area(shape), rel=1e-9)
+        vertices = {tuple(p) for p in loop_points(mesh)}
+        assert all(tuple(p) in vertices for p in loop_points(shape)), "an input boundary point moved"
+        fields = mesh.GetFieldData()
+        assert fields.GetArray("InputBoundaryPoints").GetValue(0) == shape.GetNumberOfPoints()
+        assert fields.GetArray("Triangles").GetValue(0) == mesh.GetNumberOfCells()
+        assert fields.GetArray("SteinerPoints").GetValue(0) == mesh.GetNumberOfPoints() - shape.GetNumberOfPoints()
+        assert mesh.GetPointData().GetArray("AnchorId") is not None
+        assert mesh.GetCellData().GetArray("PatchId") is not None
+
+
+@pytest.mark.parametrize("a,b,converges", [("O", "D", True), ("P", "O", False), ("C", "S", False)])
+def test_letter_meshes_morph_without_inverting(data, a, b, converges):
+    """Every frame keeps every cell valid; on the better-shaped O -> D meshes every frame also
+    converges (on meshes with sliver triangles some frames stop at the best valid shape)."""
+    _, _, source_mesh, target_mesh = mesh_pair(data, a, b)
+    alg = morph(source_mesh, target_mesh, frames=11)
+    for t in time_steps(alg):
+        alg.UpdateTimeStep(t)
+        frame = alg.GetOutput()
+        if converges:
+            assert frame.GetFieldData().GetArray("Converged").GetValue(0) == 1
+        xy = vtk_to_numpy(frame.GetPoints().GetData())[:, :2]
+        tri = triangles_of(source_mesh)
+        p, q, r = xy[tri[:, 0]], xy[tri[:, 1]], xy[tri[:, 2]]
+        assert ((q - p)[:, 0] * (r - p)[:, 1] - (q - p)[:, 1] * (r - p)[:, 0]).min() > 0.0
+
+
+def polygon(*loops, anchors=None, lines=False, verts=()):
+    """A polydata of closed loops (lists of (x, y)), as polygons or as polylines."""
+    points, cells = vtkPoints(), vtkCellArray()
+    anchor_array = vtkIntArray()
+    anchor_array.SetName("AnchorId")
+    for loop in loops:
+        ids = [points.InsertNextPoint(x, y, 0.0) for x, y in loop]
+        if lines:
+            ids.append(ids[0])
+        cells.InsertNextCell(len(ids), ids)
+    vert_cells = vtkCellArray()
+    for x, y in verts:
+        vert_cells.InsertNextCell(1, [points.InsertNextPoint(x, y, 0.0)])
+    shape = vtkPolyData()
+    shape.SetPoints(points)
+    (shape.SetLines if lines else shape.SetPolys)(cells)
+    shape.SetVerts(vert_cells)
+    if anchors is not None:
+        for value in anchors:
+            anchor_array.InsertNextValue(value)
+        shape.GetPointData().AddArray(anchor_array)
+    return shape
+
+
+SQUARE = [(0, 0), (2, 0), (2, 2), (0, 2)]
+DIAMOND = [(1, -1), (3, 1), (1, 3), (-1, 1)]
+
+
+def error_of(source, target, messages):
+    alg = vtkIsomorphicMeshFilter()
+    alg.SetInputData(0, source)
+    alg.SetTargetData(target)
+    captured = messages(alg)
+    alg.Update()
+    assert alg.GetOutput(0).GetNumberOfPoints() == 0 and alg.GetOutput(1).GetNumberOfPoints() == 0
+    assert captured.errors, "no error reported"
+    return captured.errors[0]
+
+
+def test_closed_polylines_and_anchors(messages):
+    source = polygon(SQUARE, lines=True, anchors=[7, -1, -1, -1])
+    target = polygon(DIAMOND, anchors=[-1, -1, 7, -1])
+    alg = vtkIsomorphicMeshFilter()
+    alg.SetInputData(0, source)
+    alg.SetTargetData(target)
+    alg.Update()
+    s, t = alg.GetOutput(0), alg.GetOutput(1)
+    anchor = list(vtk_to_numpy(s.GetPointData().GetArray("AnchorId"))).index(7)
+    assert tuple(loop_points(s)[anchor]) == (0.0, 0.0)
+    assert tuple(loop_points(t)[anchor]) == (1.0, 3.0)
+
+
+def test_bad_shapes(messages):
+    good = polygon(SQUARE)
+    cases = [
+        (polygon([(0, 0), (2, 2), (2, 0), (0, 1.5)]), "boundary intersects itself"),
+        (polygon(SQUARE, [(1.5, 1.0), (2.0, 1.5), (1.5, 1.5)]), "loops that touch or cross"),
+        (polygon(SQUARE, [(5, 5), (6, 5), (6, 6)]), "hole outside its outer loop"),
+        (polygon([(0, 0), (1, 0)]), "fewer than 3 distinct points"),
+        (polygon([(0, 0), (float("nan"), 0), (1, 1)]), "non-finite coordinate"),
+        (polygon(SQUARE, verts=[(5.0, 5.0)], anchors=[-1, -1, -1, -1, 3]), "inner anchor outside the shape"),
+        (polygon(SQUARE, verts=[(1.0, 1.0)], anchors=[-1, -1, -1, -1, 3]), "inner anchors are not supported yet"),
+        (polygon(SQUARE, [(0.5, 0.5), (1.0, 0.5), (1.0, 1.0)]), "different numbers of holes"),
+    ]
+    for shape, expected in cases:
+        assert expected in error_of(shape, good, messages)
+
+
+def test_open_polyline(messages):
+    points, lines = vtkPoints(), vtkCellArray()
+    ids = [points.InsertNextPoint(x, y, 0.0) for x, y in SQUARE]
+    lines.InsertNextCell(4, ids)  # three edges, never back to the start
+    shape = vtkPolyData()
+    shape.SetPoints(points)
+    shape.SetLines(lines)
+    assert "open loop" in error_of(shape, polygon(SQUARE), messages)
+
+
+def test_bad_anchors(messages):
+    assert "anchor id 4 is on the source shape only" in error_of(
+        polygon(SQUARE, anchors=[4, -1, -1, -1]), polygon(DIAMOND), messages)
+    assert "different order along the boundary" in error_of(
+        polygon(SQUARE, anchors=[1, 2, 3, -1]), polygon(DIAMOND, anchors=[1, 3, 2, -1]), messages)
