@@ -198,7 +198,7 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
   if (status.ok)
   {
     const bool inRange = options.reference.a < source.rows() && options.reference.b < source.rows();
-    chosen = inRange ? chooseReferencePoints(source, orientedCells, options.reference)
+    chosen = inRange ? chooseReferencePoints(source, target, orientedCells, options.reference)
                      : options.reference;
     status = checkReference(options.reference, chosen, source, target);
   }

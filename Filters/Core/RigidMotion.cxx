@@ -36,17 +36,49 @@ Eigen::Matrix2d rotation(double angle)
 } // namespace
 
 ReferencePoints chooseReferencePoints(
-  const Points& source, const Cells& cells, const ReferencePoints& requested)
+  const Points& source, const Points& target, const Cells& cells, const ReferencePoints& requested)
 {
+  constexpr double pi = 3.14159265358979323846;
   ReferencePoints chosen = requested;
   if (chosen.a < 0)
   {
     const Eigen::Vector2d centroid = areaCentroid(source, cells);
     (source.rowwise() - centroid.transpose()).rowwise().squaredNorm().minCoeff(&chosen.a);
   }
-  if (chosen.b < 0)
+  if (chosen.b >= 0)
   {
-    (source.rowwise() - source.row(chosen.a)).rowwise().squaredNorm().maxCoeff(&chosen.b);
+    return chosen;
+  }
+  // Best-fit rotation of target onto source about their centroids (2D Kabsch).
+  const Eigen::RowVector2d sourceCentre = source.colwise().mean();
+  const Eigen::RowVector2d targetCentre = target.colwise().mean();
+  double dot = 0.0, cross = 0.0;
+  for (Eigen::Index v = 0; v < source.rows(); ++v)
+  {
+    const Eigen::RowVector2d p = source.row(v) - sourceCentre;
+    const Eigen::RowVector2d q = target.row(v) - targetCentre;
+    dot += p.dot(q);
+    cross += p(0) * q(1) - p(1) * q(0);
+  }
+  const double bestTurn = std::atan2(cross, dot);
+  const Eigen::VectorXd distance = (source.rowwise() - source.row(chosen.a)).rowwise().norm();
+  const double farthest = distance.maxCoeff();
+  double bestMismatch = std::numeric_limits<double>::infinity();
+  for (Eigen::Index v = 0; v < source.rows(); ++v)
+  {
+    const Eigen::Vector2d from = source.row(v) - source.row(chosen.a);
+    const Eigen::Vector2d to = target.row(v) - target.row(chosen.a);
+    if (distance(v) < 0.5 * farthest || to.norm() == 0.0)
+    {
+      continue;
+    }
+    const double turn = std::atan2(from(0) * to(1) - from(1) * to(0), from.dot(to));
+    const double mismatch = std::abs(std::remainder(turn - bestTurn, 2.0 * pi));
+    if (mismatch < bestMismatch - 1e-12)
+    {
+      bestMismatch = mismatch;
+      chosen.b = static_cast<int>(v);
+    }
   }
   return chosen;
 }

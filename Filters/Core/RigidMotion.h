@@ -20,10 +20,13 @@ struct ReferencePoints
   int b = -1;
 };
 
-/// Completes requested (-1 = automatic): A is the vertex nearest the area centroid of
-/// the source, B the vertex farthest from A in the source (ties: lowest id).
+/// Completes requested (-1 = automatic). A is the vertex nearest the area centroid of the
+/// source. B is, among the vertices at least half as far from A as the farthest one (in the
+/// source), the one whose direction from A turns from source to target by the angle closest to
+/// the best-fit rotation of the whole mesh (area-weighted least squares), so that the
+/// interpolated rigid motion follows the shape as a whole (ties: lowest id).
 ReferencePoints chooseReferencePoints(
-  const Points& source, const Cells& cells, const ReferencePoints& requested);
+  const Points& source, const Points& target, const Cells& cells, const ReferencePoints& requested);
 
 /// A frame with origin at A and x axis along A -> B, in world coordinates.
 struct RigidFrame

@@ -9,12 +9,24 @@ The VTK filters are wrapped C++; this package re-exports them with helpers for s
 import vtkmodules.vtkCommonExecutionModel  # noqa: F401  (the filters' base classes)
 
 from .StrainMorphFilters import vtkIsomorphicMeshFilter, vtkStrainInterpolationMorph
-from .series import INTERPOLATIONS, METHODS, MorphError, morph, read_mesh, time_steps, write_series
+from .series import (
+    INTERPOLATIONS,
+    METHODS,
+    MorphError,
+    is_isomorphic_pair,
+    isomorphic_meshes,
+    morph,
+    read_mesh,
+    time_steps,
+    write_series,
+)
 
 __all__ = [
     "INTERPOLATIONS",
     "METHODS",
     "MorphError",
+    "is_isomorphic_pair",
+    "isomorphic_meshes",
     "morph",
     "read_mesh",
     "time_steps",

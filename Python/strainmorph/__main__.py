@@ -10,17 +10,34 @@ from typing import List, Optional
 
 from vtkmodules.vtkCommonCore import vtkCommand, vtkLogger, vtkOutputWindow, vtkStringOutputWindow
 
-from .series import INTERPOLATIONS, METHODS, MorphError, morph, read_mesh, vtk_message_text, write_series
+from .series import (
+    INTERPOLATIONS,
+    METHODS,
+    MorphError,
+    is_isomorphic_pair,
+    isomorphic_meshes,
+    morph,
+    read_mesh,
+    vtk_message_text,
+    write_series,
+)
 
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="strainmorph",
         description="Morph a source mesh into a target mesh (same points, same cells) by "
-        "strain-field interpolation and write the frames as a .pvd + .vtu series.",
+        "strain-field interpolation and write the frames as a .pvd + .vtu series. Two outlines "
+        "(polydata loops) are first meshed with identical connectivity.",
     )
-    parser.add_argument("source", help="source mesh (.vtu, .vtp or .vtk)")
-    parser.add_argument("target", help="target mesh with the same points and cells")
+    parser.add_argument("source", help="source mesh or outline (.vtu, .vtp or .vtk)")
+    parser.add_argument("target", help="target mesh with the same points and cells, or outline")
+    parser.add_argument("--input", choices=["auto", "meshes", "outlines"], default="auto",
+                        help="meshes: morph the inputs as they are; outlines: first mesh both shapes "
+                        "with identical connectivity; auto (default): outlines when both are polydata "
+                        "that are not already triangle/quad meshes with the same points and cells")
+    parser.add_argument("--edge-length", type=float, default=0.0,
+                        help="interior point spacing when meshing outlines (default 0 = automatic)")
     parser.add_argument("-o", "--output", required=True, help="the .pvd file to write")
     parser.add_argument("--frames", type=int, default=31, help="frames including source and target (default 31)")
     parser.add_argument("--interpolation", choices=list(INTERPOLATIONS), default="modified",
@@ -47,6 +64,14 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         source = read_mesh(args.source)
         target = read_mesh(args.target)
+        both_polydata = all(mesh.IsA("vtkPolyData") for mesh in (source, target))
+        as_outlines = args.input == "outlines" or (
+            args.input == "auto" and both_polydata and not is_isomorphic_pair(source, target))
+        if as_outlines:
+            source, target = isomorphic_meshes(source, target, edge_length=args.edge_length)
+            if not args.quiet:
+                print(f"meshed both outlines: {source.GetNumberOfPoints()} points, "
+                      f"{source.GetNumberOfCells()} triangles", flush=True)
         alg = morph(source, target, frames=args.frames, interpolation=args.interpolation,
                     method=args.method, reference=args.reference, tolerance=args.tolerance)
 

@@ -16,7 +16,7 @@ from vtkmodules.vtkIOXML import (
     vtkXMLUnstructuredGridWriter,
 )
 
-from .StrainMorphFilters import vtkStrainInterpolationMorph
+from .StrainMorphFilters import vtkIsomorphicMeshFilter, vtkStrainInterpolationMorph
 
 #: Names accepted for ``interpolation`` and the filter's mode for each.
 INTERPOLATIONS = {
@@ -59,6 +59,56 @@ def read_mesh(path: os.PathLike | str) -> vtkPointSet:
     mesh = data.NewInstance()
     mesh.ShallowCopy(data)
     return mesh
+
+
+def is_isomorphic_pair(source: vtkPointSet, target: vtkPointSet) -> bool:
+    """Whether two datasets are meshes of triangles/quads with the same points and cells."""
+    if source.GetNumberOfPoints() != target.GetNumberOfPoints() or source.GetNumberOfCells() != target.GetNumberOfCells():
+        return False
+    if source.GetNumberOfCells() == 0:
+        return False
+    for c in range(source.GetNumberOfCells()):
+        a, b = source.GetCell(c), target.GetCell(c)
+        if a.GetNumberOfPoints() not in (3, 4) or a.GetCellType() != b.GetCellType():
+            return False
+        if [a.GetPointId(k) for k in range(a.GetNumberOfPoints())] != [b.GetPointId(k) for k in range(b.GetNumberOfPoints())]:
+            return False
+    return True
+
+
+def isomorphic_meshes(
+    source: vtkPointSet,
+    target: vtkPointSet,
+    *,
+    edge_length: float = 0.0,
+    merge_threshold: float = 0.5,
+    optimize: bool = True,
+):
+    """Meshes two outlines (polydata loops) with identical connectivity.
+
+    Returns the (source mesh, target mesh) pair of vtkPolyData; raises MorphError with the
+    filter's message when the shapes cannot be meshed.
+    """
+    for name, shape in (("source", source), ("target", target)):
+        if not shape.IsA("vtkPolyData"):
+            raise MorphError(f"the {name} outline must be polydata (polygons or closed polylines), "
+                             f"not a {shape.GetClassName()}")
+    alg = vtkIsomorphicMeshFilter()
+    errors = _collect_errors(alg)
+    alg.SetInputData(0, source)
+    alg.SetInputData(1, target)
+    alg.SetTargetEdgeLength(edge_length)
+    alg.SetMergeThreshold(merge_threshold)
+    alg.SetOptimize(optimize)
+    alg.Update()
+    if errors or alg.GetOutput(0).GetNumberOfPoints() == 0:
+        raise MorphError(errors[0] if errors else "the shapes could not be meshed")
+    meshes = []
+    for port in (0, 1):
+        mesh = alg.GetOutput(port).NewInstance()
+        mesh.ShallowCopy(alg.GetOutput(port))
+        meshes.append(mesh)
+    return meshes[0], meshes[1]
 
 
 def morph(

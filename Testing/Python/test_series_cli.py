@@ -54,6 +54,16 @@ def test_cli_morphs_the_bar(data, tmp_path):
     assert len(entries) == 9 and all(path.is_file() for _, path in entries)
 
 
+def test_cli_meshes_and_morphs_two_outlines(data, tmp_path):
+    result = run_cli(data / "letter_O.vtp", data / "letter_D.vtp", "-o", tmp_path / "od.pvd", "--frames", "5")
+    assert result.returncode == 0, result.stderr
+    assert "meshed both outlines" in result.stdout
+    entries = read_pvd(tmp_path / "od.pvd")
+    assert len(entries) == 5
+    first, last = read_mesh(entries[0][1]), read_mesh(entries[-1][1])
+    assert first.GetNumberOfPoints() == last.GetNumberOfPoints() > 0
+
+
 def test_cli_rejects_bad_input(data, tmp_path):
     out = tmp_path / "x.pvd"
     cases = [
@@ -71,6 +81,16 @@ def test_cli_rejects_bad_input(data, tmp_path):
         assert result.returncode != 0, args
         assert expected in result.stderr, result.stderr
         assert "Traceback" not in result.stderr
+    outline_cases = [
+        ((data / "letter_B.vtp", data / "letter_D.vtp", "-o", out), "different numbers of holes"),
+        ((data / "letter_O.vtp", data / "bar_target.vtu", "-o", out, "--input", "outlines"),
+         "outline must be polydata"),
+        ((data / "letter_O.vtp", data / "letter_D.vtp", "-o", out, "--edge-length", "-1"),
+         "target edge length must be 0 (automatic) or positive"),
+    ]
+    for args, expected in outline_cases:
+        result = run_cli(*args)
+        assert result.returncode != 0 and expected in result.stderr, result.stderr
     garbage = tmp_path / "garbage.vtu"
     garbage.write_text("not xml at all")
     result = run_cli(garbage, data / "bar_target.vtu", "-o", out)
