@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <queue>
 #include <set>
 #include <sstream>
@@ -237,23 +238,25 @@ struct Cut
   int count;
 };
 
-/// Chooses a cut from hole h to the outer loop in both shapes: the pair of corresponding
-/// boundary points joined by the shortest interior edge paths (relative to each shape's size),
-/// and returns both paths (as positions, from the outer loop to the hole).
-bool chooseCut(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2], int hole,
-  const std::vector<std::vector<int>> neighbours[2], Points paths[2], int& outerId, int& holeId,
-  std::vector<int> pathIds[2])
+/// Chooses a cut from a hole to the outer loop in both shapes: among the hole points
+/// holeCandidates and the outer points, the corresponding pair joined by the shortest interior
+/// edge paths (relative to each shape's size) that avoid blocked vertices; returns both paths
+/// (as positions and vertex ids, from the outer loop to the hole).
+bool chooseCut(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2],
+  const std::vector<int>& holeCandidates, const std::vector<std::vector<int>> neighbours[2],
+  Points paths[2], int& outerId, int& holeId, std::vector<int> pathIds[2])
 {
-  const int begin = meshes[0]->loopStart[hole], end = meshes[0]->loopStart[hole + 1];
   const int outerEnd = meshes[0]->loopStart[1];
-  const int candidates = std::min(end - begin, 16);
   double best = std::numeric_limits<double>::infinity();
   std::vector<double> distance[2];
   std::vector<int> parent[2];
   std::vector<int> bestParent[2];
-  for (int c = 0; c < candidates; ++c)
+  for (const int b : holeCandidates)
   {
-    const int b = begin + (c * (end - begin)) / candidates;
+    if ((*blocked[0])[b] || (*blocked[1])[b])
+    {
+      continue;
+    }
     for (int s = 0; s < 2; ++s)
     {
       shortestPaths(meshes[s]->vertices, neighbours[s], b, meshes[s]->boundaryCount, *blocked[s],
@@ -298,155 +301,157 @@ bool chooseCut(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2], 
   return true;
 }
 
-/// The disk made by cutting a shape mesh open along its cuts, and its boundary walk.
-struct Disk
+using EdgeKey = std::pair<int, int>;
+EdgeKey edgeKey(int a, int b)
 {
-  Points vertices;               // shape vertices, then copies of cut vertices
-  Triangles triangles;
-  std::vector<int> original;     // for each disk vertex, its shape vertex id
-  std::vector<int> walk;         // counter-clockwise boundary walk, disk vertex ids
-};
+  return { std::min(a, b), std::max(a, b) };
+}
 
-Disk cutOpen(const ShapeMesh& mesh, const std::vector<Cut>& cuts)
+std::map<EdgeKey, std::vector<int>> edgeMap(const std::vector<Eigen::Vector3i>& triangles)
 {
-  Disk disk;
-  disk.vertices = mesh.vertices;
-  disk.triangles = mesh.triangles;
-  disk.original.resize(static_cast<size_t>(mesh.vertices.rows()));
-  for (size_t v = 0; v < disk.original.size(); ++v)
-  {
-    disk.original[v] = static_cast<int>(v);
-  }
-  std::vector<std::vector<int>> incident(static_cast<size_t>(mesh.vertices.rows()));
-  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t)
+  std::map<EdgeKey, std::vector<int>> edges;
+  for (size_t t = 0; t < triangles.size(); ++t)
   {
     for (int k = 0; k < 3; ++k)
     {
-      incident[mesh.triangles(t, k)].push_back(static_cast<int>(t));
+      edges[edgeKey(triangles[t](k), triangles[t]((k + 1) % 3))].push_back(static_cast<int>(t));
     }
   }
-  std::map<int, int> copyOf; // shape vertex -> its right-side copy
-  std::map<int, const Cut*> cutAt;
-  for (const Cut& cut : cuts)
+  return edges;
+}
+
+/// One patch of a shape as a disk-like mesh of its own.
+struct Disk
+{
+  Points vertices;           // #local by 2 positions
+  Triangles triangles;       // local vertex ids
+  std::vector<int> original; // for each local vertex, its shape vertex id
+  std::vector<int> walk;     // counter-clockwise boundary walk, local vertex ids
+};
+
+/// The patches of a shape mesh, the pieces its constraints (loops and cuts) bound, each as a
+/// disk with its counter-clockwise boundary walk; a patch whose boundary is not one simple loop
+/// gets an empty walk.
+std::vector<Disk> splitIntoPatches(const ShapeMesh& mesh)
+{
+  std::set<EdgeKey> constrained;
+  for (const auto& [a, b] : mesh.constraints)
   {
-    std::vector<int> path{ cut.outer };
-    for (int k = 0; k < cut.count; ++k)
-    {
-      path.push_back(cut.first + k);
-    }
-    path.push_back(cut.hole);
-    cutAt[cut.outer] = &cut;
-    for (size_t k = 0; k < path.size(); ++k)
-    {
-      const int v = path[k];
-      const int prev = k > 0 ? path[k - 1] : -1;
-      const int next = k + 1 < path.size() ? path[k + 1] : -1;
-      // Seed: the triangle left of the directed cut edge at v.
-      const int from = next >= 0 ? v : prev, to = next >= 0 ? next : v;
-      std::vector<char> left(incident[v].size(), 0);
-      std::vector<int> stack;
-      for (size_t i = 0; i < incident[v].size(); ++i)
-      {
-        const auto tri = disk.triangles.row(incident[v][i]);
-        for (int c = 0; c < 3; ++c)
-        {
-          if (mesh.triangles(incident[v][i], c) == from && mesh.triangles(incident[v][i], (c + 1) % 3) == to)
-          {
-            left[i] = 1;
-            stack.push_back(static_cast<int>(i));
-          }
-        }
-        (void)tri;
-      }
-      // Flood around v across edges (v, w) that are not cut edges.
-      while (!stack.empty())
-      {
-        const int i = stack.back();
-        stack.pop_back();
-        const auto tri = mesh.triangles.row(incident[v][i]);
-        for (int c = 0; c < 3; ++c)
-        {
-          const int w = tri(c);
-          if (w == v || w == prev || w == next)
-          {
-            continue;
-          }
-          for (size_t j = 0; j < incident[v].size(); ++j)
-          {
-            if (left[j])
-            {
-              continue;
-            }
-            const auto other = mesh.triangles.row(incident[v][j]);
-            if ((other.array() == w).any())
-            {
-              left[j] = 1;
-              stack.push_back(static_cast<int>(j));
-            }
-          }
-        }
-      }
-      const int copy = static_cast<int>(disk.vertices.rows());
-      disk.vertices.conservativeResize(copy + 1, 2);
-      disk.vertices.row(copy) = mesh.vertices.row(v);
-      disk.original.push_back(v);
-      copyOf[v] = copy;
-      for (size_t i = 0; i < incident[v].size(); ++i)
-      {
-        if (!left[i])
-        {
-          for (int c = 0; c < 3; ++c)
-          {
-            if (disk.triangles(incident[v][i], c) == v)
-            {
-              disk.triangles(incident[v][i], c) = copy;
-            }
-          }
-        }
-      }
-    }
+    constrained.insert(edgeKey(a, b));
   }
-  const int outerEnd = mesh.loopStart[1];
-  for (int x = 0; x < outerEnd; ++x)
+  std::vector<Eigen::Vector3i> all;
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t)
   {
-    disk.walk.push_back(x);
-    const auto found = cutAt.find(x);
-    if (found == cutAt.end())
+    all.emplace_back(mesh.triangles.row(t).transpose());
+  }
+  const std::map<EdgeKey, std::vector<int>> edges = edgeMap(all);
+  std::vector<int> label(all.size(), -1);
+  int labels = 0;
+  for (size_t seed = 0; seed < all.size(); ++seed)
+  {
+    if (label[seed] >= 0)
     {
       continue;
     }
-    const Cut& cut = *found->second;
-    for (int k = 0; k < cut.count; ++k)
+    std::vector<int> stack{ static_cast<int>(seed) };
+    label[seed] = labels;
+    while (!stack.empty())
     {
-      disk.walk.push_back(cut.first + k);
+      const int t = stack.back();
+      stack.pop_back();
+      for (int k = 0; k < 3; ++k)
+      {
+        const EdgeKey e = edgeKey(all[t](k), all[t]((k + 1) % 3));
+        if (constrained.count(e))
+        {
+          continue;
+        }
+        for (const int other : edges.at(e))
+        {
+          if (label[other] < 0)
+          {
+            label[other] = labels;
+            stack.push_back(other);
+          }
+        }
+      }
     }
-    disk.walk.push_back(cut.hole);
-    int loop = 1;
-    while (mesh.loopStart[loop + 1] <= cut.hole)
-    {
-      ++loop;
-    }
-    const int begin = mesh.loopStart[loop], size = mesh.loopStart[loop + 1] - begin;
-    for (int k = 1; k < size; ++k)
-    {
-      disk.walk.push_back(begin + (cut.hole - begin + k) % size);
-    }
-    disk.walk.push_back(copyOf[cut.hole]);
-    for (int k = cut.count - 1; k >= 0; --k)
-    {
-      disk.walk.push_back(copyOf[cut.first + k]);
-    }
-    disk.walk.push_back(copyOf[cut.outer]);
+    ++labels;
   }
-  return disk;
+  std::vector<Disk> disks(static_cast<size_t>(labels));
+  for (int l = 0; l < labels; ++l)
+  {
+    Disk& disk = disks[l];
+    std::map<int, int> local;
+    std::vector<Eigen::Vector3i> triangles;
+    for (size_t t = 0; t < all.size(); ++t)
+    {
+      if (label[t] != l)
+      {
+        continue;
+      }
+      Eigen::Vector3i tri;
+      for (int k = 0; k < 3; ++k)
+      {
+        const auto [it, inserted] = local.emplace(all[t](k), static_cast<int>(local.size()));
+        if (inserted)
+        {
+          disk.original.push_back(all[t](k));
+        }
+        tri(k) = it->second;
+      }
+      triangles.push_back(tri);
+    }
+    disk.vertices.resize(static_cast<Eigen::Index>(disk.original.size()), 2);
+    for (size_t v = 0; v < disk.original.size(); ++v)
+    {
+      disk.vertices.row(static_cast<Eigen::Index>(v)) = mesh.vertices.row(disk.original[v]);
+    }
+    disk.triangles.resize(static_cast<Eigen::Index>(triangles.size()), 3);
+    std::set<std::pair<int, int>> directed;
+    for (size_t t = 0; t < triangles.size(); ++t)
+    {
+      disk.triangles.row(static_cast<Eigen::Index>(t)) = triangles[t].transpose();
+      for (int k = 0; k < 3; ++k)
+      {
+        directed.emplace(triangles[t](k), triangles[t]((k + 1) % 3));
+      }
+    }
+    // Boundary edges have no reverse twin; with the patch on their left they run
+    // counter-clockwise. A disk has exactly one leaving each boundary vertex.
+    std::map<int, int> nextOf;
+    bool simple = true;
+    for (const auto& [u, v] : directed)
+    {
+      if (!directed.count({ v, u }))
+      {
+        simple = simple && nextOf.emplace(u, v).second;
+      }
+    }
+    if (!simple || nextOf.empty())
+    {
+      continue;
+    }
+    // Start at the smallest shape id so both shapes walk a patch from the same vertex.
+    int start = nextOf.begin()->first;
+    for (const auto& [u, v] : nextOf)
+    {
+      start = disk.original[u] < disk.original[start] ? u : start;
+    }
+    int v = start;
+    do
+    {
+      disk.walk.push_back(v);
+      const auto found = nextOf.find(v);
+      v = found == nextOf.end() ? -1 : found->second;
+    } while (v != start && v >= 0 && disk.walk.size() <= nextOf.size());
+    if (v != start || disk.walk.size() != nextOf.size())
+    {
+      disk.walk.clear();
+    }
+  }
+  return disks;
 }
-
-/// A point of the merged triangulation in the n-gon and where it lands in each shape.
-struct MergedPoint
-{
-  Eigen::Vector2d disk;
-  int finalId;
-};
 
 /// The shape position of disk-embedding point p: barycentric interpolation of the disk
 /// triangle that contains it.
@@ -486,25 +491,6 @@ struct MeshPair
       triangleMinimumAngle(target, t(0), t(1), t(2)));
   }
 };
-
-using EdgeKey = std::pair<int, int>;
-EdgeKey edgeKey(int a, int b)
-{
-  return { std::min(a, b), std::max(a, b) };
-}
-
-std::map<EdgeKey, std::vector<int>> edgeMap(const std::vector<Eigen::Vector3i>& triangles)
-{
-  std::map<EdgeKey, std::vector<int>> edges;
-  for (size_t t = 0; t < triangles.size(); ++t)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      edges[edgeKey(triangles[t](k), triangles[t]((k + 1) % 3))].push_back(static_cast<int>(t));
-    }
-  }
-  return edges;
-}
 
 /// The two triangles made by flipping the edge shared by triangles s and t, or false.
 bool flipped(const Eigen::Vector3i& s, const Eigen::Vector3i& t, const EdgeKey& edge,
@@ -670,136 +656,17 @@ void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& t
   }
 }
 
-/// Meshes two normalized shapes with corresponding boundaries; lattice spacings are the
-/// automatic (or requested) ones times spacingScale.
-Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence& correspondence,
-  const IsomorphicMeshOptions& options, double spacingScale, IsomorphicMeshes& meshes)
+/// Meshes one pair of corresponding patches (disks with the same boundary walk of final ids):
+/// both parameterized onto one regular n-gon, their interior points merged and triangulated
+/// there, mapped back, and repaired. New interior vertices are appended to positions (one
+/// array per shape, indexed by final id); triangles (final ids) to triangles.
+Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& options,
+  const double (&areaScale)[2], std::vector<Eigen::Vector2d> (&positions)[2],
+  std::vector<Eigen::Vector3i>& triangles)
 {
-  // Boundary vertices: the corresponding loops one after the other, the same ids in both.
-  ShapeMesh initial[2];
-  std::vector<int> anchorIds;
-  for (int s = 0; s < 2; ++s)
-  {
-    ShapeMesh& mesh = initial[s];
-    mesh.loopStart.push_back(0);
-    for (const LoopPair& pair : correspondence.loops)
-    {
-      const Points& loop = s == 0 ? pair.source : pair.target;
-      const Eigen::Index row = mesh.vertices.rows();
-      mesh.vertices.conservativeResize(row + loop.rows(), 2);
-      mesh.vertices.bottomRows(loop.rows()) = loop;
-      mesh.loopStart.push_back(static_cast<int>(mesh.vertices.rows()));
-      if (s == 0)
-      {
-        anchorIds.insert(anchorIds.end(), pair.anchors.begin(), pair.anchors.end());
-      }
-    }
-    mesh.boundaryCount = static_cast<int>(mesh.vertices.rows());
-    for (size_t l = 0; l + 1 < mesh.loopStart.size(); ++l)
-    {
-      for (int v = mesh.loopStart[l]; v < mesh.loopStart[l + 1]; ++v)
-      {
-        mesh.constraints.emplace_back(v, v + 1 < mesh.loopStart[l + 1] ? v + 1 : mesh.loopStart[l]);
-      }
-    }
-  }
-  const int boundaryCount = initial[0].boundaryCount;
-
-  // Interior lattice points, and a first triangulation of each shape to trace cuts in.
-  std::vector<Eigen::Vector2d> lattice[2];
-  std::vector<std::vector<int>> neighbours[2];
-  for (int s = 0; s < 2; ++s)
-  {
-    lattice[s] = latticePoints(
-      shapes[s], spacingScale * interiorSpacing(shapes[s], options.targetEdgeLength));
-    ShapeMesh& mesh = initial[s];
-    mesh.vertices.conservativeResize(boundaryCount + static_cast<Eigen::Index>(lattice[s].size()), 2);
-    for (size_t k = 0; k < lattice[s].size(); ++k)
-    {
-      mesh.vertices.row(boundaryCount + static_cast<Eigen::Index>(k)) = lattice[s][k].transpose();
-    }
-    mesh.triangles = constrainedDelaunay(mesh.vertices, mesh.constraints);
-    neighbours[s] = adjacency(mesh.vertices.rows(), mesh.triangles);
-  }
-
-  // Cuts: each hole joined to the outer loop by corresponding interior paths.
-  std::vector<Cut> cuts;
-  std::vector<Eigen::Vector2d> cutPoints[2];
-  std::vector<char> blocked[2] = { std::vector<char>(initial[0].vertices.rows(), 0),
-    std::vector<char>(initial[1].vertices.rows(), 0) };
-  for (size_t hole = 1; hole < correspondence.loops.size(); ++hole)
-  {
-    const ShapeMesh* pair[2] = { &initial[0], &initial[1] };
-    const std::vector<char>* block[2] = { &blocked[0], &blocked[1] };
-    Points paths[2];
-    std::vector<int> pathIds[2];
-    Cut cut;
-    if (!chooseCut(pair, block, static_cast<int>(hole), neighbours, paths, cut.outer, cut.hole,
-          pathIds))
-    {
-      return failure("no cut joins hole ", hole, " to the outer boundary in both shapes");
-    }
-    LoopPair merged;
-    appendMergedPolyline(paths[0], paths[1], merged);
-    cut.first = boundaryCount + static_cast<int>(cutPoints[0].size());
-    cut.count = static_cast<int>(merged.source.rows());
-    for (Eigen::Index k = 0; k < merged.source.rows(); ++k)
-    {
-      cutPoints[0].push_back(merged.source.row(k).transpose());
-      cutPoints[1].push_back(merged.target.row(k).transpose());
-    }
-    for (int s = 0; s < 2; ++s)
-    {
-      for (const int v : pathIds[s])
-      {
-        blocked[s][v] = 1;
-      }
-    }
-    cuts.push_back(cut);
-  }
-  const int cutCount = static_cast<int>(cutPoints[0].size());
-  const int fixedCount = boundaryCount + cutCount;
-
-  // Final triangulation of each shape: boundary, cut points, the lattice points not on a cut.
-  Disk disks[2];
   Points embeddings[2];
   for (int s = 0; s < 2; ++s)
   {
-    ShapeMesh mesh;
-    mesh.loopStart = initial[s].loopStart;
-    mesh.boundaryCount = boundaryCount;
-    mesh.cutCount = cutCount;
-    mesh.constraints = initial[s].constraints;
-    std::vector<Eigen::Vector2d> points;
-    for (int v = 0; v < boundaryCount; ++v)
-    {
-      points.push_back(initial[s].vertices.row(v).transpose());
-    }
-    points.insert(points.end(), cutPoints[s].begin(), cutPoints[s].end());
-    for (size_t k = 0; k < lattice[s].size(); ++k)
-    {
-      if (!blocked[s][boundaryCount + k])
-      {
-        points.push_back(lattice[s][k]);
-      }
-    }
-    mesh.vertices.resize(static_cast<Eigen::Index>(points.size()), 2);
-    for (size_t k = 0; k < points.size(); ++k)
-    {
-      mesh.vertices.row(static_cast<Eigen::Index>(k)) = points[k].transpose();
-    }
-    for (const Cut& cut : cuts)
-    {
-      int previous = cut.outer;
-      for (int k = 0; k < cut.count; ++k)
-      {
-        mesh.constraints.emplace_back(previous, cut.first + k);
-        previous = cut.first + k;
-      }
-      mesh.constraints.emplace_back(previous, cut.hole);
-    }
-    mesh.triangles = constrainedDelaunay(mesh.vertices, mesh.constraints);
-    disks[s] = cutOpen(mesh, cuts);
     embeddings[s] = meanValueEmbedding(disks[s].vertices, disks[s].triangles, disks[s].walk);
     int folded = 0;
     for (Eigen::Index t = 0; t < disks[s].triangles.rows(); ++t)
@@ -809,16 +676,20 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     }
     if (!embeddings[s].allFinite() || folded > 0)
     {
-      return failure("internal error: the mean-value parameterization of the ",
+      return failure("internal error: the mean-value parameterization of a ",
         s == 0 ? "source" : "target", " patch folds ", folded, " of its ",
         disks[s].triangles.rows(), " triangles");
     }
   }
-  if (disks[0].walk.size() != disks[1].walk.size())
+  std::vector<char> onWalk[2];
+  for (int s = 0; s < 2; ++s)
   {
-    return failure("internal error: the two patch boundaries differ in length");
+    onWalk[s].assign(disks[s].original.size(), 0);
+    for (const int v : disks[s].walk)
+    {
+      onWalk[s][v] = 1;
+    }
   }
-
   // The n-gon point set: the shared boundary walk, then the interior points of both shapes,
   // merging pairs closer than the threshold.
   std::vector<NgonPoint> points;
@@ -839,11 +710,11 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
   std::vector<NgonPoint> interior[2];
   for (int s = 0; s < 2; ++s)
   {
-    for (Eigen::Index v = fixedCount; v < static_cast<Eigen::Index>(disks[s].original.size()); ++v)
+    for (Eigen::Index v = 0; v < static_cast<Eigen::Index>(disks[s].original.size()); ++v)
     {
-      if (disks[s].original[v] != v)
+      if (onWalk[s][v])
       {
-        continue; // a copy of a cut vertex
+        continue;
       }
       NgonPoint p;
       p.disk = embeddings[s].row(v);
@@ -931,8 +802,6 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
   {
     ngonEdges.emplace_back(static_cast<int>(k), static_cast<int>((k + 1) % walkLength));
   }
-  const double areaScale[2] = { 1e-12 * std::pow(boundingBoxDiagonal(initial[0].vertices), 2),
-    1e-12 * std::pow(boundingBoxDiagonal(initial[1].vertices), 2) };
   MeshPair ngonMesh;
   std::vector<int> invalid;
   size_t previousInvalid = std::numeric_limits<size_t>::max();
@@ -1017,26 +886,241 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
       "need a dissection into several patches, which this version does not make yet");
   }
 
-  // Close the cuts: n-gon points -> final vertex ids (boundary, cut points, then interior).
+  // Final ids: the walk keeps the shapes' boundary and cut ids, interior points get new ones.
   std::vector<int> finalId(points.size());
-  int next = fixedCount;
   for (size_t k = 0; k < points.size(); ++k)
   {
-    finalId[k] = points[k].finalId >= 0 ? points[k].finalId : next++;
-  }
-  MeshPair result;
-  result.source.resize(next, 2);
-  result.target.resize(next, 2);
-  result.sourceArea = areaScale[0];
-  result.targetArea = areaScale[1];
-  for (size_t k = 0; k < points.size(); ++k)
-  {
-    result.source.row(finalId[k]) = points[k].position[0].transpose();
-    result.target.row(finalId[k]) = points[k].position[1].transpose();
+    finalId[k] = points[k].finalId;
+    if (finalId[k] < 0)
+    {
+      finalId[k] = static_cast<int>(positions[0].size());
+      positions[0].push_back(points[k].position[0]);
+      positions[1].push_back(points[k].position[1]);
+    }
   }
   for (const Eigen::Vector3i& t : ngonMesh.triangles)
   {
-    result.triangles.emplace_back(finalId[t(0)], finalId[t(1)], finalId[t(2)]);
+    triangles.emplace_back(finalId[t(0)], finalId[t(1)], finalId[t(2)]);
+  }
+  return Status::success();
+}
+
+/// Meshes two normalized shapes with corresponding boundaries; lattice spacings are the
+/// automatic (or requested) ones times spacingScale.
+Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence& correspondence,
+  const IsomorphicMeshOptions& options, double spacingScale, IsomorphicMeshes& meshes)
+{
+  // Boundary vertices: the corresponding loops one after the other, the same ids in both.
+  ShapeMesh initial[2];
+  std::vector<int> anchorIds;
+  for (int s = 0; s < 2; ++s)
+  {
+    ShapeMesh& mesh = initial[s];
+    mesh.loopStart.push_back(0);
+    for (const LoopPair& pair : correspondence.loops)
+    {
+      const Points& loop = s == 0 ? pair.source : pair.target;
+      const Eigen::Index row = mesh.vertices.rows();
+      mesh.vertices.conservativeResize(row + loop.rows(), 2);
+      mesh.vertices.bottomRows(loop.rows()) = loop;
+      mesh.loopStart.push_back(static_cast<int>(mesh.vertices.rows()));
+      if (s == 0)
+      {
+        anchorIds.insert(anchorIds.end(), pair.anchors.begin(), pair.anchors.end());
+      }
+    }
+    mesh.boundaryCount = static_cast<int>(mesh.vertices.rows());
+    for (size_t l = 0; l + 1 < mesh.loopStart.size(); ++l)
+    {
+      for (int v = mesh.loopStart[l]; v < mesh.loopStart[l + 1]; ++v)
+      {
+        mesh.constraints.emplace_back(v, v + 1 < mesh.loopStart[l + 1] ? v + 1 : mesh.loopStart[l]);
+      }
+    }
+  }
+  const int boundaryCount = initial[0].boundaryCount;
+
+  // Interior lattice points, and a first triangulation of each shape to trace cuts in.
+  std::vector<Eigen::Vector2d> lattice[2];
+  std::vector<std::vector<int>> neighbours[2];
+  for (int s = 0; s < 2; ++s)
+  {
+    lattice[s] = latticePoints(
+      shapes[s], spacingScale * interiorSpacing(shapes[s], options.targetEdgeLength));
+    ShapeMesh& mesh = initial[s];
+    mesh.vertices.conservativeResize(boundaryCount + static_cast<Eigen::Index>(lattice[s].size()), 2);
+    for (size_t k = 0; k < lattice[s].size(); ++k)
+    {
+      mesh.vertices.row(boundaryCount + static_cast<Eigen::Index>(k)) = lattice[s][k].transpose();
+    }
+    mesh.triangles = constrainedDelaunay(mesh.vertices, mesh.constraints);
+    neighbours[s] = adjacency(mesh.vertices.rows(), mesh.triangles);
+  }
+
+  // Cuts: each hole joined to the outer loop by corresponding interior paths.
+  std::vector<Cut> cuts;
+  std::vector<Eigen::Vector2d> cutPoints[2];
+  std::vector<char> blocked[2] = { std::vector<char>(initial[0].vertices.rows(), 0),
+    std::vector<char>(initial[1].vertices.rows(), 0) };
+  // Two cuts per hole, from about opposite points of it, so that every patch is a disk.
+  constexpr int cutsPerHole = 2;
+  constexpr int candidateCount = 16;
+  for (size_t hole = 1; hole < correspondence.loops.size(); ++hole)
+  {
+    const int begin = initial[0].loopStart[hole];
+    const int size = initial[0].loopStart[hole + 1] - begin;
+    int firstHolePoint = -1;
+    for (int c = 0; c < cutsPerHole; ++c)
+    {
+      // The first cut may start anywhere on the hole, the second in the third of the hole
+      // opposite the first.
+      std::vector<int> candidates;
+      const int from = c == 0 ? 0 : size / 3, to = c == 0 ? size : (2 * size) / 3 + 1;
+      const int span = std::max(1, to - from);
+      for (int k = 0; k < std::min(span, candidateCount); ++k)
+      {
+        const int offset = from + (k * span) / std::min(span, candidateCount);
+        candidates.push_back(c == 0 ? begin + offset
+                                    : begin + (firstHolePoint - begin + offset) % size);
+      }
+      const ShapeMesh* pair[2] = { &initial[0], &initial[1] };
+      const std::vector<char>* block[2] = { &blocked[0], &blocked[1] };
+      Points paths[2];
+      std::vector<int> pathIds[2];
+      Cut cut;
+      std::vector<int> everyPoint(static_cast<size_t>(size));
+      std::iota(everyPoint.begin(), everyPoint.end(), begin);
+      if (!chooseCut(pair, block, candidates, neighbours, paths, cut.outer, cut.hole, pathIds) &&
+        !chooseCut(pair, block, everyPoint, neighbours, paths, cut.outer, cut.hole, pathIds))
+      {
+        return failure("no cut joins hole ", hole, " to the outer boundary in both shapes");
+      }
+      firstHolePoint = c == 0 ? cut.hole : firstHolePoint;
+      LoopPair merged;
+      appendMergedPolyline(paths[0], paths[1], merged);
+      cut.first = boundaryCount + static_cast<int>(cutPoints[0].size());
+      cut.count = static_cast<int>(merged.source.rows());
+      for (Eigen::Index k = 0; k < merged.source.rows(); ++k)
+      {
+        cutPoints[0].push_back(merged.source.row(k).transpose());
+        cutPoints[1].push_back(merged.target.row(k).transpose());
+      }
+      for (int s = 0; s < 2; ++s)
+      {
+        for (const int v : pathIds[s])
+        {
+          blocked[s][v] = 1;
+        }
+      }
+      cuts.push_back(cut);
+    }
+  }
+  const int cutCount = static_cast<int>(cutPoints[0].size());
+  const int fixedCount = boundaryCount + cutCount;
+
+  // Final triangulation of each shape: boundary, cut points, the lattice points not on a cut;
+  // then its patches: the pieces the loops and cuts bound.
+  ShapeMesh meshesOf[2];
+  std::map<std::vector<int>, int> patchKeys[2];
+  std::vector<Disk> patchDisks[2];
+  for (int s = 0; s < 2; ++s)
+  {
+    ShapeMesh& mesh = meshesOf[s];
+    mesh.loopStart = initial[s].loopStart;
+    mesh.boundaryCount = boundaryCount;
+    mesh.cutCount = cutCount;
+    mesh.constraints = initial[s].constraints;
+    std::vector<Eigen::Vector2d> points;
+    for (int v = 0; v < boundaryCount; ++v)
+    {
+      points.push_back(initial[s].vertices.row(v).transpose());
+    }
+    points.insert(points.end(), cutPoints[s].begin(), cutPoints[s].end());
+    for (size_t k = 0; k < lattice[s].size(); ++k)
+    {
+      if (!blocked[s][boundaryCount + k])
+      {
+        points.push_back(lattice[s][k]);
+      }
+    }
+    mesh.vertices.resize(static_cast<Eigen::Index>(points.size()), 2);
+    for (size_t k = 0; k < points.size(); ++k)
+    {
+      mesh.vertices.row(static_cast<Eigen::Index>(k)) = points[k].transpose();
+    }
+    for (const Cut& cut : cuts)
+    {
+      int previous = cut.outer;
+      for (int k = 0; k < cut.count; ++k)
+      {
+        mesh.constraints.emplace_back(previous, cut.first + k);
+        previous = cut.first + k;
+      }
+      mesh.constraints.emplace_back(previous, cut.hole);
+    }
+    mesh.triangles = constrainedDelaunay(mesh.vertices, mesh.constraints);
+    patchDisks[s] = splitIntoPatches(mesh);
+    for (size_t p = 0; p < patchDisks[s].size(); ++p)
+    {
+      if (patchDisks[s][p].walk.empty())
+      {
+        return failure("internal error: a patch of the ", s == 0 ? "source" : "target",
+          " shape is not a disk");
+      }
+      std::vector<int> key;
+      for (const int v : patchDisks[s][p].walk)
+      {
+        key.push_back(patchDisks[s][p].original[v]);
+      }
+      patchKeys[s][key] = static_cast<int>(p);
+    }
+  }
+  if (patchKeys[0].size() != patchKeys[1].size())
+  {
+    return failure("internal error: the cuts split the shapes into ", patchKeys[0].size(),
+      " and ", patchKeys[1].size(), " patches");
+  }
+
+  // Each pair of corresponding patches meshed alike in its n-gon.
+  const double areaScale[2] = { 1e-12 * std::pow(boundingBoxDiagonal(initial[0].vertices), 2),
+    1e-12 * std::pow(boundingBoxDiagonal(initial[1].vertices), 2) };
+  MeshPair result;
+  result.sourceArea = areaScale[0];
+  result.targetArea = areaScale[1];
+  std::vector<Eigen::Vector2d> positions[2];
+  for (int s = 0; s < 2; ++s)
+  {
+    for (int v = 0; v < fixedCount; ++v)
+    {
+      positions[s].push_back(meshesOf[s].vertices.row(v).transpose());
+    }
+  }
+  std::vector<int> patchIds;
+  int patch = 0;
+  for (const auto& [key, sourcePatch] : patchKeys[0])
+  {
+    const auto match = patchKeys[1].find(key);
+    if (match == patchKeys[1].end())
+    {
+      return failure("internal error: a source patch has no counterpart in the target");
+    }
+    const Disk disks[2] = { patchDisks[0][sourcePatch], patchDisks[1][match->second] };
+    const size_t before = result.triangles.size();
+    const Status status = meshPatchPair(disks, options, areaScale, positions, result.triangles);
+    if (!status.ok)
+    {
+      return status;
+    }
+    patchIds.resize(result.triangles.size(), patch++);
+    (void)before;
+  }
+  const int next = static_cast<int>(positions[0].size());
+  result.source.resize(next, 2);
+  result.target.resize(next, 2);
+  for (int v = 0; v < next; ++v)
+  {
+    result.source.row(v) = positions[0][v].transpose();
+    result.target.row(v) = positions[1][v].transpose();
   }
 
   if (options.optimize)
@@ -1118,8 +1202,13 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   Status status = Status::failure("no meshing attempt was made");
   IsomorphicMeshes attempt;
   bool found = false;
-  for (const double scale : { 1.0, 1.4, 2.0, 2.8, 4.0 })
+  // Coarser first (fewer points); finer only if no coarser attempt succeeds.
+  for (const double scale : { 1.0, 1.4, 2.0, 2.8, 4.0, 0.7, 0.5 })
   {
+    if (found && scale < 1.0)
+    {
+      break;
+    }
     const Status tried = meshCorresponding(shapes, correspondence, options, scale, attempt);
     if (tried.ok && (!found || attempt.source.rows() < meshes.source.rows()))
     {
@@ -1127,7 +1216,11 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       found = true;
     }
     status = found ? Status::success() : tried;
-    if (!automatic || (found && meshes.source.rows() <= budget))
+    if (found && (!automatic || meshes.source.rows() <= budget))
+    {
+      break;
+    }
+    if (!automatic && !found && scale == 1.0)
     {
       break;
     }
