@@ -25,6 +25,8 @@ struct StrainTarget
   const StrainField* strain = nullptr;
   /// Weight of the squared shear error (see shearWeight()).
   double shearWeight = 1.0;
+  /// Per cell (#C), the smallest corner area a configuration may give it; null means 0.
+  const Eigen::VectorXd* minimumCornerArea = nullptr;
 };
 
 /// Which tangent matrix evaluateObjective assembles.

@@ -19,6 +19,10 @@ constexpr double pi = 3.14159265358979323846;
 constexpr int maximumRefinementRounds = 40;
 /// Refinement gives up when the points outnumber the patch boundary this many times.
 constexpr size_t maximumGrowth = 12;
+/// At most this many chords dissect the outer boundary.
+constexpr int maximumChords = 6;
+/// A chord is taken when it is shorter than this fraction of the boundary it cuts off.
+constexpr double bottleneckRatio = 0.35;
 
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
 {
@@ -238,6 +242,26 @@ struct Cut
   int count;
 };
 
+/// The shortest-path-tree paths from end back to the tree's root in both shapes, as vertex ids
+/// and positions.
+void tracePaths(const ShapeMesh* meshes[2], const std::vector<int> (&parents)[2], int end,
+  Points paths[2], std::vector<int> pathIds[2])
+{
+  for (int s = 0; s < 2; ++s)
+  {
+    pathIds[s].clear();
+    for (int v = end; v != -1; v = parents[s][v])
+    {
+      pathIds[s].push_back(v);
+    }
+    paths[s].resize(static_cast<Eigen::Index>(pathIds[s].size()), 2);
+    for (size_t k = 0; k < pathIds[s].size(); ++k)
+    {
+      paths[s].row(static_cast<Eigen::Index>(k)) = meshes[s]->vertices.row(pathIds[s][k]);
+    }
+  }
+}
+
 /// Chooses a cut from a hole to the outer loop in both shapes: among the hole points
 /// holeCandidates and the outer points, the corresponding pair joined by the shortest interior
 /// edge paths (relative to each shape's size) that avoid blocked vertices; returns both paths
@@ -285,20 +309,85 @@ bool chooseCut(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2],
   {
     return false;
   }
-  for (int s = 0; s < 2; ++s)
+  tracePaths(meshes, bestParent, outerId, paths, pathIds);
+  return true;
+}
+
+/// Arc length from point 0 of the outer loop to each of its points, and the loop's length.
+std::vector<double> outerArcLengths(const ShapeMesh& mesh, double& perimeter)
+{
+  const int n = mesh.loopStart[1];
+  std::vector<double> arc(static_cast<size_t>(n), 0.0);
+  for (int v = 1; v < n; ++v)
   {
-    pathIds[s].clear();
-    for (int v = outerId; v != -1; v = bestParent[s][v])
+    arc[v] = arc[v - 1] + (mesh.vertices.row(v) - mesh.vertices.row(v - 1)).norm();
+  }
+  perimeter = arc[n - 1] + (mesh.vertices.row(0) - mesh.vertices.row(n - 1)).norm();
+  return arc;
+}
+
+/// Chooses a chord: an interior path between two outer-loop points, in both shapes, that is
+/// much shorter than the boundary it cuts off on either side (a bottleneck, where the paper
+/// dissects a concave shape). Returns false when no chord is shorter than maximumRatio times
+/// the boundary it separates in both shapes.
+bool chooseChord(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2],
+  const std::vector<std::vector<int>> neighbours[2], double maximumRatio, Points paths[2],
+  int& fromId, int& toId, std::vector<int> pathIds[2])
+{
+  constexpr int candidateCount = 24;
+  constexpr double minimumSeparation = 0.15; // of the perimeter, on both sides
+  const int n = meshes[0]->loopStart[1];
+  double perimeter[2];
+  const std::vector<double> arc[2] = { outerArcLengths(*meshes[0], perimeter[0]),
+    outerArcLengths(*meshes[1], perimeter[1]) };
+  double best = maximumRatio;
+  bool found = false;
+  std::vector<double> distance[2];
+  std::vector<int> parent[2];
+  std::vector<int> bestParent[2];
+  for (int c = 0; c < std::min(n, candidateCount); ++c)
+  {
+    const int a = (c * n) / std::min(n, candidateCount);
+    if ((*blocked[0])[a] || (*blocked[1])[a])
     {
-      pathIds[s].push_back(v);
+      continue;
     }
-    paths[s].resize(static_cast<Eigen::Index>(pathIds[s].size()), 2);
-    for (size_t k = 0; k < pathIds[s].size(); ++k)
+    for (int s = 0; s < 2; ++s)
     {
-      paths[s].row(static_cast<Eigen::Index>(k)) = meshes[s]->vertices.row(pathIds[s][k]);
+      shortestPaths(meshes[s]->vertices, neighbours[s], a, meshes[s]->boundaryCount, *blocked[s],
+        distance[s], parent[s]);
+    }
+    for (int b = 0; b < n; ++b)
+    {
+      if (b == a || (*blocked[0])[b] || (*blocked[1])[b])
+      {
+        continue;
+      }
+      double ratio = 0.0;
+      for (int s = 0; s < 2 && ratio < best; ++s)
+      {
+        const double along = std::abs(arc[s][b] - arc[s][a]);
+        const double separated = std::min(along, perimeter[s] - along);
+        ratio = separated < minimumSeparation * perimeter[s]
+          ? std::numeric_limits<double>::infinity()
+          : std::max(ratio, distance[s][b] / separated);
+      }
+      if (ratio < best)
+      {
+        best = ratio;
+        found = true;
+        fromId = b;
+        toId = a;
+        bestParent[0] = parent[0];
+        bestParent[1] = parent[1];
+      }
     }
   }
-  return true;
+  if (found)
+  {
+    tracePaths(meshes, bestParent, fromId, paths, pathIds);
+  }
+  return found;
 }
 
 using EdgeKey = std::pair<int, int>;
@@ -962,6 +1051,26 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
   std::vector<Eigen::Vector2d> cutPoints[2];
   std::vector<char> blocked[2] = { std::vector<char>(initial[0].vertices.rows(), 0),
     std::vector<char>(initial[1].vertices.rows(), 0) };
+  // A cut's points: both paths merged by arc length; their vertices blocked for later cuts.
+  auto addCut = [&](Cut cut, const Points (&paths)[2], const std::vector<int> (&pathIds)[2]) {
+    LoopPair merged;
+    appendMergedPolyline(paths[0], paths[1], merged);
+    cut.first = boundaryCount + static_cast<int>(cutPoints[0].size());
+    cut.count = static_cast<int>(merged.source.rows());
+    for (Eigen::Index k = 0; k < merged.source.rows(); ++k)
+    {
+      cutPoints[0].push_back(merged.source.row(k).transpose());
+      cutPoints[1].push_back(merged.target.row(k).transpose());
+    }
+    for (int s = 0; s < 2; ++s)
+    {
+      for (const int v : pathIds[s])
+      {
+        blocked[s][v] = 1;
+      }
+    }
+    cuts.push_back(cut);
+  };
   // Two cuts per hole, from about opposite points of it, so that every patch is a disk.
   constexpr int cutsPerHole = 2;
   constexpr int candidateCount = 16;
@@ -996,24 +1105,23 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
         return failure("no cut joins hole ", hole, " to the outer boundary in both shapes");
       }
       firstHolePoint = c == 0 ? cut.hole : firstHolePoint;
-      LoopPair merged;
-      appendMergedPolyline(paths[0], paths[1], merged);
-      cut.first = boundaryCount + static_cast<int>(cutPoints[0].size());
-      cut.count = static_cast<int>(merged.source.rows());
-      for (Eigen::Index k = 0; k < merged.source.rows(); ++k)
-      {
-        cutPoints[0].push_back(merged.source.row(k).transpose());
-        cutPoints[1].push_back(merged.target.row(k).transpose());
-      }
-      for (int s = 0; s < 2; ++s)
-      {
-        for (const int v : pathIds[s])
-        {
-          blocked[s][v] = 1;
-        }
-      }
-      cuts.push_back(cut);
+      addCut(cut, paths, pathIds);
     }
+  }
+  // Chords across bottlenecks of the outer boundary, so that concave shapes are dissected
+  // into less concave patches.
+  for (int chord = 0; chord < maximumChords; ++chord)
+  {
+    const ShapeMesh* pair[2] = { &initial[0], &initial[1] };
+    const std::vector<char>* block[2] = { &blocked[0], &blocked[1] };
+    Points paths[2];
+    std::vector<int> pathIds[2];
+    Cut cut;
+    if (!chooseChord(pair, block, neighbours, bottleneckRatio, paths, cut.outer, cut.hole, pathIds))
+    {
+      break;
+    }
+    addCut(cut, paths, pathIds);
   }
   const int cutCount = static_cast<int>(cutPoints[0].size());
   const int fixedCount = boundaryCount + cutCount;

@@ -32,12 +32,14 @@ double minCornerArea(const Points& V, const Cells& cells, Eigen::Index c)
   return smallest;
 }
 
-Eigen::Index countInvalidCells(const Points& V, const Cells& cells)
+Eigen::Index countInvalidCells(
+  const Points& V, const Cells& cells, const Eigen::VectorXd* minimumCornerArea)
 {
   Eigen::Index invalid = 0;
   for (Eigen::Index c = 0; c < cells.rows(); ++c)
   {
-    invalid += minCornerArea(V, cells, c) > 0.0 ? 0 : 1;
+    const double bound = minimumCornerArea ? (*minimumCornerArea)(c) : 0.0;
+    invalid += minCornerArea(V, cells, c) > bound ? 0 : 1;
   }
   return invalid;
 }

@@ -30,8 +30,10 @@ double signedCellArea(const Points& V, const Cells& cells, Eigen::Index c);
 /// a strictly convex counter-clockwise quadrilateral, i.e. when its FE map is invertible.
 double minCornerArea(const Points& V, const Cells& cells, Eigen::Index c);
 
-/// Number of cells of cells whose minCornerArea at V is not positive.
-Eigen::Index countInvalidCells(const Points& V, const Cells& cells);
+/// Number of cells whose minCornerArea at V is not above its bound: minimumCornerArea(c) when
+/// given (size #C), else 0.
+Eigen::Index countInvalidCells(
+  const Points& V, const Cells& cells, const Eigen::VectorXd* minimumCornerArea = nullptr);
 
 /// Length of the diagonal of the axis-aligned bounding box of V.
 double boundingBoxDiagonal(const Points& V);

@@ -11,6 +11,8 @@ namespace strainmorph
 namespace
 {
 constexpr int maximumBisections = 6;
+/// No frame may shrink a cell's corner below this fraction of its smaller endpoint one.
+constexpr double minimumCornerAreaFraction = 1e-4;
 
 Status checkOptions(const MorphOptions& options)
 {
@@ -77,7 +79,7 @@ Points warmStart(const Morph& morph, const FrameSolution* older, const FrameSolu
   {
     const double ratio = (t - previous.time) / (previous.time - older->time);
     Points guess = previous.local + ratio * (previous.local - older->local);
-    if (countInvalidCells(guess, morph.cells) == 0)
+    if (countInvalidCells(guess, morph.cells, &morph.minimumCornerArea) == 0)
     {
       return guess;
     }
@@ -92,7 +94,8 @@ FrameSolution solveAt(Morph& morph, const FrameSolution* older, const FrameSolut
   solution.time = t;
   solution.local = warmStart(morph, older, previous, t);
   const StrainField strain = interpolateStrains(morph.options.interpolation, morph.targetStrain, t);
-  const StrainTarget target{ &morph.geometry, &strain, shearWeight(morph.options.interpolation) };
+  const StrainTarget target{ &morph.geometry, &strain, shearWeight(morph.options.interpolation),
+    &morph.minimumCornerArea };
   NewtonOptions newton;
   newton.stepTolerance = morph.stepTolerance;
   newton.maximumIterations = morph.options.maximumIterations;
@@ -219,6 +222,12 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
   const Points targetLocal = toFrame(target, morph.targetFrame);
   morph.geometry = buildReferenceGeometry(sourceLocal, orientedCells);
   morph.targetStrain = quadratureStrains(morph.geometry, targetLocal);
+  morph.minimumCornerArea.resize(orientedCells.rows());
+  for (Eigen::Index c = 0; c < orientedCells.rows(); ++c)
+  {
+    morph.minimumCornerArea(c) = minimumCornerAreaFraction *
+      std::min(minCornerArea(sourceLocal, orientedCells, c), minCornerArea(targetLocal, orientedCells, c));
+  }
   morph.stepTolerance = options.tolerance * boundingBoxDiagonal(source);
   // A is held at the origin and B on the x axis: the three rigid-motion dofs.
   morph.workspace = makeNewtonWorkspace(

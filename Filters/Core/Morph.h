@@ -90,6 +90,9 @@ struct Morph
   ReferenceGeometry geometry;
   /// Target strain at every quadrature point, #Q by 3.
   StrainField targetStrain;
+  /// Per cell, the smallest corner area any frame may give it: a small fraction of the smaller
+  /// of its source and target ones, so that no frame comes near degenerate cells.
+  Eigen::VectorXd minimumCornerArea;
   double stepTolerance = 0.0;
   NewtonWorkspace workspace;
   /// Solution of each time step once solved.

@@ -119,7 +119,7 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     for (int halving = 0; halving <= maximumHalvings && !accepted; ++halving, alpha *= 0.5)
     {
       applyStep(V, step, alpha, workspace.dofs, trial);
-      if (countInvalidCells(trial, cells) > 0)
+      if (countInvalidCells(trial, cells, target.minimumCornerArea) > 0)
       {
         continue;
       }

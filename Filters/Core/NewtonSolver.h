@@ -64,8 +64,9 @@ struct NewtonWorkspace
 NewtonWorkspace makeNewtonWorkspace(
   const Cells& cells, Eigen::Index vertexCount, const std::vector<int>& fixedDofs);
 
-/// Minimizes W for target starting from V (#V by 2, every cell valid), which receives the
-/// result; fixed dofs keep their values. V stays valid whatever the outcome.
+/// Minimizes W for target starting from V (#V by 2, every cell valid: corner areas above
+/// target.minimumCornerArea), which receives the result; fixed dofs keep their values. V stays
+/// valid whatever the outcome.
 NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& options,
   NewtonWorkspace& workspace, Points& V);
 } // namespace strainmorph
