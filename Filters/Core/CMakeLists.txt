@@ -31,6 +31,6 @@ endfunction()
 
 strainmorph_add_core(strainmorph_core)
 if(BUILD_TESTING AND STRAINMORPH_SANITIZED_CORE_TESTS)
-  strainmorph_add_core(strainmorph_core_sanitized -O0 -g ${strainmorph_sanitizer_flags})
+  strainmorph_add_core(strainmorph_core_sanitized -O1 -g ${strainmorph_sanitizer_flags})
   target_link_options(strainmorph_core_sanitized PUBLIC ${strainmorph_sanitizer_flags})
 endif()

@@ -24,7 +24,7 @@ endfunction()
 strainmorph_add_core_tests(strainmorph_core_tests strainmorph_core)
 if(STRAINMORPH_SANITIZED_CORE_TESTS)
   strainmorph_add_core_tests(strainmorph_core_tests_sanitized strainmorph_core_sanitized
-    -O0 -g ${strainmorph_sanitizer_flags})
+    -O1 -g ${strainmorph_sanitizer_flags})
   set_tests_properties(strainmorph_core_tests_sanitized PROPERTIES
     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1")
 endif()
