@@ -19,6 +19,8 @@ constexpr double pi = 3.14159265358979323846;
 constexpr int maximumRefinementRounds = 40;
 /// Refinement gives up when the points outnumber the patch boundary this many times.
 constexpr size_t maximumGrowth = 12;
+/// Refinement gives up after this many rounds without fewer inverted triangles than before.
+constexpr int maximumStalledRounds = 6;
 /// At most this many chords dissect the outer boundary.
 constexpr int maximumChords = 6;
 /// A chord is taken when it is shorter than this fraction of the boundary it cuts off.
@@ -894,6 +896,8 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
   MeshPair ngonMesh;
   std::vector<int> invalid;
   size_t previousInvalid = std::numeric_limits<size_t>::max();
+  size_t fewestInvalid = previousInvalid;
+  int stalledRounds = 0;
   for (int round = 0; round < maximumRefinementRounds; ++round)
   {
     Points disk(static_cast<Eigen::Index>(points.size()), 2);
@@ -929,7 +933,13 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
     // Split the longest n-gon edge of each inverted triangle at its midpoint (once per edge);
     // when that stops reducing the inverted triangles, add their centroids instead.
     const bool centroids = invalid.size() >= previousInvalid;
+    stalledRounds = invalid.size() < fewestInvalid ? 0 : stalledRounds + 1;
+    fewestInvalid = std::min(fewestInvalid, invalid.size());
     previousInvalid = invalid.size();
+    if (stalledRounds == maximumStalledRounds)
+    {
+      break;
+    }
     std::set<EdgeKey> split;
     for (const int t : invalid)
     {
@@ -1231,15 +1241,27 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     result.target.row(v) = positions[1][v].transpose();
   }
 
+  // Optimization flips no cut edge, so that every triangle stays in its patch.
+  std::set<EdgeKey> patchBorders;
+  for (const Cut& cut : cuts)
+  {
+    int previous = cut.outer;
+    for (int k = 0; k < cut.count; ++k)
+    {
+      patchBorders.insert(edgeKey(previous, cut.first + k));
+      previous = cut.first + k;
+    }
+    patchBorders.insert(edgeKey(previous, cut.hole));
+  }
   if (options.optimize)
   {
     for (int pass = 0; pass < 4; ++pass)
     {
-      flipPass(result, {}, true);
+      flipPass(result, patchBorders, true);
       smooth(result.source, areaScale[0], result.triangles, boundaryCount);
       smooth(result.target, areaScale[1], result.triangles, boundaryCount);
     }
-    flipPass(result, {}, true);
+    flipPass(result, patchBorders, true);
   }
 
   meshes = IsomorphicMeshes{};
@@ -1252,8 +1274,8 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
   }
   meshes.anchorIds.assign(static_cast<size_t>(next), -1);
   std::copy(anchorIds.begin(), anchorIds.end(), meshes.anchorIds.begin());
-  meshes.patches = 1;
-  meshes.patchIds.assign(result.triangles.size(), 0);
+  meshes.patches = patch;
+  meshes.patchIds = patchIds;
   for (int s = 0; s < 2; ++s)
   {
     for (const Points& loop : shapes[s].loops)

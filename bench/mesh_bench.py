@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""Benchmark of vtkIsomorphicMeshFilter (prints figures; not a test).
+
+For the sample letter pairs and for random (smooth) star-shaped pairs of 1,000 boundary points:
+boundary points of each shape, Steiner points, triangles, patches, the minimum angle in each
+mesh and the time; "budget" is the target of at most 2 x (source + target boundary points).
+Run with /usr/bin/python3 and the build's package on PYTHONPATH.
+"""
+import math
+import pathlib
+import random
+import time
+
+from vtkmodules.vtkCommonCore import vtkPoints
+from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+
+from strainmorph import read_mesh, vtkIsomorphicMeshFilter
+
+DATA = pathlib.Path(__file__).resolve().parents[1] / "Data"
+PAIRS = ["OD", "DO", "CS", "SC", "PO", "PD", "AD", "AP", "BB", "ZC", "SZ"]
+
+
+def star(n, seed):
+    """A star-shaped outline of n points: radius 1 plus a few random harmonics."""
+    rng = random.Random(seed)
+    harmonics = [(rng.randint(2, 7), rng.uniform(0.05, 0.2), rng.uniform(0, 2 * math.pi)) for _ in range(3)]
+    points, polys = vtkPoints(), vtkCellArray()
+    polys.InsertNextCell(n)
+    for k in range(n):
+        angle = 2 * math.pi * k / n
+        r = 1.0 + sum(a * math.sin(m * angle + p) for m, a, p in harmonics)
+        polys.InsertCellPoint(points.InsertNextPoint(r * math.cos(2 * math.pi * k / n), r * math.sin(2 * math.pi * k / n), 0))
+    shape = vtkPolyData()
+    shape.SetPoints(points)
+    shape.SetPolys(polys)
+    return shape
+
+
+def measure(name, source, target):
+    alg = vtkIsomorphicMeshFilter()
+    alg.SetInputData(0, source)
+    alg.SetInputData(1, target)
+    start = time.perf_counter()
+    alg.Update()
+    elapsed = time.perf_counter() - start
+    mesh_s, mesh_t = alg.GetOutput(0), alg.GetOutput(1)
+    ns, nt = source.GetNumberOfPoints(), target.GetNumberOfPoints()
+    if mesh_s.GetNumberOfPoints() == 0:
+        print(f"{name:>10} {ns:6d} {nt:6d}   failed ({elapsed:.3f} s)")
+        return
+    fields_s, fields_t = mesh_s.GetFieldData(), mesh_t.GetFieldData()
+    points = mesh_s.GetNumberOfPoints()
+    print(f"{name:>10} {ns:6d} {nt:6d} {points:7d} {2 * (ns + nt):7d} {fields_s.GetArray('SteinerPoints').GetValue(0):8d} "
+          f"{mesh_s.GetNumberOfCells():9d} {fields_s.GetArray('Patches').GetValue(0):7d} "
+          f"{fields_s.GetArray('MinimumAngle').GetValue(0):7.1f} {fields_t.GetArray('MinimumAngle').GetValue(0):7.1f} {elapsed:8.3f}")
+
+
+def main():
+    print(f"{'pair':>10} {'bnd_s':>6} {'bnd_t':>6} {'points':>7} {'budget':>7} {'steiner':>8} {'triangles':>9} "
+          f"{'patches':>7} {'angle_s':>7} {'angle_t':>7} {'time_s':>8}")
+    # Discard the first run's one-off costs (library loading).
+    alg = vtkIsomorphicMeshFilter()
+    alg.SetInputData(0, star(20, 0))
+    alg.SetInputData(1, star(20, 1))
+    alg.Update()
+    for pair in PAIRS:
+        measure(f"{pair[0]} -> {pair[1]}", read_mesh(DATA / f"letter_{pair[0]}.vtp"), read_mesh(DATA / f"letter_{pair[1]}.vtp"))
+    for seed in range(3):
+        measure(f"star1000 {seed}", star(1000, 2 * seed), star(1000, 2 * seed + 1))
+
+
+if __name__ == "__main__":
+    main()

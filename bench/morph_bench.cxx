@@ -1,0 +1,155 @@
+// Benchmark of the strain-field morph on the bent bar at several sizes (prints figures; not a
+// test). Usage: strainmorph_morph_bench [largest vertex count, default 20000]
+#include "Morph.h"
+
+#include <Eigen/SparseCholesky>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+using namespace strainmorph;
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point since)
+{
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+/// The 1 x 8 bar with nx by ny triangle pairs and its image bent into a half ring.
+void bentBar(int nx, int ny, Points& source, Points& target, Cells& cells)
+{
+  constexpr double pi = 3.14159265358979323846;
+  source.resize((nx + 1) * (ny + 1), 2);
+  target.resize(source.rows(), 2);
+  for (int j = 0; j <= ny; ++j)
+  {
+    for (int i = 0; i <= nx; ++i)
+    {
+      const double x = 8.0 * i / nx, y = static_cast<double>(j) / ny - 0.5;
+      const int v = j * (nx + 1) + i;
+      source.row(v) << x, y;
+      target.row(v) << (8.0 / pi - y) * std::cos(pi * x / 8.0), (8.0 / pi - y) * std::sin(pi * x / 8.0);
+    }
+  }
+  cells.resize(2 * nx * ny, 4);
+  int c = 0;
+  for (int j = 0; j < ny; ++j)
+  {
+    for (int i = 0; i < nx; ++i)
+    {
+      const int a = j * (nx + 1) + i, b = a + 1, d = a + nx + 1, e = d + 1;
+      cells.row(c++) << a, b, e, -1;
+      cells.row(c++) << a, e, d, -1;
+    }
+  }
+}
+
+double peakMegabytes()
+{
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+  {
+    if (line.rfind("VmHWM:", 0) == 0)
+    {
+      return std::atof(line.c_str() + 6) / 1024.0;
+    }
+  }
+  return 0.0;
+}
+
+void run(int nx, int ny, int frames)
+{
+  Points source, target;
+  Cells cells;
+  bentBar(nx, ny, source, target, cells);
+  MorphOptions options;
+  options.numberOfTimeSteps = frames;
+  Morph morph;
+  if (!createMorph(source, target, cells, options, morph).ok)
+  {
+    std::printf("setup failed\n");
+    return;
+  }
+  const auto start = Clock::now();
+  int iterations = 0;
+  double residual = 0.0;
+  for (int k = 0; k < frames; ++k)
+  {
+    const Frame frame = morphFrame(morph, stepTime(morph, k));
+    iterations += frame.iterations;
+    residual = std::max(residual, frame.residual);
+  }
+  const double total = seconds(start);
+
+  // One full Newton step on the same mesh: assembly, factorization, solve.
+  const StrainField strain = interpolateStrains(options.interpolation, morph.targetStrain, 0.5);
+  const StrainTarget problem{ &morph.geometry, &strain, shearWeight(options.interpolation),
+    &morph.minimumCornerArea };
+  const Points& middle = morph.steps[frames / 2]->local; // solved above
+  Eigen::VectorXd gradient;
+  const auto stepStart = Clock::now();
+  evaluateObjective(problem, middle, morph.workspace.dofs, &gradient, TangentKind::Exact,
+    &morph.workspace.pattern);
+  const double assembly = seconds(stepStart);
+  const auto factorStart = Clock::now();
+  morph.workspace.factorization->factorize(morph.workspace.pattern.matrix);
+  const double factorization = seconds(factorStart);
+  const auto solveStart = Clock::now();
+  const Eigen::VectorXd step = morph.workspace.factorization->solve(gradient);
+  const double solve = seconds(solveStart);
+  const double newtonStep = assembly + factorization + solve;
+
+  options.method = MorphMethod::LinearVertex;
+  Morph linear;
+  createMorph(source, target, cells, options, linear);
+  const auto linearStart = Clock::now();
+  for (int k = 0; k < frames; ++k)
+  {
+    morphFrame(linear, stepTime(linear, k));
+  }
+  const double linearTotal = seconds(linearStart);
+
+  const double perFrame = total / (frames - 2);
+  std::printf("%9ld %6d %9.4f %11.6f %12.3g %7.2f %10.3g %9.3g %9.3g %9.3g %8.2f %8.1f %9.3g\n",
+    static_cast<long>(source.rows()), frames, total, perFrame,
+    source.rows() * (frames - 2) / total, static_cast<double>(iterations) / (frames - 2), residual,
+    assembly, factorization, solve, perFrame / newtonStep, peakMegabytes(),
+    (linearTotal / frames) / perFrame);
+  (void)step;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  const long largest = argc > 1 ? std::atol(argv[1]) : 20000;
+  std::printf("bent bar 1 x 8 into a half ring, Modified interpolation, tolerance 1e-6 x diagonal\n");
+  std::printf("%9s %6s %9s %11s %12s %7s %10s %9s %9s %9s %8s %8s %9s\n", "vertices", "frames",
+    "total_s", "s/frame", "vtx-frm/s", "it/frm", "max_W", "assem_s", "factor_s", "solve_s",
+    "frm/step", "peak_MB", "lin/frm");
+  run(22, 4, 180); // the paper's size: 115 vertices, 180 frames
+  for (const auto [nx, ny] : { std::pair{ 32, 2 }, std::pair{ 100, 9 }, std::pair{ 316, 31 },
+         std::pair{ 1000, 99 } })
+  {
+    if (static_cast<long>(nx + 1) * (ny + 1) > largest)
+    {
+      break;
+    }
+    for (const int frames : { 31, 301 })
+    {
+      if (frames == 301 && static_cast<long>(nx + 1) * (ny + 1) > 20000)
+      {
+        continue;
+      }
+      run(nx, ny, frames);
+    }
+  }
+  return 0;
+}
