@@ -150,6 +150,10 @@ TEST_CASE("isomorphic meshes of shapes with holes keep the holes", "[isomorphic]
     const IsomorphicMeshes meshes = mesh(a, b);
     checkMeshes(a, b, meshes);
     checkMorph(meshes);
+    // Two cuts per hole: a ring falls into two patches, a shape with two holes into three.
+    CHECK(meshes.patches == static_cast<int>(a.loops.size()));
+    std::set<int> used(meshes.patchIds.begin(), meshes.patchIds.end());
+    CHECK(static_cast<int>(used.size()) == meshes.patches);
   }
 }
 
