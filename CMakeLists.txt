@@ -53,6 +53,16 @@ else()
     BUILD_STATIC OFF
     INSTALL_HEADERS OFF)
   add_subdirectory(Python)
+
+  paraview_plugin_scan(
+    PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
+    PROVIDES_PLUGINS strainmorph_plugins
+    ENABLE_BY_DEFAULT ON
+    HIDE_PLUGINS_FROM_CACHE ON)
+  paraview_plugin_build(
+    PLUGINS ${strainmorph_plugins}
+    LIBRARY_SUBDIRECTORY "paraview-5.11/plugins"
+    AUTOLOAD ${strainmorph_plugins})
 endif()
 
 if(BUILD_TESTING)

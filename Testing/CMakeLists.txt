@@ -1,4 +1,5 @@
 add_subdirectory(Core)
 if(NOT STRAINMORPH_CORE_ONLY)
   add_subdirectory(Python)
+  add_subdirectory(ParaView)
 endif()

@@ -1,0 +1,15 @@
+# The plugin in ParaView's own Python front ends (no X server needed to load and update).
+find_program(STRAINMORPH_PVPYTHON pvpython PATHS /usr/bin REQUIRED)
+find_program(STRAINMORPH_PVBATCH pvbatch PATHS /usr/bin REQUIRED)
+set(strainmorph_plugin_file
+  "${CMAKE_BINARY_DIR}/lib/paraview-5.11/plugins/StrainMorphPlugin/StrainMorphPlugin.so")
+foreach(front pvpython pvbatch)
+  string(TOUPPER "${front}" front_upper)
+  set(output "${CMAKE_CURRENT_BINARY_DIR}/${front}")
+  file(MAKE_DIRECTORY "${output}")
+  add_test(NAME paraview_plugin_${front}
+    COMMAND ${STRAINMORPH_${front_upper}} ${CMAKE_CURRENT_SOURCE_DIR}/test_plugin.py
+      ${strainmorph_plugin_file} ${PROJECT_SOURCE_DIR}/Data ${output})
+  set_tests_properties(paraview_plugin_${front} PROPERTIES
+    PASS_REGULAR_EXPRESSION "plugin test passed")
+endforeach()
