@@ -259,13 +259,6 @@ void appendMergedPolyline(const Points& source, const Points& target, LoopPair& 
 
 namespace
 {
-template <typename... Parts>
-Status failure(const Parts&... parts)
-{
-  std::ostringstream message;
-  (message << ... << parts);
-  return Status::failure(message.str());
-}
 } // namespace
 
 Status correspondBoundaries(
@@ -274,7 +267,7 @@ Status correspondBoundaries(
   const size_t loopCount = source.loops.size();
   if (target.loops.size() != loopCount)
   {
-    return failure("the source has ", loopCount - 1, " holes but the target has ",
+    return failureOf("the source has ", loopCount - 1, " holes but the target has ",
       target.loops.size() - 1, "; shapes with different numbers of holes are not supported yet");
   }
   // Anchor id -> (loop, point) on each shape.
@@ -290,7 +283,7 @@ Status correspondBoundaries(
         const int id = shape->anchors[l][i];
         if (id >= 0 && !anchors->emplace(id, Location(static_cast<int>(l), i)).second)
         {
-          return failure("anchor id ", id, " appears twice on the ", name, " shape");
+          return failureOf("anchor id ", id, " appears twice on the ", name, " shape");
         }
       }
     }
@@ -302,7 +295,7 @@ Status correspondBoundaries(
     {
       if (!other->count(id))
       {
-        return failure("anchor id ", id, " is on the ", name, " shape only");
+        return failureOf("anchor id ", id, " is on the ", name, " shape only");
       }
     }
   }
@@ -323,7 +316,7 @@ Status correspondBoundaries(
     if ((location.first == 0) != (other == 0) ||
       (partner[location.first] >= 0 && partner[location.first] != other))
     {
-      return failure("anchors of source loop ", location.first,
+      return failureOf("anchors of source loop ", location.first,
         " lie on different loops of the target (anchor id ", id, ")");
     }
     partner[location.first] = other;
@@ -395,7 +388,7 @@ Status correspondBoundaries(
     }
     if (anchors.size() > 2 && descents > 1)
     {
-      return failure("anchors are in a different order along the boundary of the source and of "
+      return failureOf("anchors are in a different order along the boundary of the source and of "
                      "the target (loop ", l, ")");
     }
     correspondence.loops.push_back(pairLoops(sourceLoop, targetLoop, anchors));

@@ -548,12 +548,12 @@ std::vector<Disk> splitIntoPatches(const ShapeMesh& mesh)
 /// triangle that contains it.
 Eigen::Vector2d mapBack(const TriangleLocator& locator, const Disk& disk, const Eigen::Vector2d& p)
 {
+  // A point outside the embedding by rounding only gets the nearest triangle's clamped
+  // coordinates, which is as good.
   Eigen::Vector3d w;
-  // Outside the embedding only by rounding: the nearest triangle's clamped coordinates do.
-  const int found = locator.locate(p, w);
-  (void)found;
+  locator.locate(p, w);
+  const int t = locator.lastTriangle();
   Eigen::Vector2d q = Eigen::Vector2d::Zero();
-  int t = locator.lastTriangle();
   for (int k = 0; k < 3; ++k)
   {
     q += w(k) * disk.vertices.row(disk.triangles(t, k)).transpose();
@@ -657,13 +657,6 @@ int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve)
   return flips;
 }
 
-template <typename... Parts>
-Status failure(const Parts&... parts)
-{
-  std::ostringstream message;
-  (message << ... << parts);
-  return Status::failure(message.str());
-}
 
 /// Interior point spacing for a shape: the requested one, else about as many interior points
 /// as boundary points, never finer than the boundary spacing.
@@ -767,7 +760,7 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
     }
     if (!embeddings[s].allFinite() || folded > 0)
     {
-      return failure("internal error: the mean-value parameterization of a ",
+      return failureOf("internal error: the mean-value parameterization of a ",
         s == 0 ? "source" : "target", " patch folds ", folded, " of its ",
         disks[s].triangles.rows(), " triangles");
     }
@@ -980,7 +973,7 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
   }
   if (!invalid.empty())
   {
-    return failure("could not make valid isomorphic meshes: ", invalid.size(),
+    return failureOf("could not make valid isomorphic meshes: ", invalid.size(),
       " triangles stay inverted after refinement; shapes this different in their concavities "
       "need a dissection into several patches, which this version does not make yet");
   }
@@ -1112,7 +1105,7 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
       if (!chooseCut(pair, block, candidates, neighbours, paths, cut.outer, cut.hole, pathIds) &&
         !chooseCut(pair, block, everyPoint, neighbours, paths, cut.outer, cut.hole, pathIds))
       {
-        return failure("no cut joins hole ", hole, " to the outer boundary in both shapes");
+        return failureOf("no cut joins hole ", hole, " to the outer boundary in both shapes");
       }
       firstHolePoint = c == 0 ? cut.hole : firstHolePoint;
       addCut(cut, paths, pathIds);
@@ -1182,7 +1175,7 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     {
       if (patchDisks[s][p].walk.empty())
       {
-        return failure("internal error: a patch of the ", s == 0 ? "source" : "target",
+        return failureOf("internal error: a patch of the ", s == 0 ? "source" : "target",
           " shape is not a disk");
       }
       std::vector<int> key;
@@ -1195,7 +1188,7 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
   }
   if (patchKeys[0].size() != patchKeys[1].size())
   {
-    return failure("internal error: the cuts split the shapes into ", patchKeys[0].size(),
+    return failureOf("internal error: the cuts split the shapes into ", patchKeys[0].size(),
       " and ", patchKeys[1].size(), " patches");
   }
 
@@ -1220,17 +1213,15 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     const auto match = patchKeys[1].find(key);
     if (match == patchKeys[1].end())
     {
-      return failure("internal error: a source patch has no counterpart in the target");
+      return failureOf("internal error: a source patch has no counterpart in the target");
     }
     const Disk disks[2] = { patchDisks[0][sourcePatch], patchDisks[1][match->second] };
-    const size_t before = result.triangles.size();
     const Status status = meshPatchPair(disks, options, areaScale, positions, result.triangles);
     if (!status.ok)
     {
       return status;
     }
     patchIds.resize(result.triangles.size(), patch++);
-    (void)before;
   }
   const int next = static_cast<int>(positions[0].size());
   result.source.resize(next, 2);
@@ -1296,12 +1287,12 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
 {
   if (!(options.targetEdgeLength >= 0.0) || !std::isfinite(options.targetEdgeLength))
   {
-    return failure("the target edge length must be 0 (automatic) or positive, not ",
+    return failureOf("the target edge length must be 0 (automatic) or positive, not ",
       options.targetEdgeLength);
   }
   if (!(options.mergeThreshold >= 0.0 && options.mergeThreshold <= 1.0))
   {
-    return failure("the merge threshold must lie in [0, 1], not ", options.mergeThreshold);
+    return failureOf("the merge threshold must lie in [0, 1], not ", options.mergeThreshold);
   }
   Shape shapes[2] = { sourceShape, targetShape };
   for (int s = 0; s < 2; ++s)

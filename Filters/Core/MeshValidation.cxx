@@ -12,19 +12,12 @@ namespace strainmorph
 {
 namespace
 {
-template <typename... Parts>
-Status failure(const Parts&... parts)
-{
-  std::ostringstream message;
-  (message << ... << parts);
-  return Status::failure(message.str());
-}
 
 Status checkIds(const Cells& cells, Eigen::Index vertexCount)
 {
   if (cells.rows() == 0)
   {
-    return failure("the meshes have no cells");
+    return failureOf("the meshes have no cells");
   }
   for (Eigen::Index c = 0; c < cells.rows(); ++c)
   {
@@ -33,14 +26,14 @@ Status checkIds(const Cells& cells, Eigen::Index vertexCount)
     {
       if (cells(c, k) < 0 || cells(c, k) >= vertexCount)
       {
-        return failure("cell ", c, " refers to point ", cells(c, k), " but there are ",
+        return failureOf("cell ", c, " refers to point ", cells(c, k), " but there are ",
           vertexCount, " points");
       }
       for (int m = 0; m < k; ++m)
       {
         if (cells(c, m) == cells(c, k))
         {
-          return failure("cell ", c, " uses point ", cells(c, k), " twice");
+          return failureOf("cell ", c, " uses point ", cells(c, k), " twice");
         }
       }
     }
@@ -54,7 +47,7 @@ Status checkFinite(const Points& V, const char* name)
   {
     if (!V.row(v).allFinite())
     {
-      return failure(name, " point ", v, " has a non-finite coordinate");
+      return failureOf(name, " point ", v, " has a non-finite coordinate");
     }
   }
   return Status::success();
@@ -95,7 +88,7 @@ Status checkConnected(const Cells& cells, Eigen::Index vertexCount)
   {
     if (!used[v])
     {
-      return failure("point ", v, " is not used by any cell");
+      return failureOf("point ", v, " is not used by any cell");
     }
   }
   int pieces = 0;
@@ -105,7 +98,7 @@ Status checkConnected(const Cells& cells, Eigen::Index vertexCount)
   }
   if (pieces > 1)
   {
-    return failure("the mesh falls into ", pieces,
+    return failureOf("the mesh falls into ", pieces,
       " pieces that share no edge; a morph needs one edge-connected mesh");
   }
   return Status::success();
@@ -134,9 +127,9 @@ Status checkShape(const Points& V, const Cells& cells, Eigen::Index c, int orien
   }
   if (std::abs(signedCellArea(V, cells, c)) <= areaScale)
   {
-    return failure(name, " cell ", c, " is degenerate (zero area)");
+    return failureOf(name, " cell ", c, " is degenerate (zero area)");
   }
-  return failure(name, " cell ", c, " is not strictly convex (a quadrilateral must be)");
+  return failureOf(name, " cell ", c, " is not strictly convex (a quadrilateral must be)");
 }
 } // namespace
 
@@ -145,7 +138,7 @@ Status validateMeshPair(
 {
   if (source.rows() != target.rows())
   {
-    return failure("source has ", source.rows(), " points but target has ", target.rows());
+    return failureOf("source has ", source.rows(), " points but target has ", target.rows());
   }
   // In order: each check relies on the ones before it (ids in range before connectivity).
   Status status = checkIds(cells, source.rows());
@@ -178,12 +171,12 @@ Status validateMeshPair(
     }
     if (s != meshOrientation)
     {
-      return failure("source cell ", c, " is oriented opposite to cell 0: the source mesh folds "
+      return failureOf("source cell ", c, " is oriented opposite to cell 0: the source mesh folds "
                                        "over itself or is not consistently ordered");
     }
     if (t != s)
     {
-      return failure("cell ", c, " is reversed (mirrored) between source and target");
+      return failureOf("cell ", c, " is reversed (mirrored) between source and target");
     }
   }
   orientedCells = cells;

@@ -5,6 +5,7 @@
 #ifndef strainmorph_Status_h
 #define strainmorph_Status_h
 
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -19,6 +20,15 @@ struct Status
   static Status success() { return {}; }
   static Status failure(std::string message) { return { false, std::move(message) }; }
 };
+
+/// A failure whose message is parts streamed one after the other.
+template <typename... Parts>
+Status failureOf(const Parts&... parts)
+{
+  std::ostringstream message;
+  (message << ... << parts);
+  return Status::failure(message.str());
+}
 } // namespace strainmorph
 
 #endif
