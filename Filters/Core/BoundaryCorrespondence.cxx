@@ -257,10 +257,6 @@ void appendMergedPolyline(const Points& source, const Points& target, LoopPair& 
   }
 }
 
-namespace
-{
-} // namespace
-
 Status correspondBoundaries(
   const Shape& source, const Shape& target, BoundaryCorrespondence& correspondence)
 {
