@@ -9,6 +9,7 @@ The VTK filters are wrapped C++; this package re-exports them with helpers for s
 import vtkmodules.vtkCommonExecutionModel  # noqa: F401  (the filters' base classes)
 
 from .StrainMorphFilters import vtkIsomorphicMeshFilter, vtkStrainInterpolationMorph
+from .curves import plot_strain_curves, strain_curves
 from .series import (
     INTERPOLATIONS,
     METHODS,
@@ -28,7 +29,9 @@ __all__ = [
     "is_isomorphic_pair",
     "isomorphic_meshes",
     "morph",
+    "plot_strain_curves",
     "read_mesh",
+    "strain_curves",
     "time_steps",
     "vtkIsomorphicMeshFilter",
     "vtkStrainInterpolationMorph",

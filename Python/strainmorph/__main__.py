@@ -10,6 +10,7 @@ from typing import List, Optional
 
 from vtkmodules.vtkCommonCore import vtkCommand, vtkLogger, vtkOutputWindow, vtkStringOutputWindow
 
+from .curves import plot_strain_curves, strain_curves
 from .series import (
     INTERPOLATIONS,
     METHODS,
@@ -48,6 +49,9 @@ def _parser() -> argparse.ArgumentParser:
                         help="point ids of the translation and rotation references (-1 = automatic)")
     parser.add_argument("--tolerance", type=float, default=1e-6,
                         help="Newton step tolerance relative to the bounding-box diagonal (default 1e-6)")
+    parser.add_argument("--plot", metavar="FILE",
+                        help="also write the strain-versus-time curves of a few cells, strain-field "
+                        "and linear-vertex side by side (the paper's Figure 3), as an image")
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
     return parser
 
@@ -93,12 +97,30 @@ def main(argv: Optional[List[str]] = None) -> int:
                   f"residual W = {residual:.3e}{note}", flush=True)
 
         written = write_series(alg, args.output, progress=report)
+        if args.plot:
+            _plot(source, target, args)
     except MorphError as error:
         print(f"strainmorph: error: {error}", file=sys.stderr)
         return 1
     if not args.quiet:
         print(f"wrote {args.output} ({len(written)} frames)")
     return 0
+
+
+def _plot(source, target, args) -> None:
+    """The Figure 3 plot: the cells whose epsilon_x changes most, least and in between."""
+    panels = {}
+    for method in ("strain-field", "linear-vertex"):
+        alg = morph(source, target, frames=args.frames, interpolation=args.interpolation,
+                    method=method, reference=args.reference, tolerance=args.tolerance)
+        if not panels:
+            final = strain_curves(alg, range(source.GetNumberOfCells()))["epsilon_x"][-1]
+            order = final.argsort()
+            cells = sorted({int(order[0]), int(order[len(order) // 2]), int(order[-1])})
+        panels[method] = strain_curves(alg, cells)
+    plot_strain_curves(panels, cells, args.plot)
+    if not args.quiet:
+        print(f"wrote {args.plot}")
 
 
 if __name__ == "__main__":

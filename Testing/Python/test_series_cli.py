@@ -54,6 +54,25 @@ def test_cli_morphs_the_bar(data, tmp_path):
     assert len(entries) == 9 and all(path.is_file() for _, path in entries)
 
 
+def test_strain_curves_are_monotone_for_the_bar_and_not_for_linear_vertex(data):
+    source, target = read_mesh(data / "bar_source.vtu"), read_mesh(data / "bar_target.vtu")
+    cells = [0, 20, 40, 63]
+    strain = strainmorph.strain_curves(morph(source, target, frames=11), cells)
+    linear = strainmorph.strain_curves(morph(source, target, frames=11, method="linear-vertex"), cells)
+    assert strain["time"].tolist() == [k / 10 for k in range(11)]
+    assert strain["epsilon_x"].shape == (11, len(cells))
+    for curves, monotone in ((strain, True), (linear, False)):
+        steps = np.diff(curves["epsilon_x"], axis=0) * np.sign(curves["epsilon_x"][-1])
+        assert (steps.min(axis=0) >= -1e-3 * np.abs(curves["epsilon_x"]).max()).all() == monotone
+
+
+def test_cli_plot(data, tmp_path):
+    result = run_cli(data / "bar_source.vtu", data / "bar_target.vtu", "-o", tmp_path / "bar.pvd",
+                     "--frames", "7", "--plot", tmp_path / "curves.png", "--quiet")
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / "curves.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
 def test_cli_meshes_and_morphs_two_outlines(data, tmp_path):
     result = run_cli(data / "letter_O.vtp", data / "letter_D.vtp", "-o", tmp_path / "od.pvd", "--frames", "5")
     assert result.returncode == 0, result.stderr
