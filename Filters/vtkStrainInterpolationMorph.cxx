@@ -233,7 +233,17 @@ int vtkStrainInterpolationMorph::RequestData(
     vtkWarningMacro(<< "requested time " << t << " is outside [0, 1]; clamped");
     t = std::clamp(t, 0.0, 1.0);
   }
-  const strainmorph::Frame frame = strainmorph::morphFrame(internal.Morph, t);
+  const strainmorph::Frame frame =
+    strainmorph::morphFrame(internal.Morph, t, [this](double fraction) {
+      this->UpdateProgress(fraction);
+      return !this->GetAbortExecute();
+    });
+  if (frame.aborted)
+  {
+    // The output carries no DATA_TIME_STEP, so the pipeline asks again next time.
+    vtkWarningMacro(<< "aborted at t = " << t << "; the frames solved so far are kept");
+    return 1;
+  }
   if (!frame.converged)
   {
     vtkWarningMacro(<< "the frame at t = " << t << " did not converge: residual W = "

@@ -149,37 +149,60 @@ FrameSolution advance(Morph& morph, const FrameSolution* older, const FrameSolut
   return current;
 }
 
-const FrameSolution& solvedStep(Morph& morph, int step)
+/// Reports progress; false when the callback asks to abort.
+bool report(const ProgressCallback& progress, int done, int needed)
 {
+  return !progress || progress(needed > 0 ? static_cast<double>(done) / needed : 1.0);
+}
+
+/// Solves the steps up to step in order; null when progress aborts. extra counts further solves
+/// the request needs after these (for the progress fraction).
+const FrameSolution* solvedStep(Morph& morph, int step, const ProgressCallback& progress, int extra)
+{
+  int needed = extra;
+  for (int k = 1; k <= step; ++k)
+  {
+    needed += morph.steps[k] ? 0 : 1;
+  }
+  int done = 0;
   for (int k = 1; k <= step; ++k)
   {
     if (!morph.steps[k])
     {
+      if (!report(progress, done, needed))
+      {
+        return nullptr;
+      }
       const FrameSolution* older = k >= 2 ? &*morph.steps[k - 2] : nullptr;
       morph.steps[k] = advance(morph, older, *morph.steps[k - 1], stepTime(morph, k));
+      ++done;
     }
   }
-  return *morph.steps[step];
+  return report(progress, done, needed) ? &*morph.steps[step] : nullptr;
 }
 
-/// The solution at t, from the cache or solved now.
-const FrameSolution& solution(Morph& morph, double t)
+/// The solution at t, from the cache or solved now; null when progress aborts.
+const FrameSolution* solution(Morph& morph, double t, const ProgressCallback& progress)
 {
   const int last = morph.options.numberOfTimeSteps - 1;
   const double scaled = t * last;
   const int below = std::min(last, static_cast<int>(std::floor(scaled)));
   if (scaled - below <= 1e-9 * last)
   {
-    return solvedStep(morph, below);
+    return solvedStep(morph, below, progress, 0);
   }
   const auto cached = morph.offStepFrames.find(t);
   if (cached != morph.offStepFrames.end())
   {
-    return cached->second;
+    return &cached->second;
   }
-  const FrameSolution& previous = solvedStep(morph, below);
+  const FrameSolution* previous = solvedStep(morph, below, progress, 1);
+  if (!previous)
+  {
+    return nullptr;
+  }
   const FrameSolution* older = below >= 1 ? &*morph.steps[below - 1] : nullptr;
-  return morph.offStepFrames.emplace(t, advance(morph, older, previous, t)).first->second;
+  return &morph.offStepFrames.emplace(t, advance(morph, older, *previous, t)).first->second;
 }
 
 StrainField interpolatedTarget(const Morph& morph, double t)
@@ -245,7 +268,7 @@ double stepTime(const Morph& morph, int step)
   return static_cast<double>(step) / (morph.options.numberOfTimeSteps - 1);
 }
 
-Frame morphFrame(Morph& morph, double t)
+Frame morphFrame(Morph& morph, double t, const ProgressCallback& progress)
 {
   t = std::clamp(t, 0.0, 1.0);
   Frame frame;
@@ -260,12 +283,17 @@ Frame morphFrame(Morph& morph, double t)
   }
   else
   {
-    const FrameSolution& solved = solution(morph, t);
+    const FrameSolution* solved = solution(morph, t, progress);
+    if (!solved)
+    {
+      frame.aborted = true;
+      return frame;
+    }
     frame.positions =
-      fromFrame(solved.local, interpolateFrame(morph.sourceFrame, morph.targetFrame, t));
-    frame.iterations = solved.iterations;
-    frame.residual = solved.residual;
-    frame.converged = solved.converged;
+      fromFrame(solved->local, interpolateFrame(morph.sourceFrame, morph.targetFrame, t));
+    frame.iterations = solved->iterations;
+    frame.residual = solved->residual;
+    frame.converged = solved->converged;
   }
   frame.cellStrain = cellStrains(morph.geometry, frame.positions);
   frame.invalidCells = countInvalidCells(frame.positions, morph.cells);

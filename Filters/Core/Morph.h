@@ -13,6 +13,7 @@
 #include "RigidMotion.h"
 #include "Status.h"
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <vector>
@@ -73,7 +74,13 @@ struct Frame
   bool converged = true;
   /// Cells that are inverted or degenerate (only LinearVertex can produce them).
   Eigen::Index invalidCells = 0;
+  /// The request was aborted by its progress callback; the frame is empty.
+  bool aborted = false;
 };
+
+/// Called with the fraction (0 to 1) of the solves a request needs that are done; returning
+/// false aborts the request (frames solved so far stay cached).
+using ProgressCallback = std::function<bool(double)>;
 
 /// Setup and solver state of one morph.
 struct Morph
@@ -112,7 +119,8 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
 double stepTime(const Morph& morph, int step);
 
 /// The frame at time t (clamped to [0, 1]); t = 0 and t = 1 return source and target exactly.
-Frame morphFrame(Morph& morph, double t);
+/// progress, when given, hears of each frame solved for this request and may abort it.
+Frame morphFrame(Morph& morph, double t, const ProgressCallback& progress = {});
 } // namespace strainmorph
 
 #endif

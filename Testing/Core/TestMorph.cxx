@@ -241,6 +241,35 @@ TEST_CASE("frames requested in any order equal the sequential ones and are solve
   CHECK(countInvalidCells(between.positions, pair.cells) == 0);
 }
 
+TEST_CASE("progress is reported per solved frame and can abort a request", "[morph]")
+{
+  const MeshPair pair = bentBar(16, 2, CellKind::Triangles);
+  MorphOptions options;
+  options.numberOfTimeSteps = 9;
+  Morph morph = makeMorph(pair, options);
+  std::vector<double> fractions;
+  const Frame aborted = morphFrame(morph, stepTime(morph, 7), [&](double fraction) {
+    fractions.push_back(fraction);
+    return fractions.size() < 4; // abort before the fourth solve
+  });
+  CHECK(aborted.aborted);
+  CHECK(aborted.positions.rows() == 0);
+  CHECK(morph.framesSolved == 3);
+  CHECK(fractions == std::vector<double>{ 0.0, 1.0 / 7.0, 2.0 / 7.0, 3.0 / 7.0 });
+
+  // The request again completes from the cached frames and equals a sequential run.
+  fractions.clear();
+  const Frame resumed = morphFrame(morph, stepTime(morph, 7), [&](double fraction) {
+    fractions.push_back(fraction);
+    return true;
+  });
+  CHECK_FALSE(resumed.aborted);
+  CHECK(fractions.size() == 5);
+  CHECK(fractions.back() == 1.0);
+  Morph sequential = makeMorph(pair, options);
+  CHECK(resumed.positions == allFrames(sequential)[7].positions);
+}
+
 TEST_CASE("PrincipalStretch shapes do not depend on the reference points", "[morph]")
 {
   for (const MeshPair& pair : { bentBar(16, 2, CellKind::Triangles),

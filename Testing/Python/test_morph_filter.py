@@ -97,6 +97,34 @@ def test_time_between_steps_gets_its_own_frame(bar):
     assert np.array_equal(points_of(frame(alg, 0.3)), mid)
 
 
+def test_progress_events_and_abort(bar, messages):
+    from vtkmodules.vtkCommonCore import vtkCommand
+
+    alg = morph(*bar, frames=9)
+    seen = []
+    abort_at = [3]  # abort once, at the third progress event
+
+    def on_progress(caller, _event):
+        seen.append(caller.GetProgress())
+        if len(seen) == abort_at[0]:
+            caller.SetAbortExecute(1)
+            abort_at[0] = -1
+
+    alg.AddObserver(vtkCommand.ProgressEvent, on_progress)
+    captured = messages(alg)
+    alg.UpdateTimeStep(7 / 8)
+    assert alg.GetOutput().GetNumberOfPoints() == 0
+    assert any("aborted" in w for w in captured.warnings)
+    solved_before_abort = alg.GetNumberOfFrameSolves()
+    assert 1 <= solved_before_abort < 7
+    alg.SetAbortExecute(0)
+    seen.clear()
+    assert alg.UpdateTimeStep(7 / 8)  # asked again: carries on from the frames kept
+    assert alg.GetNumberOfFrameSolves() == 7
+    assert alg.GetOutput().GetNumberOfPoints() > 0
+    assert seen and seen[-1] == 1.0
+
+
 def test_option_change_drops_the_cache(bar):
     alg = morph(*bar, frames=7)
     modified = points_of(frame(alg, 0.5))
