@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace strainmorph
 {
@@ -16,25 +15,25 @@ constexpr double minimumCornerAreaFraction = 1e-4;
 
 Status checkOptions(const MorphOptions& options)
 {
-  std::ostringstream message;
   if (options.numberOfTimeSteps < 2)
   {
-    message << "NumberOfTimeSteps must be at least 2 (source and target), not "
-            << options.numberOfTimeSteps;
+    return failureOf("NumberOfTimeSteps must be at least 2 (source and target), not ",
+      options.numberOfTimeSteps);
   }
-  else if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance))
+  if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance))
   {
-    message << "Tolerance must be a positive number, not " << options.tolerance;
+    return failureOf("Tolerance must be a positive number, not ", options.tolerance);
   }
-  else if (options.maximumIterations < 1)
+  if (options.maximumIterations < 1)
   {
-    message << "MaximumNumberOfIterations must be at least 1, not " << options.maximumIterations;
+    return failureOf(
+      "MaximumNumberOfIterations must be at least 1, not ", options.maximumIterations);
   }
-  else if (options.continuationSteps < 1)
+  if (options.continuationSteps < 1)
   {
-    message << "ContinuationSteps must be at least 1, not " << options.continuationSteps;
+    return failureOf("ContinuationSteps must be at least 1, not ", options.continuationSteps);
   }
-  return message.str().empty() ? Status::success() : Status::failure(message.str());
+  return Status::success();
 }
 
 Status checkReference(const ReferencePoints& requested, const ReferencePoints& chosen,
@@ -45,26 +44,21 @@ Status checkReference(const ReferencePoints& requested, const ReferencePoints& c
   {
     if (id < -1 || id >= count)
     {
-      std::ostringstream message;
-      message << "reference point id " << id << " is out of range: the meshes have " << count
-              << " points (use -1 for automatic)";
-      return Status::failure(message.str());
+      return failureOf("reference point id ", id, " is out of range: the meshes have ", count,
+        " points (use -1 for automatic)");
     }
   }
   if (chosen.a == chosen.b)
   {
-    return Status::failure("reference points A and B are the same point (id " +
-      std::to_string(chosen.a) + ")");
+    return failureOf("reference points A and B are the same point (id ", chosen.a, ")");
   }
   for (const auto& [V, name] : { std::pair{ &source, "source" }, std::pair{ &target, "target" } })
   {
     const double gap = (V->row(chosen.a) - V->row(chosen.b)).norm();
     if (!(gap > 1e-9 * boundingBoxDiagonal(*V)))
     {
-      std::ostringstream message;
-      message << "reference points A (id " << chosen.a << ") and B (id " << chosen.b
-              << ") coincide in the " << name;
-      return Status::failure(message.str());
+      return failureOf("reference points A (id ", chosen.a, ") and B (id ", chosen.b,
+        ") coincide in the ", name);
     }
   }
   return Status::success();
