@@ -76,6 +76,21 @@ void projectToPositiveSemidefinite(Eigen::Matrix<double, 2 * N, 2 * N>& matrix)
   matrix = vectors * values.cwiseMax(0.0).asDiagonal() * vectors.transpose();
 }
 
+/// W of cell c alone: what line searches need, without the strain matrix.
+double cellEnergy(const StrainTarget& target, const Points& V, Eigen::Index c)
+{
+  const ReferenceGeometry& geometry = *target.geometry;
+  double energy = 0.0;
+  for (int p = geometry.firstPoint[c]; p < geometry.firstPoint[c + 1]; ++p)
+  {
+    const QuadraturePoint& q = geometry.points[p];
+    const StrainVector r = greenLagrangeStrain(deformationGradient(geometry, V, c, q)) -
+      target.strain->row(p).transpose();
+    energy += 0.5 * q.weight * (r(0) * r(0) + r(1) * r(1) + target.shearWeight * r(2) * r(2));
+  }
+  return energy;
+}
+
 template <int N>
 double accumulateCell(const StrainTarget& target, const Points& V, const DofMap& dofs,
   Eigen::Index c, Eigen::VectorXd* gradient, TangentKind kind, TangentPattern* pattern)
@@ -134,6 +149,14 @@ double evaluateObjective(const StrainTarget& target, const Points& V, const DofM
   }
   const Cells& cells = target.geometry->cells;
   double energy = 0.0;
+  if (!gradient && kind == TangentKind::None)
+  {
+    for (Eigen::Index c = 0; c < cells.rows(); ++c)
+    {
+      energy += cellEnergy(target, V, c);
+    }
+    return energy;
+  }
   for (Eigen::Index c = 0; c < cells.rows(); ++c)
   {
     energy += cellSize(cells, c) == 3
