@@ -4,6 +4,7 @@ set(strainmorph_python_files
   __init__.py
   __main__.py
   curves.py
+  render.py
   series.py)
 set(strainmorph_package_dir "${CMAKE_BINARY_DIR}/lib/python3/dist-packages/strainmorph")
 set(strainmorph_python_outputs)

@@ -10,6 +10,7 @@ import vtkmodules.vtkCommonExecutionModel  # noqa: F401  (the filters' base clas
 
 from .StrainMorphFilters import vtkIsomorphicMeshFilter, vtkStrainInterpolationMorph
 from .curves import plot_strain_curves, strain_curves
+from .render import render_frames
 from .series import (
     INTERPOLATIONS,
     METHODS,
@@ -31,6 +32,7 @@ __all__ = [
     "morph",
     "plot_strain_curves",
     "read_mesh",
+    "render_frames",
     "strain_curves",
     "time_steps",
     "vtkIsomorphicMeshFilter",

@@ -10,7 +10,8 @@ from typing import List, Optional
 
 from vtkmodules.vtkCommonCore import vtkCommand, vtkLogger, vtkOutputWindow, vtkStringOutputWindow
 
-from .curves import plot_strain_curves, strain_curves
+from .curves import COMPONENTS, plot_strain_curves, strain_curves
+from .render import render_frames
 from .series import (
     INTERPOLATIONS,
     METHODS,
@@ -49,6 +50,11 @@ def _parser() -> argparse.ArgumentParser:
                         help="point ids of the translation and rotation references (-1 = automatic)")
     parser.add_argument("--tolerance", type=float, default=1e-6,
                         help="Newton step tolerance relative to the bounding-box diagonal (default 1e-6)")
+    parser.add_argument("--png", metavar="DIR",
+                        help="also draw every frame (cells coloured by --color-by, one colour range for "
+                        "the whole sequence) and a contact sheet into DIR")
+    parser.add_argument("--color-by", choices=list(COMPONENTS), default="epsilon_x",
+                        help="strain component the --png pictures show (default epsilon_x)")
     parser.add_argument("--plot", metavar="FILE",
                         help="also write the strain-versus-time curves of a few cells, strain-field "
                         "and linear-vertex side by side (the paper's Figure 3), as an image")
@@ -97,6 +103,10 @@ def main(argv: Optional[List[str]] = None) -> int:
                   f"residual W = {residual:.3e}{note}", flush=True)
 
         written = write_series(alg, args.output, progress=report)
+        if args.png:
+            pictures = render_frames(alg, args.png, args.color_by)
+            if not args.quiet:
+                print(f"wrote {len(pictures) - 1} frame pictures and {pictures[-1]}")
         if args.plot:
             _plot(source, target, args)
     except MorphError as error:

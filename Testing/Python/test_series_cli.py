@@ -73,6 +73,16 @@ def test_cli_plot(data, tmp_path):
     assert (tmp_path / "curves.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_cli_png(data, tmp_path):
+    result = run_cli(data / "bar_source.vtu", data / "bar_target.vtu", "-o", tmp_path / "bar.pvd",
+                     "--frames", "4", "--png", tmp_path / "pictures", "--color-by", "gamma_xy", "--quiet")
+    assert result.returncode == 0, result.stderr
+    written = sorted(p.name for p in (tmp_path / "pictures").iterdir())
+    assert written == ["contact_sheet.png"] + [f"frame_{k:04d}.png" for k in range(4)]
+    for name in written:
+        assert (tmp_path / "pictures" / name).read_bytes()[:4] == b"\x89PNG"
+
+
 def test_cli_meshes_and_morphs_two_outlines(data, tmp_path):
     result = run_cli(data / "letter_O.vtp", data / "letter_D.vtp", "-o", tmp_path / "od.pvd", "--frames", "5")
     assert result.returncode == 0, result.stderr
