@@ -8,10 +8,11 @@ import xml.etree.ElementTree as ElementTree
 
 from paraview import servermanager
 from paraview.simple import (
+    IDSelectionSource,
     LoadPlugin,
     OutputPort,
+    PlotSelectionOverTime,
     SaveData,
-    UpdatePipeline,
     XMLPolyDataReader,
 )
 
@@ -41,6 +42,26 @@ for t in times:
     for name in ("epsilon_x", "epsilon_y", "gamma_xy"):
         assert frame.GetCellData().GetArray(name) is not None, name
     assert frame.GetPointData().GetArray("Displacement") is not None
+
+# Strain-versus-time curves of selected cells (the paper's Figure 3 inside ParaView).
+morph.UpdatePipeline(1.0)
+last_frame = servermanager.Fetch(morph)
+cells = [3, 40]
+selection = IDSelectionSource(IDs=[0, cells[0], 0, cells[1]], FieldType="CELL")
+curves = PlotSelectionOverTime(Input=morph, Selection=selection)
+curves.OnlyReportSelectionStatistics = 0
+curves.UpdatePipeline()
+tables = servermanager.Fetch(curves)
+assert tables.GetNumberOfBlocks() == len(cells)
+for block, cell in enumerate(cells):
+    table = tables.GetBlock(block)
+    assert table.GetNumberOfRows() == len(times)
+    for name in ("epsilon_x", "epsilon_y", "gamma_xy"):
+        column = table.GetColumnByName(name)
+        assert column is not None, name
+        assert abs(column.GetValue(0)) < 1e-12  # the source is unstrained
+        expected = last_frame.GetCellData().GetArray(name).GetValue(cell)
+        assert abs(column.GetValue(len(times) - 1) - expected) < 1e-12, (name, cell)
 
 series = os.path.join(output, "plugin_series.pvd")
 SaveData(series, proxy=morph, WriteTimeSteps=1)
