@@ -64,7 +64,6 @@ struct ShapeMesh
   Points vertices;
   std::vector<int> loopStart; // size #loops + 1, into the boundary ids
   int boundaryCount = 0;
-  int cutCount = 0;
   Triangles triangles;
   std::vector<std::pair<int, int>> constraints;
 };
@@ -1139,7 +1138,6 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     ShapeMesh& mesh = meshesOf[s];
     mesh.loopStart = initial[s].loopStart;
     mesh.boundaryCount = boundaryCount;
-    mesh.cutCount = cutCount;
     mesh.constraints = initial[s].constraints;
     std::vector<Eigen::Vector2d> points;
     for (int v = 0; v < boundaryCount; ++v)
