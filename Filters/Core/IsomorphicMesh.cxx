@@ -20,7 +20,7 @@ constexpr int maximumRefinementRounds = 40;
 /// Refinement gives up when the points outnumber the patch boundary this many times.
 constexpr size_t maximumGrowth = 12;
 /// Refinement gives up after this many rounds without fewer inverted triangles than before.
-constexpr int maximumStalledRounds = 6;
+constexpr int maximumStalledRounds = 15;
 /// At most this many chords dissect the outer boundary.
 constexpr int maximumChords = 6;
 /// A chord is taken when it is shorter than this fraction of the boundary it cuts off.

@@ -47,7 +47,12 @@ def mesh_pair(data, a, b):
     return source, target, alg.GetOutput(0), alg.GetOutput(1)
 
 
-@pytest.mark.parametrize("a,b", [("O", "D"), ("P", "O"), ("C", "S"), ("S", "Z"), ("A", "D")])
+# Every ordered pair of sample letters with the same number of holes (different hole counts
+# are not supported yet and are refused, see test_bad_shapes).
+SAME_HOLES = [(a, b) for group in ("CSZ", "ADOP") for a in group for b in group if a != b] + [("B", "B")]
+
+
+@pytest.mark.parametrize("a,b", SAME_HOLES)
 def test_letter_pairs_give_valid_isomorphic_meshes(data, a, b):
     source, target, source_mesh, target_mesh = mesh_pair(data, a, b)
     assert source_mesh.GetNumberOfPoints() == target_mesh.GetNumberOfPoints() > 0
