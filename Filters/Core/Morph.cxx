@@ -267,11 +267,11 @@ Frame morphFrame(Morph& morph, double t, const ProgressCallback& progress)
   t = std::clamp(t, 0.0, 1.0);
   Frame frame;
   frame.time = t;
-  const StrainField target = interpolatedTarget(morph, t);
-  const StrainTarget strainTarget{ &morph.geometry, &target,
-    shearWeight(morph.options.interpolation) };
   if (morph.options.method == MorphMethod::LinearVertex || t == 0.0 || t == 1.0)
   {
+    const StrainField target = interpolatedTarget(morph, t);
+    const StrainTarget strainTarget{ &morph.geometry, &target,
+      shearWeight(morph.options.interpolation) };
     frame.positions = (1.0 - t) * morph.source + t * morph.target;
     frame.residual = evaluateObjective(strainTarget, frame.positions, morph.workspace.dofs, nullptr);
   }
