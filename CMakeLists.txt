@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.16)
+cmake_minimum_required(VERSION 3.20)
 project(StrainMorph VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -26,11 +26,17 @@ if(STRAINMORPH_CORE_ONLY)
 else()
   find_package(ParaView 5.11 REQUIRED COMPONENTS RemotingCore RemotingServerManager)
   set(BUILD_SHARED_LIBS ON)
-  # Python modules go where Debian's python3 and ParaView look for them.
-  set(STRAINMORPH_PYTHON_DESTINATION "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages")
-  if(CMAKE_INSTALL_LIBDIR MATCHES "/")
+  # Python modules go where Debian's python3, pvpython and pvbatch look for them without any
+  # PYTHONPATH: <prefix>/lib/python3/dist-packages for the distribution prefix /usr, else
+  # <prefix>/lib/python3.X/dist-packages (Debian's site directory for /usr/local).
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter)
+  if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
     set(STRAINMORPH_PYTHON_DESTINATION "lib/python3/dist-packages")
+  else()
+    set(STRAINMORPH_PYTHON_DESTINATION
+      "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages")
   endif()
+  set(STRAINMORPH_PYTHON_BUILD_DIR "${CMAKE_BINARY_DIR}/${STRAINMORPH_PYTHON_DESTINATION}")
   set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
   set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
   set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
@@ -48,7 +54,7 @@ else()
     MODULES ${strainmorph_modules}
     TARGET StrainMorph::Python
     PYTHON_PACKAGE strainmorph
-    MODULE_DESTINATION "lib/python3/dist-packages"
+    MODULE_DESTINATION "${STRAINMORPH_PYTHON_DESTINATION}"
     LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
     BUILD_STATIC OFF
     INSTALL_HEADERS OFF)

@@ -10,6 +10,7 @@ import vtkmodules.vtkCommonExecutionModel  # noqa: F401  (the filters' base clas
 
 from .StrainMorphFilters import vtkIsomorphicMeshFilter, vtkStrainInterpolationMorph
 from .curves import plot_strain_curves, strain_curves
+from .outlines import OutlineError, outline_polydata, read_csv_outline, read_svg_outline
 from .render import render_frames
 from .series import (
     INTERPOLATIONS,
@@ -27,11 +28,15 @@ __all__ = [
     "INTERPOLATIONS",
     "METHODS",
     "MorphError",
+    "OutlineError",
     "is_isomorphic_pair",
     "isomorphic_meshes",
     "morph",
+    "outline_polydata",
     "plot_strain_curves",
+    "read_csv_outline",
     "read_mesh",
+    "read_svg_outline",
     "render_frames",
     "strain_curves",
     "time_steps",

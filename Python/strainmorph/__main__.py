@@ -11,6 +11,7 @@ from typing import List, Optional
 from vtkmodules.vtkCommonCore import vtkCommand, vtkLogger, vtkOutputWindow, vtkStringOutputWindow
 
 from .curves import COMPONENTS, plot_strain_curves, strain_curves
+from .progress import ProgressBar
 from .render import render_frames
 from .series import (
     INTERPOLATIONS,
@@ -20,6 +21,7 @@ from .series import (
     isomorphic_meshes,
     morph,
     read_mesh,
+    time_steps,
     vtk_message_text,
     write_series,
 )
@@ -32,7 +34,7 @@ def _parser() -> argparse.ArgumentParser:
         "strain-field interpolation and write the frames as a .pvd + .vtu series. Two outlines "
         "(polydata loops) are first meshed with identical connectivity.",
     )
-    parser.add_argument("source", help="source mesh or outline (.vtu, .vtp or .vtk)")
+    parser.add_argument("source", help="source mesh or outline (.vtu, .vtp, .vtk; outlines also .csv or .svg)")
     parser.add_argument("target", help="target mesh with the same points and cells, or outline")
     parser.add_argument("--input", choices=["auto", "meshes", "outlines"], default="auto",
                         help="meshes: morph the inputs as they are; outlines: first mesh both shapes "
@@ -85,24 +87,40 @@ def main(argv: Optional[List[str]] = None) -> int:
         alg = morph(source, target, frames=args.frames, interpolation=args.interpolation,
                     method=args.method, reference=args.reference, tolerance=args.tolerance)
 
+        bar = ProgressBar(len(time_steps(alg)), "morph") if not args.quiet else None
+        # While the bar redraws its line, warnings wait until it is done.
+        held_warnings: List[str] = []
+
         def warn(_caller, _event, message=None) -> None:
-            print(f"strainmorph: warning: {vtk_message_text(str(message))}", file=sys.stderr)
+            text = f"strainmorph: warning: {vtk_message_text(str(message))}"
+            if bar is not None and bar.enabled:
+                held_warnings.append(text)
+            else:
+                print(text, file=sys.stderr)
 
         warn.CallDataType = 13  # VTK_STRING
         alg.AddObserver(vtkCommand.WarningEvent, warn)
 
         def report(k: int, count: int, t: float, frame) -> None:
-            if args.quiet:
+            if bar is None:
                 return
             fields = frame.GetFieldData()
             iterations = fields.GetArray("NewtonIterations").GetValue(0)
             residual = fields.GetArray("Residual").GetValue(0)
-            converged = fields.GetArray("Converged").GetValue(0)
-            note = "" if converged else "  NOT CONVERGED"
+            if bar.enabled:
+                bar.update(k + 1, f"t = {t:.3f}  Newton {iterations:2d}  W = {residual:.1e}")
+                return
+            note = "" if fields.GetArray("Converged").GetValue(0) else "  NOT CONVERGED"
             print(f"frame {k + 1:4d}/{count}  t = {t:.4f}  Newton iterations {iterations:3d}  "
                   f"residual W = {residual:.3e}{note}", flush=True)
 
-        written = write_series(alg, args.output, progress=report)
+        try:
+            written = write_series(alg, args.output, progress=report)
+        finally:
+            if bar is not None:
+                bar.close()
+            for text in held_warnings:
+                print(text, file=sys.stderr)
         if args.png:
             pictures = render_frames(alg, args.png, args.color_by)
             if not args.quiet:

@@ -3,11 +3,11 @@ from __future__ import annotations
 
 import os
 import pathlib
-from typing import Callable, Iterable, List, Optional, Sequence
+from typing import Callable, Iterable, List, Optional, Sequence, Tuple
 from xml.sax.saxutils import quoteattr
 
 from vtkmodules.vtkCommonCore import vtkCommand
-from vtkmodules.vtkCommonDataModel import vtkPointSet
+from vtkmodules.vtkCommonDataModel import vtkPointSet, vtkPolyData
 from vtkmodules.vtkCommonExecutionModel import vtkAlgorithm, vtkStreamingDemandDrivenPipeline
 from vtkmodules.vtkIOLegacy import vtkDataSetReader
 from vtkmodules.vtkIOXML import (
@@ -16,6 +16,7 @@ from vtkmodules.vtkIOXML import (
     vtkXMLUnstructuredGridWriter,
 )
 
+from .outlines import OutlineError, read_csv_outline, read_svg_outline
 from .StrainMorphFilters import vtkIsomorphicMeshFilter, vtkStrainInterpolationMorph
 
 #: Names accepted for ``interpolation`` and the filter's mode for each.
@@ -37,17 +38,26 @@ class MorphError(RuntimeError):
 
 
 def read_mesh(path: os.PathLike | str) -> vtkPointSet:
-    """Reads a mesh from a ``.vtu``, ``.vtp`` or legacy ``.vtk`` file.
+    """Reads a mesh or a shape outline from a file.
 
-    Raises MorphError when the file is missing, of another format, or holds no points.
+    ``.vtu``, ``.vtp`` and legacy ``.vtk`` files are read by VTK; ``.csv`` (x,y per loop) and
+    ``.svg`` (paths and basic shapes) outlines by :mod:`strainmorph.outlines`, as polydata loops.
+    Raises MorphError when the file is missing, of another format, malformed, or holds no points.
     """
     path = pathlib.Path(path)
     if not path.is_file():
         raise MorphError(f"cannot read {path}: no such file")
+    outline_readers = {".csv": read_csv_outline, ".svg": read_svg_outline}
+    if path.suffix.lower() in outline_readers:
+        try:
+            return outline_readers[path.suffix.lower()](path)
+        except (OutlineError, UnicodeDecodeError) as error:
+            raise MorphError(f"cannot read {path}: {error}") from None
     readers = {".vtu": vtkXMLUnstructuredGridReader, ".vtp": vtkXMLPolyDataReader, ".vtk": vtkDataSetReader}
     reader_type = readers.get(path.suffix.lower())
     if reader_type is None:
-        raise MorphError(f"cannot read {path}: unknown format {path.suffix!r} (use .vtu, .vtp or .vtk)")
+        raise MorphError(f"cannot read {path}: unknown format {path.suffix!r} "
+                         "(use .vtu, .vtp, .vtk, .csv or .svg)")
     reader = reader_type()
     errors = _collect_errors(reader)
     reader.SetFileName(str(path))
@@ -83,7 +93,7 @@ def isomorphic_meshes(
     edge_length: float = 0.0,
     merge_threshold: float = 0.5,
     optimize: bool = True,
-):
+) -> Tuple[vtkPolyData, vtkPolyData]:
     """Meshes two outlines (polydata loops) with identical connectivity.
 
     Returns the (source mesh, target mesh) pair of vtkPolyData; raises MorphError with the

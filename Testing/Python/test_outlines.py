@@ -1,0 +1,123 @@
+"""CSV and SVG outlines: exact geometry of what is read, errors with places, and a morph from them."""
+import math
+
+import numpy as np
+import pytest
+from vtkmodules.util.numpy_support import vtk_to_numpy
+
+from strainmorph import MorphError, isomorphic_meshes, morph, read_mesh, write_series
+from strainmorph.outlines import OutlineError, read_csv_outline, read_svg_outline
+
+
+def loops_of(shape):
+    """The loops of outline polydata as (n, 2) arrays, and their anchor ids."""
+    xy = vtk_to_numpy(shape.GetPoints().GetData())[:, :2]
+    anchors = vtk_to_numpy(shape.GetPointData().GetArray("AnchorId"))
+    loops = []
+    for c in range(shape.GetNumberOfCells()):
+        ids = [shape.GetCell(c).GetPointId(k) for k in range(shape.GetCell(c).GetNumberOfPoints())]
+        loops.append((xy[ids], anchors[ids]))
+    return loops
+
+
+def signed_area(xy):
+    x, y = xy[:, 0], xy[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def test_csv_blank_rows_separate_loops_and_anchor_column_is_read(tmp_path):
+    path = tmp_path / "square.csv"
+    path.write_text("# square with a hole\nx,y,anchor\n0,0,0\n4,0,1\n4,4,\n0,4\n0,0\n\n1;1\n1 3\n3\t3\n3,1\n")
+    loops = loops_of(read_csv_outline(path))
+    assert len(loops) == 2
+    outer, hole = loops
+    assert np.array_equal(outer[0], [[0, 0], [4, 0], [4, 4], [0, 4]])  # closing point dropped
+    assert list(outer[1]) == [0, 1, -1, -1]
+    assert np.array_equal(hole[0], [[1, 1], [1, 3], [3, 3], [3, 1]])
+    assert list(hole[1]) == [-1] * 4
+
+
+def test_csv_loop_column_groups_rows_in_any_order(tmp_path):
+    path = tmp_path / "loops.csv"
+    path.write_text("loop,x,y\nouter,0,0\nhole,1,1\nouter,2,0\nhole,1,1.5\nouter,2,2\nhole,1.5,1.5\n")
+    loops = loops_of(read_csv_outline(path))
+    assert [len(xy) for xy, _ in loops] == [3, 3]
+    assert np.array_equal(loops[0][0], [[0, 0], [2, 0], [2, 2]])
+
+
+@pytest.mark.parametrize("text, message", [
+    ("0,0\n1,zero\n1,1\n", ":2: expected numbers"),
+    ("0,0\n1,0\n0,0\n", "fewer than 3 distinct points"),
+    ("a,b\n0,0\n", "header must name columns x and y"),
+    ("# nothing\n", "no points found"),
+    ("0,0\n1,0\nnan,1\n", "non-finite"),
+])
+def test_csv_errors_name_the_problem(tmp_path, text, message):
+    path = tmp_path / "bad.csv"
+    path.write_text(text)
+    with pytest.raises(OutlineError, match=message):
+        read_csv_outline(path)
+    with pytest.raises(MorphError, match=message):
+        read_mesh(path)
+
+
+def test_svg_transforms_are_applied_and_y_is_flipped(tmp_path):
+    path = tmp_path / "shapes.svg"
+    path.write_text("""<svg xmlns="http://www.w3.org/2000/svg">
+      <g transform="translate(10,20) scale(2)">
+        <rect x="1" y="2" width="3" height="4"/>
+      </g>
+      <polygon points="0,0 10,0 0,10" transform="rotate(90)"/>
+    </svg>""")
+    (rect, _), (triangle, _) = loops_of(read_svg_outline(path))
+    # rect corners (1,2)..(4,6) -> (2,4)..(8,12) scaled, (12,24)..(18,32) moved, then y negated
+    assert np.allclose(rect, [[12, -24], [18, -24], [18, -32], [12, -32]])
+    assert np.allclose(triangle, [[0, 0], [0, -10], [-10, 0]], atol=1e-12)
+    # the flip turns SVG's clockwise-on-screen rectangle into a clockwise loop in y-up axes
+    assert signed_area(rect) == pytest.approx(-2 * 3 * 2 * 4)
+
+
+@pytest.mark.parametrize("samples", [4, 16, 64])
+def test_svg_arcs_and_curves_converge_to_the_exact_areas(tmp_path, samples):
+    radius = 5.0
+    path = tmp_path / "curves.svg"
+    # a circle as two relative arcs, and a quadratic-capped square: area 40*40 + (2/3)*40*10
+    path.write_text(f"""<svg xmlns="http://www.w3.org/2000/svg"><path d="
+      M 100 0 a {radius} {radius} 0 1 0 {2 * radius} 0 a {radius} {radius} 0 1 0 {-2 * radius} 0 z
+      M0 0 H40 V40 Q20 60 0 40 Z"/></svg>""")
+    (circle, _), (capped, _) = loops_of(read_svg_outline(path, samples_per_curve=samples))
+    exact_circle = math.pi * radius ** 2
+    polygon_circle = 0.5 * len(circle) * radius ** 2 * math.sin(2 * math.pi / len(circle))
+    assert abs(signed_area(circle)) == pytest.approx(polygon_circle, rel=1e-9)  # points on the circle
+    assert np.allclose(np.hypot(circle[:, 0] - 105, circle[:, 1]), radius)
+    assert abs(abs(signed_area(circle)) - exact_circle) < 2 * math.pi ** 3 * radius ** 2 / len(circle) ** 2
+    exact_capped = 1600 + (2 / 3) * 40 * 10  # the quadratic's apex is at 50 = 40 + 10
+    assert abs(abs(signed_area(capped)) - exact_capped) <= 40 * 10 * 2.0 / samples ** 2
+
+
+@pytest.mark.parametrize("text, message", [
+    ("<svg xmlns='http://www.w3.org/2000/svg'><circle r='3'/>", "not an SVG file"),
+    ("<html/>", "root element <html>"),
+    ("<svg xmlns='http://www.w3.org/2000/svg'><text>A</text></svg>", "no path, polygon"),
+    ("<svg xmlns='http://www.w3.org/2000/svg'><path d='10 10 L 3'/></svg>", "starts with a number"),
+    ("<svg xmlns='http://www.w3.org/2000/svg'><path d='M0 0 C 1 2'/></svg>", "needs 6 numbers"),
+])
+def test_svg_errors_name_the_problem(tmp_path, text, message):
+    path = tmp_path / "bad.svg"
+    path.write_text(text)
+    with pytest.raises(MorphError, match=message):
+        read_mesh(path)
+
+
+def test_csv_square_morphs_into_svg_disk(tmp_path):
+    square = tmp_path / "square.csv"
+    square.write_text("\n".join(f"{x},{y}" for x, y in [(0, 0), (2, 0), (2, 2), (0, 2)]))
+    disk = tmp_path / "disk.svg"
+    disk.write_text("<svg xmlns='http://www.w3.org/2000/svg'><circle cx='1' cy='1' r='1.2'/></svg>")
+    source, target = isomorphic_meshes(read_mesh(square), read_mesh(disk))
+    assert source.GetNumberOfPoints() == target.GetNumberOfPoints()
+    alg = morph(source, target, frames=5)
+    written = write_series(alg, tmp_path / "out" / "morph.pvd")
+    assert len(written) == 5
+    last = vtk_to_numpy(read_mesh(written[-1]).GetPoints().GetData())[:, :2]
+    assert np.allclose(last, vtk_to_numpy(target.GetPoints().GetData())[:, :2], atol=1e-9)
