@@ -13,3 +13,13 @@ foreach(front pvpython pvbatch)
   set_tests_properties(paraview_plugin_${front} PROPERTIES
     PASS_REGULAR_EXPRESSION "plugin test passed")
 endforeach()
+
+# The GUI itself under Xvfb: applies both filters and compares a screenshot with the baseline.
+find_program(STRAINMORPH_XVFB_RUN xvfb-run REQUIRED)
+find_program(STRAINMORPH_PARAVIEW paraview PATHS /usr/bin REQUIRED)
+find_program(STRAINMORPH_GUI_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME paraview_gui
+  COMMAND ${STRAINMORPH_GUI_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_gui.py)
+set_tests_properties(paraview_gui PROPERTIES
+  ENVIRONMENT "STRAINMORPH_PLUGIN=${strainmorph_plugin_file}"
+  TIMEOUT 300)

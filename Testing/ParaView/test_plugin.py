@@ -8,10 +8,11 @@ import xml.etree.ElementTree as ElementTree
 
 from paraview import servermanager
 from paraview.simple import (
+    ExtractSelection,
     IDSelectionSource,
     LoadPlugin,
     OutputPort,
-    PlotSelectionOverTime,
+    PlotDataOverTime,
     SaveData,
     XMLPolyDataReader,
 )
@@ -48,8 +49,8 @@ morph.UpdatePipeline(1.0)
 last_frame = servermanager.Fetch(morph)
 cells = [3, 40]
 selection = IDSelectionSource(IDs=[0, cells[0], 0, cells[1]], FieldType="CELL")
-curves = PlotSelectionOverTime(Input=morph, Selection=selection)
-curves.OnlyReportSelectionStatistics = 0
+picked = ExtractSelection(Input=morph, Selection=selection)
+curves = PlotDataOverTime(Input=picked, FieldAssociation="Cells", OnlyReportSelectionStatistics=0)
 curves.UpdatePipeline()
 tables = servermanager.Fetch(curves)
 assert tables.GetNumberOfBlocks() == len(cells)
