@@ -118,14 +118,23 @@ int vtkIsomorphicMeshFilter::RequestData(
   options.mergeThreshold = this->MergeThreshold;
   options.optimize = this->Optimize != 0;
   strainmorph::IsomorphicMeshes meshes;
+  // Meshing takes 95% of the progress bar, making the output datasets the rest.
+  const auto progress = [this](double fraction) {
+    this->UpdateProgress(0.95 * fraction);
+    return !this->GetAbortExecute();
+  };
   const strainmorph::Status status =
-    strainmorph::buildIsomorphicMeshes(shapes[0], shapes[1], options, meshes);
+    strainmorph::buildIsomorphicMeshes(shapes[0], shapes[1], options, meshes, progress);
+  if (this->GetAbortExecute())
+  {
+    vtkWarningMacro(<< "meshing was aborted; the outputs are empty");
+    return 1;
+  }
   if (!status.ok)
   {
     vtkErrorMacro(<< status.message);
     return 0;
   }
-  this->UpdateProgress(0.9);
   vtkPolyData::GetData(outputVector, 0)->ShallowCopy(makeMesh(meshes.source, meshes, z[0],
     meshes.sourceBoundaryPoints, meshes.sourceMinimumAngle));
   vtkPolyData::GetData(outputVector, 1)->ShallowCopy(makeMesh(meshes.target, meshes, z[1],

@@ -5,17 +5,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <iterator>
 #include <map>
 #include <numeric>
 #include <queue>
 #include <set>
 #include <sstream>
+#include <string>
 
 namespace strainmorph
 {
 namespace
 {
 constexpr double pi = 3.14159265358979323846;
+const std::string meshingAborted = "meshing was aborted";
 constexpr int maximumRefinementRounds = 40;
 /// Refinement gives up when the points outnumber the patch boundary this many times.
 constexpr size_t maximumGrowth = 12;
@@ -998,8 +1002,11 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
 
 /// Meshes two normalized shapes with corresponding boundaries; lattice spacings are the
 /// automatic (or requested) ones times spacingScale.
+/// Meshes both shapes at spacingScale times the interior spacing; patchDone(k, count) after each
+/// of the count patch pairs, false to abort.
 Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence& correspondence,
-  const IsomorphicMeshOptions& options, double spacingScale, IsomorphicMeshes& meshes)
+  const IsomorphicMeshOptions& options, double spacingScale, IsomorphicMeshes& meshes,
+  const std::function<bool(int, int)>& patchDone)
 {
   // Boundary vertices: the corresponding loops one after the other, the same ids in both.
   ShapeMesh initial[2];
@@ -1220,6 +1227,10 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
       return status;
     }
     patchIds.resize(result.triangles.size(), patch++);
+    if (!patchDone(patch, static_cast<int>(patchKeys[0].size())))
+    {
+      return Status::failure(meshingAborted);
+    }
   }
   const int next = static_cast<int>(positions[0].size());
   result.source.resize(next, 2);
@@ -1281,7 +1292,7 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
 } // namespace
 
 Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
-  const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes)
+  const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes, const ProgressCallback& progress)
 {
   if (!(options.targetEdgeLength >= 0.0) || !std::isfinite(options.targetEdgeLength))
   {
@@ -1322,13 +1333,25 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   IsomorphicMeshes attempt;
   bool found = false;
   // Coarser first (fewer points); finer only if no coarser attempt succeeds.
-  for (const double scale : { 1.0, 1.4, 2.0, 2.8, 4.0, 0.7, 0.5 })
+  // Each attempt has its share of the progress; the last one ends at 1 however many ran.
+  const double scales[] = { 1.0, 1.4, 2.0, 2.8, 4.0, 0.7, 0.5 };
+  const int attempts = static_cast<int>(std::size(scales));
+  for (int attemptIndex = 0; attemptIndex < attempts; ++attemptIndex)
   {
+    const double scale = scales[attemptIndex];
     if (found && scale < 1.0)
     {
       break;
     }
-    const Status tried = meshCorresponding(shapes, correspondence, options, scale, attempt);
+    const auto patchDone = [&](int done, int count) {
+      return !progress || progress((attemptIndex + static_cast<double>(done) / count) / attempts);
+    };
+    const Status tried =
+      meshCorresponding(shapes, correspondence, options, scale, attempt, patchDone);
+    if (!tried.ok && tried.message == meshingAborted)
+    {
+      return tried;
+    }
     if (tried.ok && (!found || attempt.source.rows() < meshes.source.rows()))
     {
       meshes = attempt;
@@ -1343,6 +1366,10 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     {
       break;
     }
+  }
+  if (progress && !progress(1.0))
+  {
+    return Status::failure(meshingAborted);
   }
   return status;
 }

@@ -17,6 +17,7 @@
 #define strainmorph_IsomorphicMesh_h
 
 #include "ConstrainedTriangulation.h"
+#include "Progress.h"
 #include "Shape.h"
 
 #include <vector>
@@ -58,9 +59,12 @@ struct IsomorphicMeshes
 };
 
 /// Builds isomorphic meshes of source and target (loops in any orientation). Every input
-/// boundary point of a shape is a vertex of its mesh at its exact position.
+/// boundary point of a shape is a vertex of its mesh at its exact position. progress is told
+/// the fraction done after each patch pair; when it returns false, meshing stops with a failure
+/// "meshing was aborted".
 Status buildIsomorphicMeshes(const Shape& source, const Shape& target,
-  const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes);
+  const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes,
+  const ProgressCallback& progress = {});
 
 /// Smallest angle, in degrees, over the triangles T at positions V.
 double minimumAngle(const Points& V, const Triangles& T);

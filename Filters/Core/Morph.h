@@ -10,10 +10,10 @@
 
 #include "Interpolation.h"
 #include "NewtonSolver.h"
+#include "Progress.h"
 #include "RigidMotion.h"
 #include "Status.h"
 
-#include <functional>
 #include <map>
 #include <optional>
 #include <vector>
@@ -77,10 +77,6 @@ struct Frame
   /// The request was aborted by its progress callback; the frame is empty.
   bool aborted = false;
 };
-
-/// Called with the fraction (0 to 1) of the solves a request needs that are done; returning
-/// false aborts the request (frames solved so far stay cached).
-using ProgressCallback = std::function<bool(double)>;
 
 /// Setup and solver state of one morph.
 struct Morph

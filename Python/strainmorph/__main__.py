@@ -80,7 +80,14 @@ def main(argv: Optional[List[str]] = None) -> int:
         as_outlines = args.input == "outlines" or (
             args.input == "auto" and both_polydata and not is_isomorphic_pair(source, target))
         if as_outlines:
-            source, target = isomorphic_meshes(source, target, edge_length=args.edge_length)
+            mesh_bar = ProgressBar(100, "mesh ") if not args.quiet else None
+            try:
+                source, target = isomorphic_meshes(
+                    source, target, edge_length=args.edge_length,
+                    progress=(lambda f: mesh_bar.update(round(100 * f), "")) if mesh_bar else None)
+            finally:
+                if mesh_bar is not None:
+                    mesh_bar.close()
             if not args.quiet:
                 print(f"meshed both outlines: {source.GetNumberOfPoints()} points, "
                       f"{source.GetNumberOfCells()} triangles", flush=True)

@@ -93,11 +93,14 @@ def isomorphic_meshes(
     edge_length: float = 0.0,
     merge_threshold: float = 0.5,
     optimize: bool = True,
+    progress: Optional[Callable[[float], None]] = None,
 ) -> Tuple[vtkPolyData, vtkPolyData]:
     """Meshes two outlines (polydata loops) with identical connectivity.
 
-    Returns the (source mesh, target mesh) pair of vtkPolyData; raises MorphError with the
-    filter's message when the shapes cannot be meshed.
+    ``edge_length``, ``merge_threshold`` and ``optimize`` are the filter's options (0 = automatic
+    density); ``progress(fraction)`` is called as the meshing advances. Returns the (source mesh,
+    target mesh) pair of vtkPolyData; raises MorphError with the filter's message when the shapes
+    cannot be meshed.
     """
     for name, shape in (("source", source), ("target", target)):
         if not shape.IsA("vtkPolyData"):
@@ -110,6 +113,8 @@ def isomorphic_meshes(
     alg.SetTargetEdgeLength(edge_length)
     alg.SetMergeThreshold(merge_threshold)
     alg.SetOptimize(optimize)
+    if progress:
+        alg.AddObserver(vtkCommand.ProgressEvent, lambda caller, _event: progress(caller.GetProgress()))
     alg.Update()
     if errors or alg.GetOutput(0).GetNumberOfPoints() == 0:
         raise MorphError(errors[0] if errors else "the shapes could not be meshed")

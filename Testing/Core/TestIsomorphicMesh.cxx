@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -238,4 +239,35 @@ TEST_CASE("bad shapes are refused with a message naming the problem", "[isomorph
   CHECK_THAT(errorOf(a, b), Contains("different order along the boundary"));
   CHECK_THAT(errorOf(good, shapeOf(circle(12, 2.0), { circle(5, 0.5) })),
     Contains("different numbers of holes"));
+}
+
+TEST_CASE("meshing reports rising progress that ends at 1 and stops when told to", "[isomorphic]")
+{
+  std::mt19937 random(5);
+  const Shape source = shapeOf(randomStar(60, 0.5, 1.0, random));
+  const Shape target = shapeOf(randomComb(4, random));
+  std::vector<double> fractions;
+  IsomorphicMeshes meshes;
+  const Status status = buildIsomorphicMeshes(source, target, {}, meshes, [&](double fraction) {
+    fractions.push_back(fraction);
+    return true;
+  });
+  REQUIRE(status.ok);
+  REQUIRE(fractions.size() >= 2);
+  CHECK(std::is_sorted(fractions.begin(), fractions.end()));
+  CHECK(fractions.front() > 0.0);
+  CHECK(fractions.back() == 1.0);
+
+  for (const size_t stopAfter : { size_t(1), fractions.size() - 1, fractions.size() })
+  {
+    INFO("stop after " << stopAfter << " of " << fractions.size() << " reports");
+    size_t calls = 0;
+    IsomorphicMeshes stopped;
+    const Status aborted = buildIsomorphicMeshes(source, target, {}, stopped, [&](double) {
+      return ++calls < stopAfter;
+    });
+    CHECK_FALSE(aborted.ok);
+    CHECK(aborted.message == "meshing was aborted");
+    CHECK(calls == stopAfter);
+  }
 }

@@ -170,3 +170,28 @@ def test_bad_anchors(messages):
         polygon(SQUARE, anchors=[4, -1, -1, -1]), polygon(DIAMOND), messages)
     assert "different order along the boundary" in error_of(
         polygon(SQUARE, anchors=[1, 2, 3, -1]), polygon(DIAMOND, anchors=[1, 3, 2, -1]), messages)
+
+
+def test_meshing_reports_progress_and_can_be_aborted(data, messages):
+    from vtkmodules.vtkCommonCore import vtkCommand
+
+    alg = vtkIsomorphicMeshFilter()
+    alg.SetInputData(0, read_mesh(data / "letter_S.vtp"))
+    alg.SetInputData(1, read_mesh(data / "letter_Z.vtp"))
+    seen = []
+    alg.AddObserver(vtkCommand.ProgressEvent, lambda caller, _event: seen.append(caller.GetProgress()))
+    alg.Update()
+    assert alg.GetOutput(0).GetNumberOfPoints() > 0
+    assert len(seen) >= 4 and seen == sorted(seen) and seen[-1] == 1.0
+    assert any(0.0 < f < 0.95 for f in seen)
+
+    def abort_midway(caller, _event):
+        if caller.GetProgress() > 0.0:
+            caller.SetAbortExecute(1)
+
+    alg.AddObserver(vtkCommand.ProgressEvent, abort_midway)
+    captured = messages(alg)
+    alg.Modified()
+    alg.Update()
+    assert alg.GetOutput(0).GetNumberOfPoints() == 0 and alg.GetOutput(1).GetNumberOfPoints() == 0
+    assert captured.errors == [] and any("meshing was aborted" in w for w in captured.warnings)
