@@ -99,15 +99,34 @@ def installed(tmp_path_factory):
     return prefix
 
 
-@pytest.mark.parametrize("interpreter", ["/usr/bin/python3", "/usr/bin/pvpython"])
+FRONT_ENDS = ["/usr/bin/python3", "/usr/bin/pvpython", "/usr/bin/pvbatch"]
+
+
+def run_script(interpreter, script, *args, env):
+    """Runs a script file (pvbatch takes no -c) and returns the completed process."""
+    return subprocess.run([interpreter, str(script), *map(str, args)], capture_output=True, text=True,
+                          env=env, timeout=300)
+
+
+@pytest.mark.parametrize("interpreter", FRONT_ENDS)
 def test_installed_package_is_found_in_the_prefix_site_directory(installed, tmp_path, interpreter):
-    check = tmp_path / "check.py"
+    site_script, check = tmp_path / "site_run.py", tmp_path / "check.py"
+    site_script.write_text(SITE_SCRIPT)
     check.write_text(CHECK_SCRIPT)
-    result = subprocess.run([interpreter, "-c", SITE_SCRIPT, str(installed), str(check)],
-                            capture_output=True, text=True, env=clean_environment(), timeout=300)
+    result = run_script(interpreter, site_script, installed, check, env=clean_environment())
     assert result.returncode == 0, result.stderr
     package = pathlib.Path(result.stdout.strip().splitlines()[-1])
     assert installed in package.parents and "dist-packages" in package.parts
+
+
+@pytest.mark.parametrize("interpreter", FRONT_ENDS)
+def test_build_tree_package_imports_in_every_front_end(tmp_path, interpreter):
+    check = tmp_path / "check.py"
+    check.write_text(CHECK_SCRIPT)
+    package_parent = pathlib.Path(strainmorph.__file__).resolve().parents[1]
+    result = run_script(interpreter, check, env=dict(clean_environment(), PYTHONPATH=str(package_parent)))
+    assert result.returncode == 0, result.stderr
+    assert pathlib.Path(result.stdout.strip().splitlines()[-1]).resolve().parents[1] == package_parent
 
 
 def test_installed_command_and_plugin_work(installed, tmp_path):

@@ -124,3 +124,28 @@ def test_cli_rejects_bad_input(data, tmp_path):
     garbage.write_text("not xml at all")
     result = run_cli(garbage, data / "bar_target.vtu", "-o", out)
     assert result.returncode != 0 and "cannot read" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_cli_morphs_csv_outline_into_svg_outline(tmp_path):
+    square = tmp_path / "square.csv"
+    square.write_text("x,y\n0,0\n3,0\n3,3\n0,3\n\n1,1\n1,2\n2,2\n2,1\n")
+    ring = tmp_path / "ring.svg"
+    ring.write_text("<svg xmlns='http://www.w3.org/2000/svg'><path d='M 0 0 A 2 2 0 1 0 4 0 A 2 2 0 1 0 0 0 Z "
+                    "M 1 0 A 1 1 0 1 0 3 0 A 1 1 0 1 0 1 0 Z'/></svg>")
+    result = run_cli(square, ring, "-o", tmp_path / "out.pvd", "--frames", "4")
+    assert result.returncode == 0, result.stderr
+    entries = read_pvd(tmp_path / "out.pvd")
+    assert len(entries) == 4
+    assert read_mesh(entries[-1][1]).GetNumberOfPoints() > 0
+
+
+def test_cli_names_the_line_of_a_malformed_csv_and_a_broken_svg(data, tmp_path):
+    bad_csv = tmp_path / "bad.csv"
+    bad_csv.write_text("0,0\n1,0\n1,one\n")
+    broken_svg = tmp_path / "broken.svg"
+    broken_svg.write_text("<svg><path d='M 0 0 L 1")
+    for path, expected in ((bad_csv, "bad.csv:3: expected numbers"), (broken_svg, "not an SVG file")):
+        result = run_cli(path, data / "letter_D.vtp", "-o", tmp_path / "x.pvd")
+        assert result.returncode == 1, result.stderr
+        assert expected in result.stderr and "Traceback" not in result.stderr
+        assert len(result.stderr.strip().splitlines()) == 1
