@@ -83,6 +83,7 @@ strainmorph::MorphOptions coreOptions(vtkStrainInterpolationMorph* filter)
   options.tolerance = filter->GetTolerance();
   options.maximumIterations = filter->GetMaximumNumberOfIterations();
   options.continuationSteps = filter->GetContinuationSteps();
+  options.blockStartStep = filter->GetBlockStartStep();
   return options;
 }
 } // namespace
@@ -313,5 +314,6 @@ void vtkStrainInterpolationMorph::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Tolerance: " << this->Tolerance << "\n";
   os << indent << "MaximumNumberOfIterations: " << this->MaximumNumberOfIterations << "\n";
   os << indent << "ContinuationSteps: " << this->ContinuationSteps << "\n";
+  os << indent << "BlockStartStep: " << this->BlockStartStep << "\n";
 }
 VTK_ABI_NAMESPACE_END

@@ -112,6 +112,16 @@ public:
   vtkGetMacro(ContinuationSteps, int);
   ///@}
 
+  ///@{
+  /// First time step of a block solved without the steps before it, for time-parallel runs
+  /// (each process solves one contiguous block of frames; default 0 = no block). That step is
+  /// solved straight from the source by continuation and the later ones follow on from it;
+  /// earlier steps are still solved from the source in order. The frames of a block agree with
+  /// a sequential run to the Newton tolerance.
+  vtkSetMacro(BlockStartStep, int);
+  vtkGetMacro(BlockStartStep, int);
+  ///@}
+
   /// Frames solved since the cache was last dropped (each cached frame counts once).
   int GetNumberOfFrameSolves() const;
 
@@ -134,6 +144,7 @@ protected:
   double Tolerance = 1e-6;
   int MaximumNumberOfIterations = 50;
   int ContinuationSteps = 1;
+  int BlockStartStep = 0;
 
 private:
   struct Internals;

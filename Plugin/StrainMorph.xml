@@ -124,6 +124,11 @@
         <IntRangeDomain name="range" min="1"/>
         <Documentation>Sub-steps each frame interval is split into before solving.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="BlockStartStep" command="SetBlockStartStep"
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>For time-parallel runs: the first time step of a block solved without the steps before it (straight from the source by continuation). 0 = none.</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="TimestepValues" information_only="1" repeatable="1">
         <TimeStepsInformationHelper/>
         <Documentation>The frame times the morph publishes.</Documentation>

@@ -5,6 +5,7 @@ set(strainmorph_python_files
   __main__.py
   curves.py
   outlines.py
+  parallel.py
   progress.py
   render.py
   series.py)

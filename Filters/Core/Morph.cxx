@@ -33,6 +33,11 @@ Status checkOptions(const MorphOptions& options)
   {
     return failureOf("ContinuationSteps must be at least 1, not ", options.continuationSteps);
   }
+  if (options.blockStartStep < 0 || options.blockStartStep >= options.numberOfTimeSteps)
+  {
+    return failureOf("BlockStartStep must lie in [0, NumberOfTimeSteps - 1 = ",
+      options.numberOfTimeSteps - 1, "], not ", options.blockStartStep);
+  }
   return Status::success();
 }
 
@@ -117,11 +122,10 @@ FrameSolution solveTowards(Morph& morph, const FrameSolution* older,
   return refined;
 }
 
-/// Solves time t from previous (and older) in options.continuationSteps sub-steps.
+/// Solves time t from previous (and older) in substeps sub-steps.
 FrameSolution advance(Morph& morph, const FrameSolution* older, const FrameSolution& previous,
-  double t)
+  double t, int substeps)
 {
-  const int substeps = morph.options.continuationSteps;
   FrameSolution before = older ? *older : FrameSolution{};
   FrameSolution current = previous;
   const FrameSolution* beforePtr = older;
@@ -143,23 +147,45 @@ FrameSolution advance(Morph& morph, const FrameSolution* older, const FrameSolut
   return current;
 }
 
+/// Step k's solution if it is cached, else null.
+const FrameSolution* cachedStep(const Morph& morph, int k)
+{
+  return k >= 0 && morph.steps[k] ? &*morph.steps[k] : nullptr;
+}
+
 /// Reports progress; false when the callback asks to abort.
 bool report(const ProgressCallback& progress, int done, int needed)
 {
   return !progress || progress(needed > 0 ? static_cast<double>(done) / needed : 1.0);
 }
 
-/// Solves the steps up to step in order; null when progress aborts. extra counts further solves
-/// the request needs after these (for the progress fraction).
+/// Solves the steps up to step in order, from the block start when step is in the block;
+/// null when progress aborts. extra counts further solves the request needs after these (for
+/// the progress fraction).
 const FrameSolution* solvedStep(Morph& morph, int step, const ProgressCallback& progress, int extra)
 {
+  const int blockStart = morph.options.blockStartStep;
+  const int first = blockStart > 0 && step >= blockStart ? blockStart : 1;
   int needed = extra;
-  for (int k = 1; k <= step; ++k)
+  for (int k = first; k <= step; ++k)
   {
     needed += morph.steps[k] ? 0 : 1;
   }
   int done = 0;
-  for (int k = 1; k <= step; ++k)
+  if (first == blockStart && !morph.steps[blockStart])
+  {
+    if (!report(progress, done, needed))
+    {
+      return nullptr;
+    }
+    // Straight from the source: sub-steps that grow with the distance, far fewer than steps.
+    const int substeps = morph.options.continuationSteps *
+      static_cast<int>(std::ceil(std::sqrt(static_cast<double>(blockStart))));
+    morph.steps[blockStart] =
+      advance(morph, nullptr, *morph.steps[0], stepTime(morph, blockStart), substeps);
+    ++done;
+  }
+  for (int k = first == blockStart ? blockStart + 1 : 1; k <= step; ++k)
   {
     if (!morph.steps[k])
     {
@@ -167,8 +193,8 @@ const FrameSolution* solvedStep(Morph& morph, int step, const ProgressCallback& 
       {
         return nullptr;
       }
-      const FrameSolution* older = k >= 2 ? &*morph.steps[k - 2] : nullptr;
-      morph.steps[k] = advance(morph, older, *morph.steps[k - 1], stepTime(morph, k));
+      morph.steps[k] = advance(morph, cachedStep(morph, k - 2), *morph.steps[k - 1],
+        stepTime(morph, k), morph.options.continuationSteps);
       ++done;
     }
   }
@@ -195,8 +221,10 @@ const FrameSolution* solution(Morph& morph, double t, const ProgressCallback& pr
   {
     return nullptr;
   }
-  const FrameSolution* older = below >= 1 ? &*morph.steps[below - 1] : nullptr;
-  return &morph.offStepFrames.emplace(t, advance(morph, older, *previous, t)).first->second;
+  return &morph.offStepFrames
+            .emplace(t, advance(morph, cachedStep(morph, below - 1), *previous, t,
+                          morph.options.continuationSteps))
+            .first->second;
 }
 
 StrainField interpolatedTarget(const Morph& morph, double t)

@@ -45,6 +45,11 @@ struct MorphOptions
   /// Sub-steps each frame interval is split into (a homotopy in time, in place of Eq. 12);
   /// a sub-step that does not converge is halved again, up to 6 times.
   int continuationSteps = 1;
+  /// First step of a block solved without the steps before it (time-parallel runs: each
+  /// process solves one contiguous block). This step is solved straight from the source in
+  /// about sqrt(blockStartStep) continuation sub-steps, and the steps after it follow on from it;
+  /// steps before it are still solved from the source in order. 0 = no block.
+  int blockStartStep = 0;
 };
 
 /// A solved configuration, in the rigid-motion-free frame.

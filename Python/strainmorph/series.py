@@ -187,26 +187,45 @@ def write_series(
         raise MorphError(errors[0])
     written = []
     for k, t in enumerate(times):
-        if not alg.UpdateTimeStep(t) or errors:
-            raise MorphError(errors[0] if errors else f"the morph failed at t = {t}")
-        frame = alg.GetOutputDataObject(0)
-        frame_path = path.with_name(f"{path.stem}_{k:04d}.vtu")
-        writer = vtkXMLUnstructuredGridWriter()
-        writer.SetFileName(str(frame_path))
-        writer.SetInputData(frame)
-        if not writer.Write():
-            raise MorphError(f"cannot write {frame_path}")
-        written.append(frame_path)
+        frame = write_frame(alg, path, k, t, errors)
+        written.append(frame_path(path, k))
         if progress:
             progress(k, len(times), t, frame)
-    _write_pvd(path, zip(times, written))
+    write_pvd(path, times)
     return written
 
 
-def _write_pvd(path: pathlib.Path, frames: Iterable) -> None:
+def frame_path(path: os.PathLike | str, step: int) -> pathlib.Path:
+    """The ``.vtu`` file of time step ``step`` in the series ``path`` (``<stem>_<step>.vtu``)."""
+    path = pathlib.Path(path)
+    return path.with_name(f"{path.stem}_{step:04d}.vtu")
+
+
+def write_frame(alg: vtkAlgorithm, path: os.PathLike | str, step: int, t: float,
+                errors: Optional[List[str]] = None) -> vtkPointSet:
+    """Updates alg at time t and writes that frame as step ``step`` of the series ``path``.
+
+    ``errors`` is a list collecting alg's error messages (see write_series). Returns the frame;
+    raises MorphError when the update or the write fails.
+    """
+    errors = errors if errors is not None else _collect_errors(alg)
+    if not alg.UpdateTimeStep(t) or errors:
+        raise MorphError(errors[0] if errors else f"the morph failed at t = {t}")
+    frame = alg.GetOutputDataObject(0)
+    writer = vtkXMLUnstructuredGridWriter()
+    writer.SetFileName(str(frame_path(path, step)))
+    writer.SetInputData(frame)
+    if not writer.Write():
+        raise MorphError(f"cannot write {frame_path(path, step)}")
+    return frame
+
+
+def write_pvd(path: os.PathLike | str, times: Sequence[float]) -> None:
+    """Writes the ``.pvd`` collection of the series ``path``: step k at times[k] (see frame_path)."""
+    path = pathlib.Path(path)
     lines = ['<?xml version="1.0"?>', '<VTKFile type="Collection" version="0.1">', "  <Collection>"]
-    for t, frame_path in frames:
-        lines.append(f'    <DataSet timestep="{t!r}" part="0" file={quoteattr(frame_path.name)}/>')
+    for k, t in enumerate(times):
+        lines.append(f'    <DataSet timestep="{t!r}" part="0" file={quoteattr(frame_path(path, k).name)}/>')
     lines += ["  </Collection>", "</VTKFile>", ""]
     path.write_text("\n".join(lines))
 

@@ -241,6 +241,47 @@ TEST_CASE("frames requested in any order equal the sequential ones and are solve
   CHECK(countInvalidCells(between.positions, pair.cells) == 0);
 }
 
+TEST_CASE("a block started without the steps before it agrees with the sequential run",
+  "[morph][block]")
+{
+  for (const MeshPair& pair : samplePairs())
+  {
+    MorphOptions options;
+    options.numberOfTimeSteps = 21;
+    Morph sequential = makeMorph(pair, options);
+    const std::vector<Frame> expected = allFrames(sequential);
+    const double diagonal = boundingBoxDiagonal(pair.source);
+    for (const int blockStart : { 1, 7, 13, 19 })
+    {
+      INFO(pair.name << ", block from step " << blockStart);
+      options.blockStartStep = blockStart;
+      Morph block = makeMorph(pair, options);
+      const int last = options.numberOfTimeSteps - 1;
+      // Only the block is solved: its first step (once) and the ones after it.
+      for (int k = blockStart; k < last; ++k)
+      {
+        const Frame frame = morphFrame(block, stepTime(block, k));
+        REQUIRE(frame.converged);
+        CHECK(countInvalidCells(frame.positions, pair.cells) == 0);
+        // Both are minimizers to the Newton tolerance (1e-6 of the diagonal).
+        CHECK((frame.positions - expected[k].positions).cwiseAbs().maxCoeff() <= 1e-5 * diagonal);
+      }
+      CHECK(block.framesSolved == last - blockStart);
+      // Steps before the block still come from the source in order, exactly as sequentially.
+      const Frame before = morphFrame(block, stepTime(block, blockStart - 1));
+      CHECK(before.positions == expected[blockStart - 1].positions);
+    }
+  }
+  MorphOptions bad;
+  bad.numberOfTimeSteps = 5;
+  bad.blockStartStep = 5;
+  Morph morph;
+  const MeshPair pair = bentBar(4, 1, CellKind::Triangles);
+  const Status status = createMorph(pair.source, pair.target, pair.cells, bad, morph);
+  CHECK_FALSE(status.ok);
+  CHECK(status.message.find("BlockStartStep must lie in [0, NumberOfTimeSteps - 1 = 4]") == 0);
+}
+
 TEST_CASE("progress is reported per solved frame and can abort a request", "[morph]")
 {
   const MeshPair pair = bentBar(16, 2, CellKind::Triangles);

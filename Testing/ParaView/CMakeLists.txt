@@ -23,3 +23,16 @@ add_test(NAME paraview_gui
 set_tests_properties(paraview_gui PROPERTIES
   ENVIRONMENT "STRAINMORPH_PLUGIN=${strainmorph_plugin_file}"
   TIMEOUT 300)
+
+# A time-parallel morph on 2 MPI processes of pvbatch equals the serial series.
+find_program(STRAINMORPH_MPIEXEC mpiexec REQUIRED)
+set(output "${CMAKE_CURRENT_BINARY_DIR}/mpi")
+file(MAKE_DIRECTORY "${output}")
+add_test(NAME paraview_mpi_time_parallel
+  COMMAND ${STRAINMORPH_MPIEXEC} --allow-run-as-root --oversubscribe -n 2
+    ${STRAINMORPH_PVBATCH} --symmetric ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi.py
+    ${PROJECT_SOURCE_DIR}/Data ${output})
+set_tests_properties(paraview_mpi_time_parallel PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${STRAINMORPH_PYTHON_BUILD_DIR}"
+  PASS_REGULAR_EXPRESSION "mpi test passed"
+  TIMEOUT 300)

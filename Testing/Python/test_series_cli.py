@@ -149,3 +149,28 @@ def test_cli_names_the_line_of_a_malformed_csv_and_a_broken_svg(data, tmp_path):
         assert result.returncode == 1, result.stderr
         assert expected in result.stderr and "Traceback" not in result.stderr
         assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_frame_blocks_cover_every_step_once_in_order():
+    from strainmorph.parallel import frame_blocks
+
+    for count in (1, 2, 7, 31, 301):
+        for parts in (1, 2, 3, 8):
+            blocks = frame_blocks(count, parts)
+            assert len(blocks) == parts
+            assert [k for block in blocks for k in block] == list(range(count))
+            sizes = [len(block) for block in blocks]
+            assert max(sizes) - min(sizes) <= 1
+
+
+def test_parallel_writer_without_mpi_is_the_serial_writer(data, tmp_path):
+    from strainmorph.parallel import write_series_parallel
+
+    source, target = read_mesh(data / "bar_source.vtu"), read_mesh(data / "bar_target.vtu")
+    written = write_series_parallel(morph(source, target, frames=5), tmp_path / "p" / "bar.pvd")
+    serial = write_series(morph(source, target, frames=5), tmp_path / "s" / "bar.pvd")
+    assert [p.name for p in written] == [p.name for p in serial]
+    assert (tmp_path / "p" / "bar.pvd").read_text() == (tmp_path / "s" / "bar.pvd").read_text()
+    for a, b in zip(written, serial):
+        assert np.array_equal(vtk_to_numpy(read_mesh(a).GetPoints().GetData()),
+                              vtk_to_numpy(read_mesh(b).GetPoints().GetData()))
