@@ -80,11 +80,13 @@ void run(int nx, int ny, int frames)
   }
   const auto start = Clock::now();
   int iterations = 0;
+  int factorizations = 0;
   double residual = 0.0;
   for (int k = 0; k < frames; ++k)
   {
     const Frame frame = morphFrame(morph, stepTime(morph, k));
     iterations += frame.iterations;
+    factorizations += frame.factorizations;
     residual = std::max(residual, frame.residual);
   }
   const double total = seconds(start);
@@ -118,9 +120,10 @@ void run(int nx, int ny, int frames)
   const double linearTotal = seconds(linearStart);
 
   const double perFrame = total / (frames - 2);
-  std::printf("%9ld %6d %9.4f %11.6f %12.3g %7.2f %10.3g %9.3g %9.3g %9.3g %8.2f %8.1f %9.3g\n",
+  std::printf("%9ld %6d %9.4f %11.6f %12.3g %7.2f %7.2f %10.3g %9.3g %9.3g %9.3g %8.2f %8.1f %9.3g\n",
     static_cast<long>(source.rows()), frames, total, perFrame,
-    source.rows() * (frames - 2) / total, static_cast<double>(iterations) / (frames - 2), residual,
+    source.rows() * (frames - 2) / total, static_cast<double>(iterations) / (frames - 2),
+    static_cast<double>(factorizations) / (frames - 2), residual,
     assembly, factorization, solve, perFrame / newtonStep, peakMegabytes(),
     (linearTotal / frames) / perFrame);
   (void)step;
@@ -131,8 +134,8 @@ int main(int argc, char** argv)
 {
   const long largest = argc > 1 ? std::atol(argv[1]) : 20000;
   std::printf("bent bar 1 x 8 into a half ring, Modified interpolation, tolerance 1e-6 x diagonal\n");
-  std::printf("%9s %6s %9s %11s %12s %7s %10s %9s %9s %9s %8s %8s %9s\n", "vertices", "frames",
-    "total_s", "s/frame", "vtx-frm/s", "it/frm", "max_W", "assem_s", "factor_s", "solve_s",
+  std::printf("%9s %6s %9s %11s %12s %7s %7s %10s %9s %9s %9s %8s %8s %9s\n", "vertices", "frames",
+    "total_s", "s/frame", "vtx-frm/s", "it/frm", "fac/frm", "max_W", "assem_s", "factor_s", "solve_s",
     "frm/step", "peak_MB", "lin/frm");
   run(22, 4, 180); // the paper's size: 115 vertices, 180 frames
   for (const auto [nx, ny] : { std::pair{ 32, 2 }, std::pair{ 100, 9 }, std::pair{ 316, 31 },

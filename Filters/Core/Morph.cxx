@@ -100,6 +100,7 @@ FrameSolution solveAt(Morph& morph, const FrameSolution* older, const FrameSolut
   newton.maximumIterations = morph.options.maximumIterations;
   const NewtonResult result = solveNewton(target, newton, morph.workspace, solution.local);
   solution.iterations = result.iterations;
+  solution.factorizations = result.factorizations;
   solution.residual = result.residual;
   solution.converged = result.status == NewtonStatus::Converged;
   return solution;
@@ -118,6 +119,7 @@ FrameSolution solveTowards(Morph& morph, const FrameSolution* older,
     solveTowards(morph, older, previous, 0.5 * (previous.time + t), depth + 1);
   FrameSolution refined = solveTowards(morph, &previous, half, t, depth + 1);
   refined.iterations += attempt.iterations + half.iterations;
+  refined.factorizations += attempt.factorizations + half.factorizations;
   refined.converged = refined.converged && half.converged;
   return refined;
 }
@@ -130,18 +132,21 @@ FrameSolution advance(Morph& morph, const FrameSolution* older, const FrameSolut
   FrameSolution current = previous;
   const FrameSolution* beforePtr = older;
   int iterations = 0;
+  int factorizations = 0;
   bool converged = true;
   for (int s = 1; s <= substeps; ++s)
   {
     const double ts = s == substeps ? t : previous.time + (t - previous.time) * s / substeps;
     FrameSolution next = solveTowards(morph, beforePtr, current, ts, 0);
     iterations += next.iterations;
+    factorizations += next.factorizations;
     converged = converged && next.converged;
     before = std::move(current);
     beforePtr = &before;
     current = std::move(next);
   }
   current.iterations = iterations;
+  current.factorizations = factorizations;
   current.converged = converged;
   ++morph.framesSolved;
   return current;
@@ -280,8 +285,8 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
 
   const int last = options.numberOfTimeSteps - 1;
   morph.steps.resize(options.numberOfTimeSteps);
-  morph.steps[0] = FrameSolution{ 0.0, sourceLocal, 0, 0.0, true };
-  morph.steps[last] = FrameSolution{ 1.0, targetLocal, 0, 0.0, true };
+  morph.steps[0] = FrameSolution{ 0.0, sourceLocal, 0, 0, 0.0, true };
+  morph.steps[last] = FrameSolution{ 1.0, targetLocal, 0, 0, 0.0, true };
   return Status::success();
 }
 
@@ -314,6 +319,7 @@ Frame morphFrame(Morph& morph, double t, const ProgressCallback& progress)
     frame.positions =
       fromFrame(solved->local, interpolateFrame(morph.sourceFrame, morph.targetFrame, t));
     frame.iterations = solved->iterations;
+    frame.factorizations = solved->factorizations;
     frame.residual = solved->residual;
     frame.converged = solved->converged;
   }

@@ -60,6 +60,8 @@ struct FrameSolution
   Points local;
   /// Newton steps spent on this frame, over all its sub-steps.
   int iterations = 0;
+  /// Tangent factorizations among them (the other steps reused one).
+  int factorizations = 0;
   /// W at local.
   double residual = 0.0;
   bool converged = true;
@@ -75,6 +77,7 @@ struct Frame
   /// (A -> B along +x): #C by 3.
   StrainField cellStrain;
   int iterations = 0;
+  int factorizations = 0;
   double residual = 0.0;
   bool converged = true;
   /// Cells that are inverted or degenerate (only LinearVertex can produce them).

@@ -89,16 +89,24 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
   constexpr int maximumHalvings = 40;
   constexpr double shortStep = 1.0 / 64.0;
   constexpr int maximumShortSteps = 5;
+  constexpr double fastContraction = 1e-2;
   int shortSteps = 0;
   const Cells& cells = target.geometry->cells;
   NewtonResult result;
   Eigen::VectorXd gradient;
   Eigen::VectorXd trialGradient;
   Points trial;
-  double energy = evaluateObjective(target, V, workspace.dofs, nullptr);
+  double energy = evaluateObjective(target, V, workspace.dofs, &gradient);
+  bool refactorize = true;
+  double previousStepNorm = std::numeric_limits<double>::infinity();
   while (result.iterations < options.maximumIterations)
   {
-    result.projectedIterations += factorizeTangent(target, V, workspace, gradient, energy) ? 1 : 0;
+    const bool freshStep = refactorize;
+    if (refactorize)
+    {
+      result.projectedIterations += factorizeTangent(target, V, workspace, gradient, energy) ? 1 : 0;
+      ++result.factorizations;
+    }
     const Eigen::VectorXd step = -workspace.factorization->solve(gradient);
     ++result.iterations;
     const double stepNorm = step.norm();
@@ -116,7 +124,8 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     double alpha = 1.0;
     double trialEnergy = energy;
     bool accepted = false;
-    for (int halving = 0; halving <= maximumHalvings && !accepted; ++halving, alpha *= 0.5)
+    int halving = 0;
+    for (; halving <= maximumHalvings && !accepted; ++halving, alpha *= 0.5)
     {
       applyStep(V, step, alpha, workspace.dofs, trial);
       if (countInvalidCells(trial, cells, target.minimumCornerArea) > 0)
@@ -133,6 +142,11 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
         break;
       }
     }
+    if (!accepted && !refactorize)
+    {
+      refactorize = true; // a kept factorization that no longer leads anywhere: a fresh one
+      continue;
+    }
     if (!accepted)
     {
       // A step below tolerance that rounding keeps from decreasing W means we are there.
@@ -142,11 +156,28 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     }
     V.swap(trial);
     energy = trialEnergy;
-    if (stepNorm < options.stepTolerance)
+    // A Newton step below tolerance leaves an error of its square; a step with a kept
+    // factorization leaves about its contraction times itself, so it counts only when that
+    // contraction is as small, else a fresh step follows.
+    const bool fastEnough = freshStep || stepNorm <= fastContraction * previousStepNorm;
+    if (stepNorm < options.stepTolerance && fastEnough)
     {
       result.status = NewtonStatus::Converged;
       break;
     }
+    // The full step's gradient is at hand; after a shortened step it is computed anew.
+    if (halving == 0)
+    {
+      gradient.swap(trialGradient);
+    }
+    else
+    {
+      energy = evaluateObjective(target, V, workspace.dofs, &gradient);
+    }
+    const bool slowTail = !fastEnough && stepNorm < options.stepTolerance;
+    refactorize = !options.reuseFactorization || halving > 0 || slowTail ||
+      stepNorm > options.maximumContraction * previousStepNorm;
+    previousStepNorm = stepNorm;
     // Short steps again and again: stuck against a cell about to invert. Give up so that the
     // caller can approach this target in smaller steps instead.
     shortSteps = alpha < shortStep ? shortSteps + 1 : 0;

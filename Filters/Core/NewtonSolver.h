@@ -5,6 +5,14 @@
  * Safeguards beyond the paper: when the exact tangent (Eq. 10) is not positive definite, each
  * element's tangent is projected to positive semi-definite (a Gauss-Newton-like fallback); steps
  * backtrack until W decreases (Armijo) and no cell inverts, so the iterate is always valid.
+ *
+ * Factorization reuse: a positive definite factorization from an earlier iterate still gives a
+ * descent direction, and near the solution it is nearly the current tangent. So a solve keeps
+ * it while its steps shrink fast enough and are taken in full, and refactorizes when they do
+ * not (a modified Newton method; each refactorized step is a true Newton step). Each solve
+ * starts with a fresh factorization: one carried over from the previous frame measured worse
+ * (its first steps contract poorly on the bent bar), and a solve then depends only on its start,
+ * not on which frames were solved before it.
  */
 #ifndef strainmorph_NewtonSolver_h
 #define strainmorph_NewtonSolver_h
@@ -25,6 +33,12 @@ struct NewtonOptions
   double stepTolerance = 1e-9;
   /// Give up after this many Newton steps.
   int maximumIterations = 50;
+  /// Keep the factorization of an earlier step's tangent while it converges fast enough; false
+  /// factorizes the current tangent at every step (plain Newton).
+  bool reuseFactorization = true;
+  /// A step taken with a kept factorization must be at most this fraction of the step before it,
+  /// or the next step refactorizes.
+  double maximumContraction = 0.5;
 };
 
 /// How a solve ended.
@@ -44,6 +58,8 @@ struct NewtonResult
   int iterations = 0;
   /// Iterations that used the projected tangent.
   int projectedIterations = 0;
+  /// Tangent factorizations (the rest of the iterations reused one).
+  int factorizations = 0;
   /// W at the returned positions.
   double residual = 0.0;
   /// Norm of each full Newton step, in order (for convergence-rate checks).

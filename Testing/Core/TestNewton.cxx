@@ -47,6 +47,7 @@ TEST_CASE("Newton converges quadratically near the solution", "[newton]")
       makeNewtonWorkspace(pair.cells, pair.source.rows(), problem.fixedDofs);
     NewtonOptions options;
     options.stepTolerance = 1e-13;
+    options.reuseFactorization = false; // plain Newton: a fresh tangent at every step
     // The midway shape of the linear blend is a rough start; the tail shows the rate.
     Points V = 0.5 * (problem.source + problem.target);
     REQUIRE(countInvalidCells(V, pair.cells) == 0);
@@ -101,5 +102,48 @@ TEST_CASE("Newton falls back to a projected tangent and never inverts a cell", "
       // on the x axis), which the shear leaves alone: the target itself.
       CHECK((V - target).cwiseAbs().maxCoeff() < 1e-8);
     }
+  }
+}
+
+TEST_CASE("reusing a factorization across the steps of a solve reaches the same minimizers",
+  "[newton]")
+{
+  for (const CellKind kind : { CellKind::Triangles, CellKind::Quads, CellKind::Mixed })
+  {
+    const MeshPair pair = bentBar(24, 3, kind);
+    const BarProblem problem = barProblem(pair, 24);
+    NewtonWorkspace plainWorkspace =
+      makeNewtonWorkspace(pair.cells, pair.source.rows(), problem.fixedDofs);
+    NewtonWorkspace reusingWorkspace =
+      makeNewtonWorkspace(pair.cells, pair.source.rows(), problem.fixedDofs);
+    NewtonOptions plain;
+    plain.stepTolerance = 1e-10;
+    plain.reuseFactorization = false;
+    NewtonOptions reusing = plain;
+    reusing.reuseFactorization = true;
+    Points plainV = problem.source;
+    Points reusingV = problem.source;
+    int iterations = 0;
+    int factorizations = 0;
+    // A sequence of nearby solves, as the frames of a morph, each from the last solution.
+    for (int k = 1; k <= 20; ++k)
+    {
+      const StrainField strain =
+        interpolateStrains(Interpolation::Modified, problem.targetStrain, k / 20.0);
+      const StrainTarget target{ &problem.geometry, &strain, 1.0 };
+      const NewtonResult a = solveNewton(target, plain, plainWorkspace, plainV);
+      const NewtonResult b = solveNewton(target, reusing, reusingWorkspace, reusingV);
+      INFO(pair.name << ", solve " << k);
+      REQUIRE(a.status == NewtonStatus::Converged);
+      REQUIRE(b.status == NewtonStatus::Converged);
+      CHECK(a.factorizations == a.iterations);
+      CHECK(b.factorizations <= b.iterations);
+      CHECK((plainV - reusingV).cwiseAbs().maxCoeff() < 1e-8);
+      CHECK(countInvalidCells(reusingV, pair.cells) == 0);
+      iterations += b.iterations;
+      factorizations += b.factorizations;
+    }
+    // Many steps reuse a factorization.
+    CHECK(factorizations < 0.75 * iterations);
   }
 }
