@@ -1,8 +1,8 @@
 // Benchmark of the strain-field morph on the bent bar at several sizes (prints figures; not a
-// test). Usage: strainmorph_morph_bench [largest vertex count, default 20000]
+// test). Usage: strainmorph_morph_bench [largest vertex count for 31 frames, default 20000]
+//                                       [largest vertex count for 301 frames, default 20000]
+// The sizes: the paper's (115 vertices, 180 frames), then about 100, 1k, 10k, 100k and 1M.
 #include "Morph.h"
-
-#include <Eigen/SparseCholesky>
 
 #include <chrono>
 #include <cmath>
@@ -82,12 +82,14 @@ void run(int nx, int ny, int frames)
   int iterations = 0;
   int factorizations = 0;
   double residual = 0.0;
+  double lastStep = 0.0;
   for (int k = 0; k < frames; ++k)
   {
     const Frame frame = morphFrame(morph, stepTime(morph, k));
     iterations += frame.iterations;
     factorizations += frame.factorizations;
     residual = std::max(residual, frame.residual);
+    lastStep = std::max(lastStep, frame.lastStep);
   }
   const double total = seconds(start);
 
@@ -100,10 +102,21 @@ void run(int nx, int ny, int frames)
   const auto stepStart = Clock::now();
   evaluateObjective(problem, middle, morph.workspace.dofs, &gradient, TangentKind::Exact,
     &morph.workspace.pattern);
-  const double assembly = seconds(stepStart);
-  const auto factorStart = Clock::now();
-  morph.workspace.factorization->factorize(morph.workspace.pattern.matrix);
-  const double factorization = seconds(factorStart);
+  double assembly = seconds(stepStart);
+  auto factorStart = Clock::now();
+  double factorization = 0.0;
+  if (!morph.workspace.factorization->factorize(morph.workspace.pattern.matrix))
+  {
+    // As the solver does: the exact tangent is not positive definite, so the projected one.
+    factorization = seconds(factorStart);
+    const auto projectedStart = Clock::now();
+    evaluateObjective(problem, middle, morph.workspace.dofs, &gradient, TangentKind::Projected,
+      &morph.workspace.pattern);
+    assembly += seconds(projectedStart);
+    factorStart = Clock::now();
+    morph.workspace.factorization->factorize(morph.workspace.pattern.matrix);
+  }
+  factorization += seconds(factorStart);
   const auto solveStart = Clock::now();
   const Eigen::VectorXd step = morph.workspace.factorization->solve(gradient);
   const double solve = seconds(solveStart);
@@ -126,6 +139,11 @@ void run(int nx, int ny, int frames)
     static_cast<double>(factorizations) / (frames - 2), residual,
     assembly, factorization, solve, perFrame / newtonStep, peakMegabytes(),
     (linearTotal / frames) / perFrame);
+  std::printf("           accuracy: max W %.3g, largest last Newton step %.3g (tolerance %.3g); %s, "
+              "solve time split: assembly %.0f%%, factorization %.0f%%, solves %.0f%% of a step\n",
+    residual, lastStep, morph.stepTolerance, morph.workspace.factorization->backend(),
+    100 * assembly / newtonStep, 100 * factorization / newtonStep, 100 * solve / newtonStep);
+  std::fflush(stdout);
   (void)step;
 }
 } // namespace
@@ -133,13 +151,14 @@ void run(int nx, int ny, int frames)
 int main(int argc, char** argv)
 {
   const long largest = argc > 1 ? std::atol(argv[1]) : 20000;
+  const long largestLong = argc > 2 ? std::atol(argv[2]) : 20000;
   std::printf("bent bar 1 x 8 into a half ring, Modified interpolation, tolerance 1e-6 x diagonal\n");
   std::printf("%9s %6s %9s %11s %12s %7s %7s %10s %9s %9s %9s %8s %8s %9s\n", "vertices", "frames",
     "total_s", "s/frame", "vtx-frm/s", "it/frm", "fac/frm", "max_W", "assem_s", "factor_s", "solve_s",
     "frm/step", "peak_MB", "lin/frm");
   run(22, 4, 180); // the paper's size: 115 vertices, 180 frames
   for (const auto [nx, ny] : { std::pair{ 32, 2 }, std::pair{ 100, 9 }, std::pair{ 316, 31 },
-         std::pair{ 1000, 99 } })
+         std::pair{ 1000, 99 }, std::pair{ 3162, 315 } })
   {
     if (static_cast<long>(nx + 1) * (ny + 1) > largest)
     {
@@ -147,7 +166,7 @@ int main(int argc, char** argv)
     }
     for (const int frames : { 31, 301 })
     {
-      if (frames == 301 && static_cast<long>(nx + 1) * (ny + 1) > 20000)
+      if (frames == 301 && static_cast<long>(nx + 1) * (ny + 1) > largestLong)
       {
         continue;
       }

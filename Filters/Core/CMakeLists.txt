@@ -14,10 +14,14 @@ set(strainmorph_core_sources
   Morph.cxx
   NewtonSolver.cxx
   ReferenceGeometry.cxx
+  SparseCholesky.cxx
   RigidMotion.cxx
   Strain.cxx)
 
 find_package(CGAL 5 REQUIRED)
+# CHOLMOD (SuiteSparse) for the supernodal factorization of large tangents; optional.
+find_path(STRAINMORPH_CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+find_library(STRAINMORPH_CHOLMOD_LIBRARY cholmod)
 
 set(strainmorph_warnings -Wall -Wextra -Wpedantic -Werror)
 
@@ -27,6 +31,11 @@ function(strainmorph_add_core name)
   target_include_directories(${name} PUBLIC "${CMAKE_CURRENT_FUNCTION_LIST_DIR}")
   target_link_libraries(${name} PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL)
   target_compile_options(${name} PRIVATE ${strainmorph_warnings} ${ARGN})
+  if(STRAINMORPH_CHOLMOD_INCLUDE_DIR AND STRAINMORPH_CHOLMOD_LIBRARY)
+    target_compile_definitions(${name} PRIVATE STRAINMORPH_HAVE_CHOLMOD)
+    target_include_directories(${name} SYSTEM PRIVATE "${STRAINMORPH_CHOLMOD_INCLUDE_DIR}")
+    target_link_libraries(${name} PRIVATE "${STRAINMORPH_CHOLMOD_LIBRARY}")
+  endif()
 endfunction()
 
 strainmorph_add_core(strainmorph_core)

@@ -101,6 +101,7 @@ FrameSolution solveAt(Morph& morph, const FrameSolution* older, const FrameSolut
   const NewtonResult result = solveNewton(target, newton, morph.workspace, solution.local);
   solution.iterations = result.iterations;
   solution.factorizations = result.factorizations;
+  solution.lastStep = result.stepNorms.empty() ? 0.0 : result.stepNorms.back();
   solution.residual = result.residual;
   solution.converged = result.status == NewtonStatus::Converged;
   return solution;
@@ -285,8 +286,8 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
 
   const int last = options.numberOfTimeSteps - 1;
   morph.steps.resize(options.numberOfTimeSteps);
-  morph.steps[0] = FrameSolution{ 0.0, sourceLocal, 0, 0, 0.0, true };
-  morph.steps[last] = FrameSolution{ 1.0, targetLocal, 0, 0, 0.0, true };
+  morph.steps[0] = FrameSolution{ 0.0, sourceLocal, 0, 0, 0.0, 0.0, true };
+  morph.steps[last] = FrameSolution{ 1.0, targetLocal, 0, 0, 0.0, 0.0, true };
   return Status::success();
 }
 
@@ -320,6 +321,7 @@ Frame morphFrame(Morph& morph, double t, const ProgressCallback& progress)
       fromFrame(solved->local, interpolateFrame(morph.sourceFrame, morph.targetFrame, t));
     frame.iterations = solved->iterations;
     frame.factorizations = solved->factorizations;
+    frame.lastStep = solved->lastStep;
     frame.residual = solved->residual;
     frame.converged = solved->converged;
   }

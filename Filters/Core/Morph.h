@@ -64,6 +64,8 @@ struct FrameSolution
   int factorizations = 0;
   /// W at local.
   double residual = 0.0;
+  /// Norm of the last Newton step (a length; below the step tolerance when converged).
+  double lastStep = 0.0;
   bool converged = true;
 };
 
@@ -79,6 +81,7 @@ struct Frame
   int iterations = 0;
   int factorizations = 0;
   double residual = 0.0;
+  double lastStep = 0.0;
   bool converged = true;
   /// Cells that are inverted or degenerate (only LinearVertex can produce them).
   Eigen::Index invalidCells = 0;

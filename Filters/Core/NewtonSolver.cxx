@@ -10,18 +10,7 @@ namespace
 /// Factorizes the assembled tangent; true when it is numerically positive definite.
 bool factorizePositiveDefinite(NewtonWorkspace& workspace)
 {
-  if (!workspace.patternAnalysed)
-  {
-    workspace.factorization->analyzePattern(workspace.pattern.matrix);
-    workspace.patternAnalysed = true;
-  }
-  workspace.factorization->factorize(workspace.pattern.matrix);
-  if (workspace.factorization->info() != Eigen::Success)
-  {
-    return false;
-  }
-  const Eigen::VectorXd& D = workspace.factorization->vectorD();
-  return D.size() == 0 || D.minCoeff() > 1e-13 * D.cwiseAbs().maxCoeff();
+  return workspace.factorization->factorize(workspace.pattern.matrix);
 }
 
 /// Adds shift to the diagonal of the assembled lower-triangular tangent.
@@ -77,8 +66,7 @@ NewtonWorkspace makeNewtonWorkspace(
   NewtonWorkspace workspace;
   workspace.dofs = makeDofMap(vertexCount, fixedDofs);
   workspace.pattern = analyseTangentPattern(cells, workspace.dofs);
-  workspace.factorization =
-    std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower>>();
+  workspace.factorization = std::make_unique<SparseCholesky>();
   return workspace;
 }
 

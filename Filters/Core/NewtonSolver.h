@@ -18,8 +18,8 @@
 #define strainmorph_NewtonSolver_h
 
 #include "Energy.h"
+#include "SparseCholesky.h"
 
-#include <Eigen/SparseCholesky>
 
 #include <memory>
 #include <vector>
@@ -71,9 +71,8 @@ struct NewtonWorkspace
 {
   DofMap dofs;
   TangentPattern pattern;
-  /// Sparse LDL^T of the tangent; its symbolic analysis is done on first use and then reused.
-  std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower>> factorization;
-  bool patternAnalysed = false;
+  /// Factorization of the tangent; its symbolic analysis is done on first use and then reused.
+  std::unique_ptr<SparseCholesky> factorization;
 };
 
 /// Prepares a workspace for cells on vertexCount vertices with the dofs fixedDofs held.
