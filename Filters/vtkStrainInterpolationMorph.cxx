@@ -290,6 +290,7 @@ int vtkStrainInterpolationMorph::RequestData(
   vtkFieldData* fields = result->GetFieldData();
   addFieldValue<vtkDoubleArray>(fields, "Time", t);
   addFieldValue<vtkIntArray>(fields, "NewtonIterations", frame.iterations);
+  addFieldValue<vtkIntArray>(fields, "Factorizations", frame.factorizations);
   addFieldValue<vtkDoubleArray>(fields, "Residual", frame.residual);
   addFieldValue<vtkIntArray>(fields, "Converged", frame.converged ? 1 : 0);
   vtkNew<vtkIdTypeArray> reference;

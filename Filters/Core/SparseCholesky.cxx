@@ -7,12 +7,34 @@
 
 namespace strainmorph
 {
+namespace
+{
+/// Below this ratio of the smallest to the largest pivot a factorization counts as singular.
+constexpr double smallestPivotRatio = 1e-13;
+
+#ifdef STRAINMORPH_HAVE_CHOLMOD
+/// CHOLMOD's supernodal LL^T, quiet, with its reciprocal condition estimate (min/max pivot).
+class Supernodal : public Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>
+{
+public:
+  Supernodal()
+  {
+    // Non-positive pivots are expected (the exact tangent is tried first) and are reported
+    // through info(), not printed.
+    cholmod().print = 0;
+    cholmod().error_handler = nullptr;
+  }
+  double pivotRatio() { return cholmod_rcond(m_cholmodFactor, &cholmod()); }
+};
+#endif
+} // namespace
+
 struct SparseCholesky::Implementation
 {
   bool analysed = false;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> simplicial;
 #ifdef STRAINMORPH_HAVE_CHOLMOD
-  std::unique_ptr<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>> supernodal;
+  std::unique_ptr<Supernodal> supernodal;
 #endif
 };
 
@@ -29,8 +51,7 @@ bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& lower)
 #ifdef STRAINMORPH_HAVE_CHOLMOD
   if (!self.analysed && lower.rows() >= supernodalThreshold)
   {
-    self.supernodal =
-      std::make_unique<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower>>();
+    self.supernodal = std::make_unique<Supernodal>();
   }
   if (self.supernodal)
   {
@@ -40,8 +61,9 @@ bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& lower)
       self.analysed = true;
     }
     self.supernodal->factorize(lower);
-    // CHOLMOD stops at the first non-positive pivot and reports it.
-    return self.supernodal->info() == Eigen::Success;
+    // CHOLMOD stops at the first non-positive pivot and reports it; rcond is (min/max L_ii)^2.
+    return self.supernodal->info() == Eigen::Success &&
+      self.supernodal->pivotRatio() > smallestPivotRatio;
   }
 #endif
   if (!self.analysed)
@@ -55,7 +77,7 @@ bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& lower)
     return false;
   }
   const Eigen::VectorXd& D = self.simplicial.vectorD();
-  return D.size() == 0 || D.minCoeff() > 1e-13 * D.cwiseAbs().maxCoeff();
+  return D.size() == 0 || D.minCoeff() > smallestPivotRatio * D.cwiseAbs().maxCoeff();
 }
 
 Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& rhs) const

@@ -11,6 +11,7 @@ set(strainmorph_core_test_sources
   TestMorph.cxx
   TestNewton.cxx
   TestShapes.cxx
+  TestSparseCholesky.cxx
   TestStrain.cxx
   TestValidation.cxx)
 
