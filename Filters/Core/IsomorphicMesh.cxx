@@ -1289,6 +1289,64 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
   return Status::success();
 }
 
+/// Mean edge length of the triangles T at positions V (each edge counted once per triangle).
+double meanEdgeLength(const Points& V, const Triangles& T)
+{
+  double total = 0.0;
+  for (Eigen::Index t = 0; t < T.rows(); ++t)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      total += (V.row(T(t, k)) - V.row(T(t, (k + 1) % 3))).norm();
+    }
+  }
+  return T.rows() > 0 ? total / (3.0 * static_cast<double>(T.rows())) : 0.0;
+}
+
+/// Splits every triangle into four at its edge midpoints, in both meshes alike: they stay
+/// isomorphic and valid, every angle is kept, and boundary midpoints lie on the boundary edges.
+void subdivide(IsomorphicMeshes& meshes)
+{
+  std::map<EdgeKey, int> midpoints;
+  std::vector<Eigen::Vector2d> added[2];
+  const int vertexCount = static_cast<int>(meshes.source.rows());
+  const auto midpoint = [&](int a, int b) {
+    const auto [slot, isNew] =
+      midpoints.emplace(edgeKey(a, b), vertexCount + static_cast<int>(added[0].size()));
+    if (isNew)
+    {
+      added[0].push_back(0.5 * (meshes.source.row(a) + meshes.source.row(b)).transpose());
+      added[1].push_back(0.5 * (meshes.target.row(a) + meshes.target.row(b)).transpose());
+    }
+    return slot->second;
+  };
+  Triangles refined(4 * meshes.triangles.rows(), 3);
+  std::vector<int> patchIds;
+  patchIds.reserve(static_cast<size_t>(refined.rows()));
+  for (Eigen::Index t = 0; t < meshes.triangles.rows(); ++t)
+  {
+    const int a = meshes.triangles(t, 0), b = meshes.triangles(t, 1), c = meshes.triangles(t, 2);
+    const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+    refined.row(4 * t) << a, ab, ca;
+    refined.row(4 * t + 1) << ab, b, bc;
+    refined.row(4 * t + 2) << ca, bc, c;
+    refined.row(4 * t + 3) << ab, bc, ca;
+    patchIds.insert(patchIds.end(), 4, meshes.patchIds[static_cast<size_t>(t)]);
+  }
+  for (int s = 0; s < 2; ++s)
+  {
+    Points& V = s == 0 ? meshes.source : meshes.target;
+    V.conservativeResize(vertexCount + static_cast<Eigen::Index>(added[s].size()), 2);
+    for (size_t k = 0; k < added[s].size(); ++k)
+    {
+      V.row(vertexCount + static_cast<Eigen::Index>(k)) = added[s][k].transpose();
+    }
+  }
+  meshes.triangles = std::move(refined);
+  meshes.patchIds = std::move(patchIds);
+  meshes.anchorIds.resize(static_cast<size_t>(meshes.source.rows()), -1);
+}
+
 } // namespace
 
 Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
@@ -1366,6 +1424,33 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     {
       break;
     }
+  }
+  if (!found && !automatic && status.message != meshingAborted)
+  {
+    // Finer than the meshing manages directly: the automatic density, then every triangle split
+    // into four until the edges are as short as requested (valid by construction).
+    IsomorphicMeshOptions coarse = options;
+    coarse.targetEdgeLength = 0.0;
+    const double tried = 1.0 / attempts; // the share of the one direct attempt made
+    const ProgressCallback rest = [&](double fraction) {
+      return !progress || progress(tried + (1.0 - tried) * fraction);
+    };
+    status = buildIsomorphicMeshes(sourceShape, targetShape, coarse, meshes, rest);
+    if (status.ok)
+    {
+      const double spacing = std::max(meanEdgeLength(meshes.source, meshes.triangles),
+        meanEdgeLength(meshes.target, meshes.triangles));
+      constexpr int maximumSubdivisions = 6;
+      for (int level = 0; level < maximumSubdivisions &&
+           spacing / std::pow(2.0, level) > options.targetEdgeLength * std::sqrt(2.0);
+           ++level)
+      {
+        subdivide(meshes);
+      }
+      meshes.sourceMinimumAngle = minimumAngle(meshes.source, meshes.triangles);
+      meshes.targetMinimumAngle = minimumAngle(meshes.target, meshes.triangles);
+    }
+    return status;
   }
   if (progress && !progress(1.0))
   {

@@ -38,23 +38,18 @@ def shape_area(shape):
     return abs(outer) - sum(abs(s) for s in signed if s is not outer)
 
 
-def mesh_pair(data, a, b):
+def mesh_pair(data, a, b, edge_length=0.0):
     source, target = read_mesh(data / f"letter_{a}.vtp"), read_mesh(data / f"letter_{b}.vtp")
     alg = vtkIsomorphicMeshFilter()
     alg.SetInputData(0, source)
     alg.SetTargetData(target)
+    alg.SetTargetEdgeLength(edge_length)
     alg.Update()
     return source, target, alg.GetOutput(0), alg.GetOutput(1)
 
 
-# Every ordered pair of sample letters with the same number of holes (different hole counts
-# are not supported yet and are refused, see test_bad_shapes).
-SAME_HOLES = [(a, b) for group in ("CSZ", "ADOP") for a in group for b in group if a != b] + [("B", "B")]
-
-
-@pytest.mark.parametrize("a,b", SAME_HOLES)
-def test_letter_pairs_give_valid_isomorphic_meshes(data, a, b):
-    source, target, source_mesh, target_mesh = mesh_pair(data, a, b)
+def check_isomorphic(source, target, source_mesh, target_mesh):
+    """Same points and triangles, valid in both, the shapes covered, boundary points kept."""
     assert source_mesh.GetNumberOfPoints() == target_mesh.GetNumberOfPoints() > 0
     assert np.array_equal(triangles_of(source_mesh), triangles_of(target_mesh))
     for shape, mesh in ((source, source_mesh), (target, target_mesh)):
@@ -68,6 +63,54 @@ def test_letter_pairs_give_valid_isomorphic_meshes(data, a, b):
         assert fields.GetArray("SteinerPoints").GetValue(0) == mesh.GetNumberOfPoints() - shape.GetNumberOfPoints()
         assert mesh.GetPointData().GetArray("AnchorId") is not None
         assert mesh.GetCellData().GetArray("PatchId") is not None
+
+
+def mean_edge_length(mesh):
+    xy = vtk_to_numpy(mesh.GetPoints().GetData())[:, :2]
+    t = triangles_of(mesh)
+    return float(np.mean([np.linalg.norm(xy[t[:, k]] - xy[t[:, (k + 1) % 3]], axis=1).mean() for k in range(3)]))
+
+
+# Every ordered pair of sample letters with the same number of holes (different hole counts
+# are not supported yet and are refused, see test_bad_shapes).
+SAME_HOLES = [(a, b) for group in ("CSZ", "ADOP") for a in group for b in group if a != b] + [("B", "B")]
+
+
+@pytest.mark.parametrize("a,b", SAME_HOLES)
+def test_letter_pairs_give_valid_isomorphic_meshes(data, a, b):
+    check_isomorphic(*mesh_pair(data, a, b))
+
+
+@pytest.mark.parametrize("a,b", [("O", "D"), ("C", "S"), ("A", "P"), ("S", "Z")])
+@pytest.mark.parametrize("fraction", [0.04, 0.01, 0.005])
+def test_finer_requested_densities_are_reached(data, a, b, fraction):
+    """A target edge length of a fraction of the letter height: valid isomorphic meshes whose
+    edges are that long on average (within a factor 2; or, when the automatic mesh is already
+    finer, no coarser than it), directly or by subdividing."""
+    source, target, source_mesh, target_mesh = mesh_pair(data, a, b)
+    bounds = source.GetBounds()
+    requested = fraction * (bounds[3] - bounds[2])
+    fine = mesh_pair(data, a, b, requested)
+    check_isomorphic(*fine)
+    automatic = mean_edge_length(source_mesh)
+    assert mean_edge_length(fine[2]) <= max(2.0 * requested, automatic)
+    if automatic > 2.0 * requested:
+        assert fine[2].GetNumberOfPoints() > source_mesh.GetNumberOfPoints()
+
+
+def test_subdivided_meshes_morph_without_inverting(data):
+    source, target, source_mesh, target_mesh = mesh_pair(data, "O", "D")
+    bounds = source.GetBounds()
+    _, _, fine_source, fine_target = mesh_pair(data, "O", "D", 0.01 * (bounds[3] - bounds[2]))
+    alg = morph(fine_source, fine_target, frames=6)
+    for t in time_steps(alg):
+        alg.UpdateTimeStep(t)
+        frame = alg.GetOutput()
+        assert frame.GetFieldData().GetArray("Converged").GetValue(0) == 1, t
+        xy = vtk_to_numpy(frame.GetPoints().GetData())[:, :2]
+        tri = vtk_to_numpy(frame.GetCells().GetConnectivityArray()).reshape(-1, 3)
+        a, b, c = xy[tri[:, 0]], xy[tri[:, 1]], xy[tri[:, 2]]
+        assert (((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0]) > 0).all(), t
 
 
 @pytest.mark.parametrize("a,b,converges", [("O", "D", True), ("P", "O", False), ("C", "S", False)])
