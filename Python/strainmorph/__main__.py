@@ -65,6 +65,8 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Optional[List[str]] = None) -> int:
+    """Runs the command line on argv (default sys.argv[1:]); returns the exit code (0 = done,
+    1 = the inputs cannot be read or morphed, 2 = invalid options)."""
     args = _parser().parse_args(argv)
     if not args.output.endswith(".pvd"):
         print(f"strainmorph: error: the output must be a .pvd file, not {args.output!r}", file=sys.stderr)

@@ -1,4 +1,5 @@
 """The package as users meet it: documented, typed API; the `strainmorph` command; the install tree."""
+import importlib
 import inspect
 import io
 import os
@@ -14,11 +15,16 @@ from strainmorph.progress import ProgressBar
 BUILD = pathlib.Path(os.environ.get("STRAINMORPH_BUILD_DIR", pathlib.Path(strainmorph.__file__).parents[4]))
 
 
+MODULES = ["series", "outlines", "curves", "render", "parallel", "progress", "__main__"]
+
+
 def public_functions():
-    for name in strainmorph.__all__:
-        value = getattr(strainmorph, name)
-        if inspect.isfunction(value):
-            yield name, value
+    """Every public function of the package and of each of its modules."""
+    for module_name in MODULES:
+        module = importlib.import_module(f"strainmorph.{module_name}")
+        for name, value in inspect.getmembers(module, inspect.isfunction):
+            if not name.startswith("_") and value.__module__ == module.__name__:
+                yield f"{module_name}.{name}", value
 
 
 @pytest.mark.parametrize("name, function", list(public_functions()))
@@ -29,6 +35,12 @@ def test_public_functions_have_docstrings_and_type_hints(name, function):
                and p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)]
     assert not missing, f"{name}: parameters without type hints: {[p.name for p in missing]}"
     assert signature.return_annotation is not inspect.Signature.empty, f"{name} has no return type"
+
+
+def test_package_exports_only_documented_functions():
+    documented = {function for _, function in public_functions()}
+    exported = [getattr(strainmorph, name) for name in strainmorph.__all__]
+    assert all(value in documented for value in exported if inspect.isfunction(value))
 
 
 def test_filters_are_documented():
