@@ -171,13 +171,41 @@ def _element_loops(element, name: str, samples: int) -> List[Loop]:
 
 
 _NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
-_PATH_TOKEN = re.compile(r"([MmLlHhVvCcSsQqTtAaZz])|" + _NUMBER.pattern)
 _ARGUMENT_COUNTS = {"m": 2, "l": 2, "h": 1, "v": 1, "c": 6, "s": 4, "q": 4, "t": 2, "a": 7, "z": 0}
+
+
+def _path_tokens(d: str) -> List[str]:
+    """Commands and numbers of SVG path data; an arc's two flags may be written without
+    separators ("a5 5 0 1010 0", as minifiers write them)."""
+    tokens: List[str] = []
+    command, argument, i = "", 0, 0
+    while i < len(d):
+        character = d[i]
+        if character.isspace() or character == ",":
+            i += 1
+        elif character.isalpha():
+            if character.lower() not in _ARGUMENT_COUNTS:
+                raise ValueError(f"unknown path command {character!r}")
+            tokens.append(character)
+            command, argument = character.lower(), 0
+            i += 1
+        else:
+            if command == "a" and argument % 7 in (3, 4) and character in "01":
+                tokens.append(character)
+                i += 1
+            else:
+                match = _NUMBER.match(d, i)
+                if match is None:
+                    raise ValueError(f"unexpected {d[i:i + 12]!r} in the path data")
+                tokens.append(match.group(0))
+                i = match.end()
+            argument += 1
+    return tokens
 
 
 def _path_loops(d: str, samples: int) -> List[Loop]:
     """The subpaths of SVG path data as point lists (all commands, absolute and relative)."""
-    tokens = [m.group(0) for m in _PATH_TOKEN.finditer(d)]
+    tokens = _path_tokens(d)
     loops: List[Loop] = []
     current: Loop = []
     position = start = np.zeros(2)

@@ -95,7 +95,18 @@ def test_svg_arcs_and_curves_converge_to_the_exact_areas(tmp_path, samples):
     assert abs(abs(signed_area(capped)) - exact_capped) <= 40 * 10 * 2.0 / samples ** 2
 
 
+def test_svg_arc_flags_without_separators_read_as_with_them(tmp_path):
+    spaced, compact = tmp_path / "spaced.svg", tmp_path / "compact.svg"
+    spaced.write_text("<svg xmlns='http://www.w3.org/2000/svg'><path d='M0 0a5 5 0 1 0 10 0 a5 5 0 1 0 -10 0z'/></svg>")
+    compact.write_text("<svg xmlns='http://www.w3.org/2000/svg'><path d='M0,0a5,5,0,1010,0a5 5 0 10-10 0z'/></svg>")
+    (a, _), = loops_of(read_svg_outline(spaced))
+    (b, _), = loops_of(read_svg_outline(compact))
+    assert np.array_equal(a, b)
+    assert np.allclose(np.hypot(a[:, 0] - 5, a[:, 1]), 5)
+
+
 @pytest.mark.parametrize("text, message", [
+    ("<svg xmlns='http://www.w3.org/2000/svg'><path d='M0 0 L1 0 X 1 1'/></svg>", "unknown path command"),
     ("<svg xmlns='http://www.w3.org/2000/svg'><circle r='3'/>", "not an SVG file"),
     ("<html/>", "root element <html>"),
     ("<svg xmlns='http://www.w3.org/2000/svg'><text>A</text></svg>", "no path, polygon"),
