@@ -45,7 +45,8 @@ public:
 
   ///@{
   /// Spacing of the interior points; 0 (default) chooses it from the boundary so that the
-  /// meshes have at most twice as many points as the two boundaries together.
+  /// meshes have at most twice as many points as the two boundaries together. A spacing finer
+  /// than direct meshing manages is reached by splitting every triangle into four.
   vtkSetMacro(TargetEdgeLength, double);
   vtkGetMacro(TargetEdgeLength, double);
   ///@}

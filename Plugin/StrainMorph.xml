@@ -33,7 +33,7 @@
       <DoubleVectorProperty name="TargetEdgeLength" command="SetTargetEdgeLength"
         number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>Spacing of the interior points; 0 chooses it from the boundary (at most twice as many mesh points as boundary points).</Documentation>
+        <Documentation>Spacing of the interior points; 0 chooses it from the boundary (at most twice as many mesh points as boundary points). Finer spacings than direct meshing manages are reached by splitting every triangle into four.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MergeThreshold" command="SetMergeThreshold"
         number_of_elements="1" default_values="0.5">
