@@ -81,6 +81,7 @@ void run(int nx, int ny, int frames)
   const auto start = Clock::now();
   int iterations = 0;
   int factorizations = 0;
+  int projected = 0;
   double residual = 0.0;
   double lastStep = 0.0;
   for (int k = 0; k < frames; ++k)
@@ -88,6 +89,7 @@ void run(int nx, int ny, int frames)
     const Frame frame = morphFrame(morph, stepTime(morph, k));
     iterations += frame.iterations;
     factorizations += frame.factorizations;
+    projected += frame.projectedFactorizations;
     residual = std::max(residual, frame.residual);
     lastStep = std::max(lastStep, frame.lastStep);
   }
@@ -140,8 +142,10 @@ void run(int nx, int ny, int frames)
     assembly, factorization, solve, perFrame / newtonStep, peakMegabytes(),
     (linearTotal / frames) / perFrame);
   std::printf("           accuracy: max W %.3g, largest last Newton step %.3g (tolerance %.3g); %s, "
-              "solve time split: assembly %.0f%%, factorization %.0f%%, solves %.0f%% of a step\n",
-    residual, lastStep, morph.stepTolerance, morph.workspace.factorization->backend(),
+              "%d of %d factorizations projected; a step: assembly %.0f%%, factorization %.0f%%, "
+              "solve %.0f%%\n",
+    residual, lastStep, morph.stepTolerance, morph.workspace.factorization->backend(), projected,
+    factorizations,
     100 * assembly / newtonStep, 100 * factorization / newtonStep, 100 * solve / newtonStep);
   std::fflush(stdout);
   (void)step;

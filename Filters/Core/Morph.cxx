@@ -101,6 +101,7 @@ FrameSolution solveAt(Morph& morph, const FrameSolution* older, const FrameSolut
   const NewtonResult result = solveNewton(target, newton, morph.workspace, solution.local);
   solution.iterations = result.iterations;
   solution.factorizations = result.factorizations;
+  solution.projectedFactorizations = result.projectedIterations;
   solution.lastStep = result.stepNorms.empty() ? 0.0 : result.stepNorms.back();
   solution.residual = result.residual;
   solution.converged = result.status == NewtonStatus::Converged;
@@ -121,6 +122,8 @@ FrameSolution solveTowards(Morph& morph, const FrameSolution* older,
   FrameSolution refined = solveTowards(morph, &previous, half, t, depth + 1);
   refined.iterations += attempt.iterations + half.iterations;
   refined.factorizations += attempt.factorizations + half.factorizations;
+  refined.projectedFactorizations +=
+    attempt.projectedFactorizations + half.projectedFactorizations;
   refined.converged = refined.converged && half.converged;
   return refined;
 }
@@ -134,6 +137,7 @@ FrameSolution advance(Morph& morph, const FrameSolution* older, const FrameSolut
   const FrameSolution* beforePtr = older;
   int iterations = 0;
   int factorizations = 0;
+  int projectedFactorizations = 0;
   bool converged = true;
   for (int s = 1; s <= substeps; ++s)
   {
@@ -141,6 +145,7 @@ FrameSolution advance(Morph& morph, const FrameSolution* older, const FrameSolut
     FrameSolution next = solveTowards(morph, beforePtr, current, ts, 0);
     iterations += next.iterations;
     factorizations += next.factorizations;
+    projectedFactorizations += next.projectedFactorizations;
     converged = converged && next.converged;
     before = std::move(current);
     beforePtr = &before;
@@ -148,6 +153,7 @@ FrameSolution advance(Morph& morph, const FrameSolution* older, const FrameSolut
   }
   current.iterations = iterations;
   current.factorizations = factorizations;
+  current.projectedFactorizations = projectedFactorizations;
   current.converged = converged;
   ++morph.framesSolved;
   return current;
@@ -286,8 +292,8 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
 
   const int last = options.numberOfTimeSteps - 1;
   morph.steps.resize(options.numberOfTimeSteps);
-  morph.steps[0] = FrameSolution{ 0.0, sourceLocal, 0, 0, 0.0, 0.0, true };
-  morph.steps[last] = FrameSolution{ 1.0, targetLocal, 0, 0, 0.0, 0.0, true };
+  morph.steps[0] = FrameSolution{ 0.0, sourceLocal, 0, 0, 0, 0.0, 0.0, true };
+  morph.steps[last] = FrameSolution{ 1.0, targetLocal, 0, 0, 0, 0.0, 0.0, true };
   return Status::success();
 }
 
@@ -321,6 +327,7 @@ Frame morphFrame(Morph& morph, double t, const ProgressCallback& progress)
       fromFrame(solved->local, interpolateFrame(morph.sourceFrame, morph.targetFrame, t));
     frame.iterations = solved->iterations;
     frame.factorizations = solved->factorizations;
+    frame.projectedFactorizations = solved->projectedFactorizations;
     frame.lastStep = solved->lastStep;
     frame.residual = solved->residual;
     frame.converged = solved->converged;

@@ -62,6 +62,8 @@ struct FrameSolution
   int iterations = 0;
   /// Tangent factorizations among them (the other steps reused one).
   int factorizations = 0;
+  /// Factorizations of the projected tangent (where the exact one was not positive definite).
+  int projectedFactorizations = 0;
   /// W at local.
   double residual = 0.0;
   /// Norm of the last Newton step (a length; below the step tolerance when converged).
@@ -80,6 +82,7 @@ struct Frame
   StrainField cellStrain;
   int iterations = 0;
   int factorizations = 0;
+  int projectedFactorizations = 0;
   double residual = 0.0;
   double lastStep = 0.0;
   bool converged = true;

@@ -84,8 +84,10 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
   Eigen::VectorXd gradient;
   Eigen::VectorXd trialGradient;
   Points trial;
-  double energy = evaluateObjective(target, V, workspace.dofs, &gradient);
+  // The first step factorizes, which evaluates W and its gradient at V as well.
   bool refactorize = true;
+  double energy =
+    options.maximumIterations > 0 ? 0.0 : evaluateObjective(target, V, workspace.dofs, nullptr);
   double previousStepNorm = std::numeric_limits<double>::infinity();
   while (result.iterations < options.maximumIterations)
   {
@@ -109,9 +111,14 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     // quadratically converging step does).
     const double slack = 64.0 * std::numeric_limits<double>::epsilon() * std::abs(energy);
     const double slope = gradient.dot(step);
+    // A full step that would end the solve needs no gradient at its end, unless the noise-level
+    // rule has to look at it.
+    const bool wouldConverge = stepNorm < options.stepTolerance &&
+      (refactorize || stepNorm <= fastContraction * previousStepNorm);
     double alpha = 1.0;
     double trialEnergy = energy;
     bool accepted = false;
+    bool trialGradientKnown = false;
     int halving = 0;
     for (; halving <= maximumHalvings && !accepted; ++halving, alpha *= 0.5)
     {
@@ -120,11 +127,19 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
       {
         continue;
       }
+      trialGradientKnown = halving == 0 && !wouldConverge;
       trialEnergy = evaluateObjective(
-        target, trial, workspace.dofs, halving == 0 ? &trialGradient : nullptr);
-      accepted = trialEnergy <= energy + armijo * alpha * slope + slack ||
-        (halving == 0 && std::abs(trialEnergy - energy) <= 1e-9 * std::abs(energy) &&
-          trialGradient.norm() <= 0.5 * gradient.norm());
+        target, trial, workspace.dofs, trialGradientKnown ? &trialGradient : nullptr);
+      accepted = trialEnergy <= energy + armijo * alpha * slope + slack;
+      if (!accepted && halving == 0 && std::abs(trialEnergy - energy) <= 1e-9 * std::abs(energy))
+      {
+        if (!trialGradientKnown)
+        {
+          evaluateObjective(target, trial, workspace.dofs, &trialGradient);
+          trialGradientKnown = true;
+        }
+        accepted = trialGradient.norm() <= 0.5 * gradient.norm();
+      }
       if (accepted)
       {
         break;
@@ -154,7 +169,7 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
       break;
     }
     // The full step's gradient is at hand; after a shortened step it is computed anew.
-    if (halving == 0)
+    if (halving == 0 && trialGradientKnown)
     {
       gradient.swap(trialGradient);
     }
