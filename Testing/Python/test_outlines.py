@@ -45,18 +45,25 @@ def test_csv_loop_column_groups_rows_in_any_order(tmp_path):
     assert np.array_equal(loops[0][0], [[0, 0], [2, 0], [2, 2]])
 
 
-@pytest.mark.parametrize("text, message", [
-    ("0,0\n1,zero\n1,1\n", ":2: expected numbers"),
-    ("0,0\n1,0\n0,0\n", "fewer than 3 distinct points"),
-    ("a,b\n0,0\n", "header must name columns x and y"),
-    ("# nothing\n", "no points found"),
-    ("0,0\n1,0\nnan,1\n", "non-finite"),
+@pytest.mark.parametrize("suffix, text, message", [
+    (".csv", "0,0\n1,zero\n1,1\n", ":2: expected numbers"),
+    (".csv", "0,0\n1,0\n0,0\n", "fewer than 3 distinct points"),
+    (".csv", "a,b\n0,0\n", "header must name columns x and y"),
+    (".csv", "# nothing\n", "no points found"),
+    (".csv", "0,0\n1,0\nnan,1\n", "non-finite"),
+    (".svg", "<svg xmlns='http://www.w3.org/2000/svg'><path d='M0 0 L1 0 X 1 1'/></svg>", "unknown path command"),
+    (".svg", "<svg xmlns='http://www.w3.org/2000/svg'><circle r='3'/>", "not an SVG file"),
+    (".svg", "<html/>", "root element <html>"),
+    (".svg", "<svg xmlns='http://www.w3.org/2000/svg'><text>A</text></svg>", "no path, polygon"),
+    (".svg", "<svg xmlns='http://www.w3.org/2000/svg'><path d='10 10 L 3'/></svg>", "starts with a number"),
+    (".svg", "<svg xmlns='http://www.w3.org/2000/svg'><path d='M0 0 C 1 2'/></svg>", "needs 6 numbers"),
 ])
-def test_csv_errors_name_the_problem(tmp_path, text, message):
-    path = tmp_path / "bad.csv"
+def test_outline_errors_name_the_problem(tmp_path, suffix, text, message):
+    path = tmp_path / f"bad{suffix}"
     path.write_text(text)
+    reader = {".csv": read_csv_outline, ".svg": read_svg_outline}[suffix]
     with pytest.raises(OutlineError, match=message):
-        read_csv_outline(path)
+        reader(path)
     with pytest.raises(MorphError, match=message):
         read_mesh(path)
 
@@ -103,21 +110,6 @@ def test_svg_arc_flags_without_separators_read_as_with_them(tmp_path):
     (b, _), = loops_of(read_svg_outline(compact))
     assert np.array_equal(a, b)
     assert np.allclose(np.hypot(a[:, 0] - 5, a[:, 1]), 5)
-
-
-@pytest.mark.parametrize("text, message", [
-    ("<svg xmlns='http://www.w3.org/2000/svg'><path d='M0 0 L1 0 X 1 1'/></svg>", "unknown path command"),
-    ("<svg xmlns='http://www.w3.org/2000/svg'><circle r='3'/>", "not an SVG file"),
-    ("<html/>", "root element <html>"),
-    ("<svg xmlns='http://www.w3.org/2000/svg'><text>A</text></svg>", "no path, polygon"),
-    ("<svg xmlns='http://www.w3.org/2000/svg'><path d='10 10 L 3'/></svg>", "starts with a number"),
-    ("<svg xmlns='http://www.w3.org/2000/svg'><path d='M0 0 C 1 2'/></svg>", "needs 6 numbers"),
-])
-def test_svg_errors_name_the_problem(tmp_path, text, message):
-    path = tmp_path / "bad.svg"
-    path.write_text(text)
-    with pytest.raises(MorphError, match=message):
-        read_mesh(path)
 
 
 def test_csv_square_morphs_into_svg_disk(tmp_path):
