@@ -111,10 +111,12 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     // quadratically converging step does).
     const double slack = 64.0 * std::numeric_limits<double>::epsilon() * std::abs(energy);
     const double slope = gradient.dot(step);
-    // A full step that would end the solve needs no gradient at its end, unless the noise-level
-    // rule has to look at it.
-    const bool wouldConverge = stepNorm < options.stepTolerance &&
-      (refactorize || stepNorm <= fastContraction * previousStepNorm);
+    // A Newton step below tolerance leaves an error of its square; a step with a kept
+    // factorization leaves about its contraction times itself, so it ends the solve only when
+    // that contraction is as small (else a fresh step follows). A full step that would end the
+    // solve needs no gradient at its end, unless the noise-level rule has to look at it.
+    const bool fastEnough = freshStep || stepNorm <= fastContraction * previousStepNorm;
+    const bool wouldConverge = stepNorm < options.stepTolerance && fastEnough;
     double alpha = 1.0;
     double trialEnergy = energy;
     bool accepted = false;
@@ -145,7 +147,7 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
         break;
       }
     }
-    if (!accepted && !refactorize)
+    if (!accepted && !freshStep)
     {
       refactorize = true; // a kept factorization that no longer leads anywhere: a fresh one
       continue;
@@ -159,11 +161,7 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     }
     V.swap(trial);
     energy = trialEnergy;
-    // A Newton step below tolerance leaves an error of its square; a step with a kept
-    // factorization leaves about its contraction times itself, so it counts only when that
-    // contraction is as small, else a fresh step follows.
-    const bool fastEnough = freshStep || stepNorm <= fastContraction * previousStepNorm;
-    if (stepNorm < options.stepTolerance && fastEnough)
+    if (wouldConverge)
     {
       result.status = NewtonStatus::Converged;
       break;
