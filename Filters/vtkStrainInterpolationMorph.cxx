@@ -248,7 +248,7 @@ int vtkStrainInterpolationMorph::RequestData(
   if (!frame.converged)
   {
     vtkWarningMacro(<< "the frame at t = " << t << " did not converge: residual W = "
-                    << frame.residual << " after " << frame.iterations
+                    << frame.residual << " after " << frame.work.iterations
                     << " Newton iterations; it is the best valid configuration found");
   }
   if (frame.invalidCells > 0)
@@ -289,8 +289,8 @@ int vtkStrainInterpolationMorph::RequestData(
 
   vtkFieldData* fields = result->GetFieldData();
   addFieldValue<vtkDoubleArray>(fields, "Time", t);
-  addFieldValue<vtkIntArray>(fields, "NewtonIterations", frame.iterations);
-  addFieldValue<vtkIntArray>(fields, "Factorizations", frame.factorizations);
+  addFieldValue<vtkIntArray>(fields, "NewtonIterations", frame.work.iterations);
+  addFieldValue<vtkIntArray>(fields, "Factorizations", frame.work.factorizations);
   addFieldValue<vtkDoubleArray>(fields, "Residual", frame.residual);
   addFieldValue<vtkIntArray>(fields, "Converged", frame.converged ? 1 : 0);
   vtkNew<vtkIdTypeArray> reference;

@@ -87,9 +87,9 @@ void run(int nx, int ny, int frames)
   for (int k = 0; k < frames; ++k)
   {
     const Frame frame = morphFrame(morph, stepTime(morph, k));
-    iterations += frame.iterations;
-    factorizations += frame.factorizations;
-    projected += frame.projectedFactorizations;
+    iterations += frame.work.iterations;
+    factorizations += frame.work.factorizations;
+    projected += frame.work.projectedFactorizations;
     residual = std::max(residual, frame.residual);
     lastStep = std::max(lastStep, frame.lastStep);
   }

@@ -99,9 +99,7 @@ FrameSolution solveAt(Morph& morph, const FrameSolution* older, const FrameSolut
   newton.stepTolerance = morph.stepTolerance;
   newton.maximumIterations = morph.options.maximumIterations;
   const NewtonResult result = solveNewton(target, newton, morph.workspace, solution.local);
-  solution.iterations = result.iterations;
-  solution.factorizations = result.factorizations;
-  solution.projectedFactorizations = result.projectedIterations;
+  solution.work = { result.iterations, result.factorizations, result.projectedIterations };
   solution.lastStep = result.stepNorms.empty() ? 0.0 : result.stepNorms.back();
   solution.residual = result.residual;
   solution.converged = result.status == NewtonStatus::Converged;
@@ -120,10 +118,8 @@ FrameSolution solveTowards(Morph& morph, const FrameSolution* older,
   const FrameSolution half =
     solveTowards(morph, older, previous, 0.5 * (previous.time + t), depth + 1);
   FrameSolution refined = solveTowards(morph, &previous, half, t, depth + 1);
-  refined.iterations += attempt.iterations + half.iterations;
-  refined.factorizations += attempt.factorizations + half.factorizations;
-  refined.projectedFactorizations +=
-    attempt.projectedFactorizations + half.projectedFactorizations;
+  refined.work += attempt.work;
+  refined.work += half.work;
   refined.converged = refined.converged && half.converged;
   return refined;
 }
@@ -135,25 +131,19 @@ FrameSolution advance(Morph& morph, const FrameSolution* older, const FrameSolut
   FrameSolution before = older ? *older : FrameSolution{};
   FrameSolution current = previous;
   const FrameSolution* beforePtr = older;
-  int iterations = 0;
-  int factorizations = 0;
-  int projectedFactorizations = 0;
+  SolverWork work;
   bool converged = true;
   for (int s = 1; s <= substeps; ++s)
   {
     const double ts = s == substeps ? t : previous.time + (t - previous.time) * s / substeps;
     FrameSolution next = solveTowards(morph, beforePtr, current, ts, 0);
-    iterations += next.iterations;
-    factorizations += next.factorizations;
-    projectedFactorizations += next.projectedFactorizations;
+    work += next.work;
     converged = converged && next.converged;
     before = std::move(current);
     beforePtr = &before;
     current = std::move(next);
   }
-  current.iterations = iterations;
-  current.factorizations = factorizations;
-  current.projectedFactorizations = projectedFactorizations;
+  current.work = work;
   current.converged = converged;
   ++morph.framesSolved;
   return current;
@@ -292,8 +282,8 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
 
   const int last = options.numberOfTimeSteps - 1;
   morph.steps.resize(options.numberOfTimeSteps);
-  morph.steps[0] = FrameSolution{ 0.0, sourceLocal, 0, 0, 0, 0.0, 0.0, true };
-  morph.steps[last] = FrameSolution{ 1.0, targetLocal, 0, 0, 0, 0.0, 0.0, true };
+  morph.steps[0] = FrameSolution{ 0.0, sourceLocal, {}, 0.0, 0.0, true };
+  morph.steps[last] = FrameSolution{ 1.0, targetLocal, {}, 0.0, 0.0, true };
   return Status::success();
 }
 
@@ -325,9 +315,7 @@ Frame morphFrame(Morph& morph, double t, const ProgressCallback& progress)
     }
     frame.positions =
       fromFrame(solved->local, interpolateFrame(morph.sourceFrame, morph.targetFrame, t));
-    frame.iterations = solved->iterations;
-    frame.factorizations = solved->factorizations;
-    frame.projectedFactorizations = solved->projectedFactorizations;
+    frame.work = solved->work;
     frame.lastStep = solved->lastStep;
     frame.residual = solved->residual;
     frame.converged = solved->converged;

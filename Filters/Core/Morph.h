@@ -52,18 +52,32 @@ struct MorphOptions
   int blockStartStep = 0;
 };
 
+/// Solver work spent on a frame, over all its sub-steps.
+struct SolverWork
+{
+  /// Newton steps.
+  int iterations = 0;
+  /// Tangent factorizations among them (the other steps reused one).
+  int factorizations = 0;
+  /// Factorizations of the projected tangent (where the exact one was not positive definite).
+  int projectedFactorizations = 0;
+
+  SolverWork& operator+=(const SolverWork& other)
+  {
+    iterations += other.iterations;
+    factorizations += other.factorizations;
+    projectedFactorizations += other.projectedFactorizations;
+    return *this;
+  }
+};
+
 /// A solved configuration, in the rigid-motion-free frame.
 struct FrameSolution
 {
   double time = 0.0;
   /// #V by 2 positions in the frame where A is the origin and B lies on +x.
   Points local;
-  /// Newton steps spent on this frame, over all its sub-steps.
-  int iterations = 0;
-  /// Tangent factorizations among them (the other steps reused one).
-  int factorizations = 0;
-  /// Factorizations of the projected tangent (where the exact one was not positive definite).
-  int projectedFactorizations = 0;
+  SolverWork work;
   /// W at local.
   double residual = 0.0;
   /// Norm of the last Newton step (a length; below the step tolerance when converged).
@@ -80,9 +94,7 @@ struct Frame
   /// Achieved strain of every cell relative to the source, in the rigid-normalized axes
   /// (A -> B along +x): #C by 3.
   StrainField cellStrain;
-  int iterations = 0;
-  int factorizations = 0;
-  int projectedFactorizations = 0;
+  SolverWork work;
   double residual = 0.0;
   double lastStep = 0.0;
   bool converged = true;
