@@ -174,3 +174,32 @@ def test_parallel_writer_without_mpi_is_the_serial_writer(data, tmp_path):
     for a, b in zip(written, serial):
         assert np.array_equal(vtk_to_numpy(read_mesh(a).GetPoints().GetData()),
                               vtk_to_numpy(read_mesh(b).GetPoints().GetData()))
+
+
+def test_cli_draws_progress_bars_on_a_terminal(data, tmp_path):
+    import pty
+
+    env = dict(os.environ)
+    package_dir = pathlib.Path(strainmorph.__file__).resolve().parents[1]
+    env["PYTHONPATH"] = os.pathsep.join([str(package_dir), env.get("PYTHONPATH", "")])
+    controller, terminal = pty.openpty()
+    process = subprocess.Popen([sys.executable, "-m", "strainmorph", data / "letter_O.vtp", data / "letter_D.vtp",
+                                "-o", tmp_path / "od.pvd", "--frames", "5"],
+                               stdout=terminal, stderr=subprocess.PIPE, env=env)
+    os.close(terminal)
+    output = b""
+    while True:
+        try:
+            chunk = os.read(controller, 4096)
+        except OSError:  # the terminal is closed once the command is done
+            break
+        if not chunk:
+            break
+        output += chunk
+    assert process.wait(timeout=300) == 0, process.stderr.read()
+    os.close(controller)
+    text = output.decode()
+    last_morph_line = [line for line in text.split("\r") if line.startswith("morph [")][-1]
+    assert "] 5/5" in last_morph_line and "#" * 30 in last_morph_line
+    assert any(line.startswith("mesh  [") for line in text.split("\r"))
+    assert "Newton iterations" not in text  # the per-frame lines are for pipes and logs
