@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <queue>
@@ -42,15 +43,22 @@ double triangleArea(const Points& V, int a, int b, int c)
 
 double triangleMinimumAngle(const Points& V, int a, int b, int c)
 {
+  // The smallest angle is the one opposite the shortest edge (law of sines): one atan2.
   const int ids[3] = { a, b, c };
-  double smallest = pi;
+  int corner = 0;
+  double shortest = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 3; ++k)
   {
-    const Eigen::Vector2d u = V.row(ids[(k + 1) % 3]) - V.row(ids[k]);
-    const Eigen::Vector2d v = V.row(ids[(k + 2) % 3]) - V.row(ids[k]);
-    smallest = std::min(smallest, std::atan2(std::abs(cross(u, v)), u.dot(v)));
+    const double opposite = (V.row(ids[(k + 2) % 3]) - V.row(ids[(k + 1) % 3])).squaredNorm();
+    if (opposite < shortest)
+    {
+      shortest = opposite;
+      corner = k;
+    }
   }
-  return smallest;
+  const Eigen::Vector2d u = V.row(ids[(corner + 1) % 3]) - V.row(ids[corner]);
+  const Eigen::Vector2d v = V.row(ids[(corner + 2) % 3]) - V.row(ids[corner]);
+  return std::atan2(std::abs(cross(u, v)), u.dot(v));
 }
 
 /// Distance from p to segment ab.
