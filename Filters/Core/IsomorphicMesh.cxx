@@ -409,18 +409,62 @@ EdgeKey edgeKey(int a, int b)
   return { std::min(a, b), std::max(a, b) };
 }
 
-std::map<EdgeKey, std::vector<int>> edgeMap(const std::vector<Eigen::Vector3i>& triangles)
+/// The triangles on each edge: (edge, triangle) pairs sorted by edge, then triangle.
+class EdgeIndex
 {
-  std::map<EdgeKey, std::vector<int>> edges;
-  for (size_t t = 0; t < triangles.size(); ++t)
+public:
+  using Entry = std::pair<EdgeKey, int>;
+
+  explicit EdgeIndex(const std::vector<Eigen::Vector3i>& triangles)
   {
-    for (int k = 0; k < 3; ++k)
+    entries.reserve(3 * triangles.size());
+    for (size_t t = 0; t < triangles.size(); ++t)
     {
-      edges[edgeKey(triangles[t](k), triangles[t]((k + 1) % 3))].push_back(static_cast<int>(t));
+      for (int k = 0; k < 3; ++k)
+      {
+        entries.emplace_back(edgeKey(triangles[t](k), triangles[t]((k + 1) % 3)), static_cast<int>(t));
+      }
+    }
+    std::sort(entries.begin(), entries.end());
+  }
+
+  /// The entries of edge e, [first, last); empty when e is no edge.
+  std::pair<const Entry*, const Entry*> owners(const EdgeKey& e) const
+  {
+    const auto first = std::lower_bound(entries.begin(), entries.end(), Entry{ e, -1 });
+    auto last = first;
+    while (last != entries.end() && last->first == e)
+    {
+      ++last;
+    }
+    return { entries.data() + (first - entries.begin()), entries.data() + (last - entries.begin()) };
+  }
+
+  bool contains(const EdgeKey& e) const
+  {
+    const auto [first, last] = owners(e);
+    return first != last;
+  }
+
+  /// Calls f(edge, first, last) for every edge in order, with its entries [first, last).
+  template <typename F>
+  void forEachEdge(F f) const
+  {
+    for (size_t i = 0; i < entries.size();)
+    {
+      size_t j = i + 1;
+      while (j < entries.size() && entries[j].first == entries[i].first)
+      {
+        ++j;
+      }
+      f(entries[i].first, entries.data() + i, entries.data() + j);
+      i = j;
     }
   }
-  return edges;
-}
+
+private:
+  std::vector<Entry> entries;
+};
 
 /// One patch of a shape as a disk-like mesh of its own.
 struct Disk
@@ -446,7 +490,7 @@ std::vector<Disk> splitIntoPatches(const ShapeMesh& mesh)
   {
     all.emplace_back(mesh.triangles.row(t).transpose());
   }
-  const std::map<EdgeKey, std::vector<int>> edges = edgeMap(all);
+  const EdgeIndex edges(all);
   std::vector<int> label(all.size(), -1);
   int labels = 0;
   for (size_t seed = 0; seed < all.size(); ++seed)
@@ -468,12 +512,13 @@ std::vector<Disk> splitIntoPatches(const ShapeMesh& mesh)
         {
           continue;
         }
-        for (const int other : edges.at(e))
+        const auto [first, last] = edges.owners(e);
+        for (auto entry = first; entry != last; ++entry)
         {
-          if (label[other] < 0)
+          if (label[entry->second] < 0)
           {
-            label[other] = labels;
-            stack.push_back(other);
+            label[entry->second] = labels;
+            stack.push_back(entry->second);
           }
         }
       }
@@ -629,21 +674,26 @@ int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve)
   for (int pass = 0; pass < 8; ++pass)
   {
     int passFlips = 0;
-    std::map<EdgeKey, std::vector<int>> edges = edgeMap(mesh.triangles);
+    const EdgeIndex edges(mesh.triangles);
     std::vector<char> touched(mesh.triangles.size(), 0);
-    for (const auto& [edge, owners] : edges)
-    {
-      if (owners.size() != 2 || fixed.count(edge) || touched[owners[0]] || touched[owners[1]])
+    edges.forEachEdge([&](const EdgeKey& edge, const EdgeIndex::Entry* first,
+                        const EdgeIndex::Entry* last) {
+      if (last - first != 2)
       {
-        continue;
+        return;
+      }
+      const int owners[2] = { first[0].second, first[1].second };
+      if (fixed.count(edge) || touched[owners[0]] || touched[owners[1]])
+      {
+        return;
       }
       const Eigen::Vector3i& s = mesh.triangles[owners[0]];
       const Eigen::Vector3i& t = mesh.triangles[owners[1]];
       Eigen::Vector3i a, b;
       if (!flipped(s, t, edge, a, b) || !mesh.valid(a) || !mesh.valid(b) ||
-        edges.count(edgeKey(a(0), a(2))))
+        edges.contains(edgeKey(a(0), a(2))))
       {
-        continue;
+        return;
       }
       const bool wasValid = mesh.valid(s) && mesh.valid(t);
       const bool better = !wasValid ||
@@ -652,13 +702,13 @@ int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve)
             std::min(mesh.quality(s), mesh.quality(t)) + 1e-9);
       if (!better)
       {
-        continue;
+        return;
       }
       mesh.triangles[owners[0]] = a;
       mesh.triangles[owners[1]] = b;
       touched[owners[0]] = touched[owners[1]] = 1;
       ++passFlips;
-    }
+    });
     flips += passFlips;
     if (passFlips == 0)
     {
