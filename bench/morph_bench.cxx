@@ -65,6 +65,9 @@ double peakMegabytes()
   return 0.0;
 }
 
+/// Peak memory of the process before any morph (libraries, the program itself).
+double baselineMegabytes = 0.0;
+
 void run(int nx, int ny, int frames)
 {
   Points source, target;
@@ -123,6 +126,13 @@ void run(int nx, int ny, int frames)
   const Eigen::VectorXd step = morph.workspace.factorization->solve(gradient);
   const double solve = seconds(solveStart);
   const double newtonStep = assembly + factorization + solve;
+  // Peak memory of the strain-field morph (before the baseline below adds its own), and per
+  // vertex beyond the process at start and the frames it keeps (#V x 2 doubles each). The peak
+  // is the process's high-water mark: a smaller case run after a larger one shows the larger.
+  const double peak = peakMegabytes();
+  const double keptMegabytes = frames * source.rows() * 2.0 * sizeof(double) / (1024.0 * 1024.0);
+  const double perVertexKilobytes =
+    (peak - baselineMegabytes - keptMegabytes) * 1024.0 / static_cast<double>(source.rows());
 
   options.method = MorphMethod::LinearVertex;
   Morph linear;
@@ -139,14 +149,15 @@ void run(int nx, int ny, int frames)
     static_cast<long>(source.rows()), frames, total, perFrame,
     source.rows() * (frames - 2) / total, static_cast<double>(iterations) / (frames - 2),
     static_cast<double>(factorizations) / (frames - 2), residual,
-    assembly, factorization, solve, perFrame / newtonStep, peakMegabytes(),
+    assembly, factorization, solve, perFrame / newtonStep, peak,
     (linearTotal / frames) / perFrame);
   std::printf("           accuracy: max W %.3g, largest last Newton step %.3g (tolerance %.3g); %s, "
               "%d of %d factorizations projected; a step: assembly %.0f%%, factorization %.0f%%, "
-              "solve %.0f%%\n",
+              "solve %.0f%%; peak beyond the frames kept %.2f KB per vertex\n",
     residual, lastStep, morph.stepTolerance, morph.workspace.factorization->backend(), projected,
     factorizations,
-    100 * assembly / newtonStep, 100 * factorization / newtonStep, 100 * solve / newtonStep);
+    100 * assembly / newtonStep, 100 * factorization / newtonStep, 100 * solve / newtonStep,
+    perVertexKilobytes);
   std::fflush(stdout);
   (void)step;
 }
@@ -154,6 +165,7 @@ void run(int nx, int ny, int frames)
 
 int main(int argc, char** argv)
 {
+  baselineMegabytes = peakMegabytes();
   const long largest = argc > 1 ? std::atol(argv[1]) : 20000;
   const long largestLong = argc > 2 ? std::atol(argv[2]) : 20000;
   std::printf("bent bar 1 x 8 into a half ring, Modified interpolation, tolerance 1e-6 x diagonal\n");
