@@ -17,7 +17,7 @@ from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 from strainmorph import read_mesh, vtkIsomorphicMeshFilter
 
 DATA = pathlib.Path(__file__).resolve().parents[1] / "Data"
-PAIRS = ["OD", "DO", "CS", "SC", "PO", "PD", "AD", "AP", "BB", "ZC", "SZ"]
+PAIRS = ["OD", "DO", "CS", "SC", "PO", "PD", "AD", "AP", "BB", "ZC", "SZ", "OC", "AB", "BA", "CB", "ZA"]
 
 
 def star(n, seed):

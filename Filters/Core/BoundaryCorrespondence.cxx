@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 namespace strainmorph
 {
@@ -260,12 +261,6 @@ void appendMergedPolyline(const Points& source, const Points& target, LoopPair& 
 Status correspondBoundaries(
   const Shape& source, const Shape& target, BoundaryCorrespondence& correspondence)
 {
-  const size_t loopCount = source.loops.size();
-  if (target.loops.size() != loopCount)
-  {
-    return failureOf("the source has ", loopCount - 1, " holes but the target has ",
-      target.loops.size() - 1, "; shapes with different numbers of holes are not supported yet");
-  }
   // Anchor id -> (loop, point) on each shape.
   using Location = std::pair<int, Eigen::Index>;
   std::map<int, Location> sourceAnchors, targetAnchors;
@@ -303,57 +298,64 @@ Status correspondBoundaries(
   const double outerShift = bestShift(normalized(source.loops[0], sourceFrame),
     normalized(target.loops[0], targetFrame), true, angle);
 
-  // Pair loops: by anchors where a hole has them, else by centroid position after alignment.
-  std::vector<int> partner(loopCount, -1);
+  // Pair loops: by anchors where a hole has them, else by centroid position after alignment,
+  // nearest pairs first.
+  const size_t sourceLoops = source.loops.size(), targetLoops = target.loops.size();
+  std::vector<int> partner(sourceLoops, -1);
   partner[0] = 0;
+  std::vector<bool> taken(targetLoops, false);
+  taken[0] = true;
   for (const auto& [id, location] : sourceAnchors)
   {
     const int other = targetAnchors[id].first;
     if ((location.first == 0) != (other == 0) ||
-      (partner[location.first] >= 0 && partner[location.first] != other))
+      (partner[location.first] >= 0 && partner[location.first] != other) ||
+      (partner[location.first] < 0 && taken[other]))
     {
       return failureOf("anchors of source loop ", location.first,
         " lie on different loops of the target (anchor id ", id, ")");
     }
     partner[location.first] = other;
+    taken[other] = true;
   }
-  std::vector<bool> taken(loopCount, false);
-  for (const int p : partner)
+  // Maps from one shape's frame into the other's, by the alignment.
+  const auto toSource = [&](const Points& loop) {
+    return Points(
+      (sourceFrame.scale * rotated(normalized(loop, targetFrame), angle)).rowwise() +
+      sourceFrame.centroid.transpose());
+  };
+  const auto toTarget = [&](const Points& loop) {
+    return Points(
+      (targetFrame.scale * rotated(normalized(loop, sourceFrame), -angle)).rowwise() +
+      targetFrame.centroid.transpose());
+  };
+  std::vector<std::tuple<double, size_t, size_t>> distances;
+  for (size_t h = 1; h < sourceLoops; ++h)
   {
-    if (p >= 0)
+    const Eigen::RowVector2d centre = source.loops[h].colwise().mean();
+    for (size_t g = 1; g < targetLoops; ++g)
     {
-      taken[p] = true;
+      distances.emplace_back(
+        (toSource(target.loops[g]).colwise().mean() - centre).squaredNorm(), h, g);
     }
   }
-  for (size_t h = 1; h < loopCount; ++h)
+  std::sort(distances.begin(), distances.end());
+  for (const auto& [distance, h, g] : distances)
   {
-    if (partner[h] >= 0)
+    if (partner[h] < 0 && !taken[g])
     {
-      continue;
+      partner[h] = static_cast<int>(g);
+      taken[g] = true;
     }
-    const Eigen::Vector2d centre =
-      (source.loops[h].colwise().mean().transpose() - sourceFrame.centroid) / sourceFrame.scale;
-    double best = std::numeric_limits<double>::infinity();
-    for (size_t g = 1; g < loopCount; ++g)
-    {
-      if (taken[g])
-      {
-        continue;
-      }
-      const Points aligned = rotated(normalized(target.loops[g], targetFrame), angle);
-      const double d = (aligned.colwise().mean().transpose() - centre).squaredNorm();
-      if (d < best)
-      {
-        best = d;
-        partner[h] = static_cast<int>(g);
-      }
-    }
-    taken[partner[h]] = true;
   }
 
   correspondence.loops.clear();
-  for (size_t l = 0; l < loopCount; ++l)
+  for (size_t l = 0; l < sourceLoops; ++l)
   {
+    if (partner[l] < 0)
+    {
+      continue;
+    }
     const Points& sourceLoop = source.loops[l];
     const Points& targetLoop = target.loops[partner[l]];
     std::vector<AnchorPair> anchors;
@@ -388,6 +390,41 @@ Status correspondBoundaries(
                      "the target (loop ", l, ")");
     }
     correspondence.loops.push_back(pairLoops(sourceLoop, targetLoop, anchors));
+  }
+
+  // Holes of one shape only: each opens from a slit in the other.
+  correspondence.slits.clear();
+  std::vector<SlitLoop> placed[2];
+  const auto pairWithSlit = [&](const Points& hole, int slitShape) {
+    const Shape& host = slitShape == 0 ? source : target;
+    SlitPairing pairing;
+    pairing.loop = correspondence.loops.size();
+    pairing.shape = slitShape;
+    pairing.slit = placeSlit(host, slitShape == 0 ? toSource(hole) : toTarget(hole), placed[slitShape]);
+    placed[slitShape].push_back(pairing.slit);
+    const size_t n = static_cast<size_t>(hole.rows());
+    LoopPair pair;
+    pair.source = slitShape == 0 ? pairing.slit.open : hole;
+    pair.target = slitShape == 0 ? hole : pairing.slit.open;
+    pair.anchors.assign(n, -1);
+    pair.sourceInput.assign(n, slitShape != 0);
+    pair.targetInput.assign(n, slitShape == 0);
+    correspondence.loops.push_back(pair);
+    correspondence.slits.push_back(pairing);
+  };
+  for (size_t h = 1; h < sourceLoops; ++h)
+  {
+    if (partner[h] < 0)
+    {
+      pairWithSlit(source.loops[h], 1);
+    }
+  }
+  for (size_t g = 1; g < targetLoops; ++g)
+  {
+    if (!taken[g])
+    {
+      pairWithSlit(target.loops[g], 0);
+    }
   }
   return Status::success();
 }

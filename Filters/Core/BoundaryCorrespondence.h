@@ -8,11 +8,14 @@
  * exactly. Without anchors, the correspondence is found automatically: the target is aligned to
  * the source by a similarity (centroid, scale, rotation) and the cyclic shift that best matches
  * the loops by arc length is taken; holes are paired by position after that alignment.
+ * A hole left without a partner (the shapes have different numbers of holes) is paired with a
+ * slit placed in the other shape (Slit.h), from which it opens during the morph.
  */
 #ifndef strainmorph_BoundaryCorrespondence_h
 #define strainmorph_BoundaryCorrespondence_h
 
 #include "Shape.h"
+#include "Slit.h"
 
 namespace strainmorph
 {
@@ -29,10 +32,23 @@ struct LoopPair
   std::vector<bool> targetInput;
 };
 
-/// The loops of two shapes, paired: loop 0 the outer boundaries, then the holes.
+/// A loop pair whose hole is in one shape only: the other shape has a slit there.
+struct SlitPairing
+{
+  /// Index of the pair in BoundaryCorrespondence::loops.
+  size_t loop = 0;
+  /// 0 when the slit is in the source (the hole in the target), 1 the other way round.
+  int shape = 0;
+  /// The slit; the pair holds its open loop, meshed first and closed after.
+  SlitLoop slit;
+};
+
+/// The loops of two shapes, paired: loop 0 the outer boundaries, then the holes (those of both
+/// shapes first, then those of one shape with a slit in the other).
 struct BoundaryCorrespondence
 {
   std::vector<LoopPair> loops;
+  std::vector<SlitPairing> slits;
 };
 
 /// Appends to pair the points strictly between the ends of two corresponding open polylines
@@ -41,7 +57,7 @@ struct BoundaryCorrespondence
 void appendMergedPolyline(const Points& source, const Points& target, LoopPair& pair);
 
 /// Pairs the loops of normalized shapes (see normalizeShape) and makes their points correspond.
-/// Fails, naming the problem, when the shapes have different numbers of holes, an anchor id is
+/// Fails, naming the problem, when an anchor id is
 /// on one shape only or twice on one, anchors of one loop are on different loops of the other,
 /// or anchors follow each other in a different order along the two boundaries.
 Status correspondBoundaries(

@@ -6,6 +6,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <list>
+#include <set>
 
 namespace strainmorph
 {
@@ -19,22 +20,27 @@ using FaceBase = CGAL::Constrained_triangulation_face_base_2<Kernel, FaceInfoBas
 using DataStructure = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
 using Triangulation = CGAL::Constrained_Delaunay_triangulation_2<Kernel, DataStructure,
   CGAL::No_constraint_intersection_requiring_constructions_tag>;
+/// Crossing constraints allowed: CGAL splits them at their (rounded) intersection points.
+using CrossingTriangulation =
+  CGAL::Constrained_Delaunay_triangulation_2<Kernel, DataStructure, CGAL::Exact_predicates_tag>;
 
 /// Flood-fills nesting depths: faces reachable without crossing a constraint share a depth.
+template <typename Triangulation>
 void markDepths(Triangulation& triangulation)
 {
   for (auto face : triangulation.all_face_handles())
   {
     face->info() = -1;
   }
-  std::list<Triangulation::Face_handle> frontier{ triangulation.infinite_face() };
+  using Face = typename Triangulation::Face_handle;
+  std::list<Face> frontier{ triangulation.infinite_face() };
   int depth = 0;
   while (!frontier.empty())
   {
-    std::list<Triangulation::Face_handle> next;
+    std::list<Face> next;
     while (!frontier.empty())
     {
-      std::list<Triangulation::Face_handle> queue{ frontier.front() };
+      std::list<Face> queue{ frontier.front() };
       frontier.pop_front();
       while (!queue.empty())
       {
@@ -60,6 +66,27 @@ void markDepths(Triangulation& triangulation)
     ++depth;
   }
 }
+
+/// The triangles inside the domain: odd depth.
+template <typename Triangulation>
+Triangles domainTriangles(Triangulation& triangulation)
+{
+  markDepths(triangulation);
+  std::vector<Eigen::Vector3i> kept;
+  for (auto face : triangulation.finite_face_handles())
+  {
+    if (face->info() % 2 == 1)
+    {
+      kept.emplace_back(face->vertex(0)->info(), face->vertex(1)->info(), face->vertex(2)->info());
+    }
+  }
+  Triangles triangles(static_cast<Eigen::Index>(kept.size()), 3);
+  for (size_t t = 0; t < kept.size(); ++t)
+  {
+    triangles.row(static_cast<Eigen::Index>(t)) = kept[t].transpose();
+  }
+  return triangles;
+}
 } // namespace
 
 Triangles constrainedDelaunay(const Points& V, const std::vector<std::pair<int, int>>& constraints)
@@ -75,19 +102,45 @@ Triangles constrainedDelaunay(const Points& V, const std::vector<std::pair<int, 
   {
     triangulation.insert_constraint(handles[a], handles[b]);
   }
-  markDepths(triangulation);
-  std::vector<Eigen::Vector3i> kept;
-  for (auto face : triangulation.finite_face_handles())
+  return domainTriangles(triangulation);
+}
+
+Triangles overlayTriangulation(Points& V, const std::vector<std::pair<int, int>>& constraints)
+{
+  CrossingTriangulation triangulation;
+  std::vector<CrossingTriangulation::Vertex_handle> handles(static_cast<size_t>(V.rows()));
+  std::set<CrossingTriangulation::Vertex_handle> inserted;
+  for (Eigen::Index v = 0; v < V.rows(); ++v)
   {
-    if (face->info() % 2 == 1)
+    handles[v] = triangulation.insert(Kernel::Point_2(V(v, 0), V(v, 1)));
+    if (inserted.insert(handles[v]).second)
     {
-      kept.emplace_back(face->vertex(0)->info(), face->vertex(1)->info(), face->vertex(2)->info());
+      handles[v]->info() = static_cast<int>(v); // a repeated point keeps its first id
     }
   }
-  Triangles triangles(static_cast<Eigen::Index>(kept.size()), 3);
-  for (size_t t = 0; t < kept.size(); ++t)
+  for (const auto& [a, b] : constraints)
   {
-    triangles.row(static_cast<Eigen::Index>(t)) = kept[t].transpose();
+    triangulation.insert_constraint(handles[a], handles[b]);
+  }
+  std::vector<Eigen::Vector2d> crossings;
+  for (auto vertex : triangulation.finite_vertex_handles())
+  {
+    if (!inserted.count(vertex))
+    {
+      vertex->info() = static_cast<int>(V.rows() + static_cast<Eigen::Index>(crossings.size()));
+      crossings.emplace_back(vertex->point().x(), vertex->point().y());
+    }
+  }
+  V.conservativeResize(V.rows() + static_cast<Eigen::Index>(crossings.size()), 2);
+  for (size_t k = 0; k < crossings.size(); ++k)
+  {
+    V.row(V.rows() - static_cast<Eigen::Index>(crossings.size() - k)) = crossings[k].transpose();
+  }
+  Triangles triangles(static_cast<Eigen::Index>(triangulation.number_of_faces()), 3);
+  Eigen::Index t = 0;
+  for (auto face : triangulation.finite_face_handles())
+  {
+    triangles.row(t++) << face->vertex(0)->info(), face->vertex(1)->info(), face->vertex(2)->info();
   }
   return triangles;
 }

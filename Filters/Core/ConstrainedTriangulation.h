@@ -19,6 +19,12 @@ using Triangles = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
 /// vertex ids) kept as edges, and returns the triangles inside the domain the constraints bound:
 /// a triangle is kept when reaching it from outside crosses an odd number of constraints.
 Triangles constrainedDelaunay(const Points& V, const std::vector<std::pair<int, int>>& constraints);
+
+/// Triangulates the convex hull of V with the segments constraints kept as edges, where the
+/// segments may cross each other: each crossing becomes a new vertex, appended to V (which grows
+/// from #V to #V + #crossings rows). Every triangle returned then lies inside one triangle of any
+/// triangulation of the hull whose edges are all among the segments (an overlay).
+Triangles overlayTriangulation(Points& V, const std::vector<std::pair<int, int>>& constraints);
 } // namespace strainmorph
 
 #endif

@@ -801,14 +801,269 @@ void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& t
   }
 }
 
+/// Collapses spare vertices (spare[v] set) into a neighbour, in both meshes alike, where that
+/// keeps every triangle of the vertex's star valid in both and the star's smallest angle (the
+/// smaller of the two meshes) does not drop; shortest edges first. Removes the collapsed
+/// vertices (renumbering the others, and spare with them; vertices before the first spare one
+/// keep their ids) and their degenerate triangles, with their patch ids.
+/// Only edges shorter than maximumLength in both meshes collapse. Returns the number of
+/// vertices removed.
+int collapsePass(
+  MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& spare, double maximumLength)
+{
+  const int vertexCount = static_cast<int>(mesh.source.rows());
+  std::vector<std::vector<int>> incident(static_cast<size_t>(vertexCount));
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      incident[mesh.triangles[t](k)].push_back(static_cast<int>(t));
+    }
+  }
+  const auto length = [&](int a, int b) {
+    return (mesh.source.row(a) - mesh.source.row(b)).norm() / std::sqrt(mesh.sourceArea) +
+      (mesh.target.row(a) - mesh.target.row(b)).norm() / std::sqrt(mesh.targetArea);
+  };
+  std::vector<char> removed(mesh.triangles.size(), 0), gone(static_cast<size_t>(vertexCount), 0);
+  int collapses = 0;
+  for (int v = 0; v < vertexCount; ++v)
+  {
+    if (!spare[v])
+    {
+      continue;
+    }
+    std::vector<int> star;
+    for (const int t : incident[v])
+    {
+      if (!removed[t])
+      {
+        star.push_back(t);
+      }
+    }
+    std::map<int, int> linkCount; // neighbour -> triangles of the star it is in
+    double before = pi;
+    for (const int t : star)
+    {
+      before = std::min(before, mesh.quality(mesh.triangles[t]));
+      for (int k = 0; k < 3; ++k)
+      {
+        if (mesh.triangles[t](k) != v)
+        {
+          ++linkCount[mesh.triangles[t](k)];
+        }
+      }
+    }
+    std::vector<int> neighbours;
+    for (const auto& [u, count] : linkCount)
+    {
+      neighbours.push_back(u);
+    }
+    std::sort(neighbours.begin(), neighbours.end(),
+      [&](int a, int b) { return length(v, a) < length(v, b); });
+    for (const int u : neighbours)
+    {
+      if ((mesh.source.row(u) - mesh.source.row(v)).norm() >= maximumLength ||
+        (mesh.target.row(u) - mesh.target.row(v)).norm() >= maximumLength)
+      {
+        continue;
+      }
+      // An interior vertex's link is a cycle: u and v may share only the two vertices beside
+      // their edge, else the collapse would pinch the mesh.
+      std::set<int> uLink;
+      for (const int t : incident[u])
+      {
+        for (int k = 0; !removed[t] && k < 3; ++k)
+        {
+          uLink.insert(mesh.triangles[t](k));
+        }
+      }
+      int shared = 0;
+      for (const auto& [w, count] : linkCount)
+      {
+        shared += w != u && uLink.count(w) ? 1 : 0;
+      }
+      if (shared != 2 || linkCount.size() != star.size())
+      {
+        continue;
+      }
+      bool acceptable = true;
+      double after = pi;
+      for (const int t : star)
+      {
+        Eigen::Vector3i moved = mesh.triangles[t];
+        if ((moved.array() == u).any())
+        {
+          continue;
+        }
+        for (int k = 0; k < 3; ++k)
+        {
+          moved(k) = moved(k) == v ? u : moved(k);
+        }
+        acceptable = acceptable && mesh.valid(moved);
+        after = acceptable ? std::min(after, mesh.quality(moved)) : after;
+      }
+      if (!acceptable || after < before)
+      {
+        continue;
+      }
+      for (const int t : star)
+      {
+        Eigen::Vector3i& triangle = mesh.triangles[t];
+        if ((triangle.array() == u).any())
+        {
+          removed[t] = 1;
+          continue;
+        }
+        for (int k = 0; k < 3; ++k)
+        {
+          triangle(k) = triangle(k) == v ? u : triangle(k);
+        }
+        incident[u].push_back(t);
+      }
+      gone[v] = 1;
+      ++collapses;
+      break;
+    }
+  }
+  // Renumber: fixed vertices keep their ids, the remaining free ones close up.
+  std::vector<int> newId(static_cast<size_t>(vertexCount));
+  int next = 0;
+  for (int v = 0; v < vertexCount; ++v)
+  {
+    newId[v] = gone[v] ? -1 : next;
+    if (!gone[v])
+    {
+      mesh.source.row(next) = mesh.source.row(v);
+      mesh.target.row(next) = mesh.target.row(v);
+      spare[next] = spare[v];
+      ++next;
+    }
+  }
+  mesh.source.conservativeResize(next, 2);
+  mesh.target.conservativeResize(next, 2);
+  spare.resize(static_cast<size_t>(next));
+  size_t kept = 0;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+  {
+    if (!removed[t])
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        mesh.triangles[kept](k) = newId[mesh.triangles[t](k)];
+      }
+      patchIds[kept++] = patchIds[t];
+    }
+  }
+  mesh.triangles.resize(kept);
+  patchIds.resize(kept);
+  return collapses;
+}
+
+/// The overlay of both patch meshes in the n-gon: every edge of both embeddings kept, crossings
+/// added as vertices. Each overlay triangle lies in one triangle of each embedding, whose affine
+/// map back keeps it positive, so both meshes come back valid (with more points than the
+/// merge makes). points gets the walk (its first walkLength entries, kept), then the used
+/// interior and crossing points; ngonMesh the triangles over them.
+void overlayPatchPair(const Disk (&disks)[2], const Points (&embeddings)[2],
+  const TriangleLocator (&locators)[2], size_t walkLength, std::vector<NgonPoint>& points,
+  MeshPair& ngonMesh)
+{
+  points.resize(walkLength);
+  std::vector<NgonPoint> candidates = points;
+  std::vector<int> overlayId[2];
+  for (int s = 0; s < 2; ++s)
+  {
+    overlayId[s].assign(disks[s].original.size(), -1);
+    for (size_t k = 0; k < walkLength; ++k)
+    {
+      overlayId[s][disks[s].walk[k]] = static_cast<int>(k);
+    }
+    for (size_t v = 0; v < disks[s].original.size(); ++v)
+    {
+      if (overlayId[s][v] < 0)
+      {
+        overlayId[s][v] = static_cast<int>(candidates.size());
+        NgonPoint p;
+        p.disk = embeddings[s].row(static_cast<Eigen::Index>(v));
+        p.position[s] = disks[s].vertices.row(static_cast<Eigen::Index>(v));
+        p.position[1 - s] = mapBack(locators[1 - s], disks[1 - s], p.disk);
+        candidates.push_back(p);
+      }
+    }
+  }
+  Points V(static_cast<Eigen::Index>(candidates.size()), 2);
+  for (size_t k = 0; k < candidates.size(); ++k)
+  {
+    V.row(static_cast<Eigen::Index>(k)) = candidates[k].disk.transpose();
+  }
+  std::vector<std::pair<int, int>> edges;
+  for (int s = 0; s < 2; ++s)
+  {
+    for (Eigen::Index t = 0; t < disks[s].triangles.rows(); ++t)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        const int a = overlayId[s][disks[s].triangles(t, k)];
+        const int b = overlayId[s][disks[s].triangles(t, (k + 1) % 3)];
+        edges.emplace_back(std::min(a, b), std::max(a, b));
+      }
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  const Triangles triangles = overlayTriangulation(V, edges);
+  for (Eigen::Index v = static_cast<Eigen::Index>(candidates.size()); v < V.rows(); ++v)
+  {
+    NgonPoint p;
+    p.disk = V.row(v);
+    for (int s = 0; s < 2; ++s)
+    {
+      p.position[s] = mapBack(locators[s], disks[s], p.disk);
+    }
+    candidates.push_back(p);
+  }
+  // Keep the points the triangles use (a repeated point is used once).
+  std::vector<int> kept(candidates.size(), -1);
+  for (size_t k = 0; k < walkLength; ++k)
+  {
+    kept[k] = static_cast<int>(k);
+  }
+  ngonMesh.triangles.clear();
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+  {
+    Eigen::Vector3i triangle;
+    for (int k = 0; k < 3; ++k)
+    {
+      int& id = kept[triangles(t, k)];
+      if (id < 0)
+      {
+        id = static_cast<int>(points.size());
+        points.push_back(candidates[triangles(t, k)]);
+      }
+      triangle(k) = id;
+    }
+    ngonMesh.triangles.push_back(triangle);
+  }
+  ngonMesh.source.resize(static_cast<Eigen::Index>(points.size()), 2);
+  ngonMesh.target.resize(static_cast<Eigen::Index>(points.size()), 2);
+  for (size_t k = 0; k < points.size(); ++k)
+  {
+    ngonMesh.source.row(static_cast<Eigen::Index>(k)) = points[k].position[0].transpose();
+    ngonMesh.target.row(static_cast<Eigen::Index>(k)) = points[k].position[1].transpose();
+  }
+  flipPass(ngonMesh, {}, false);
+}
+
 /// Meshes one pair of corresponding patches (disks with the same boundary walk of final ids):
 /// both parameterized onto one regular n-gon, their interior points merged and triangulated
 /// there, mapped back, and repaired. New interior vertices are appended to positions (one
-/// array per shape, indexed by final id); triangles (final ids) to triangles.
+/// array per shape, indexed by final id); triangles (final ids) to triangles. overlaid tells
+/// whether refinement failed and the patch pair was overlaid instead.
 Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& options,
   const double (&areaScale)[2], std::vector<Eigen::Vector2d> (&positions)[2],
-  std::vector<Eigen::Vector3i>& triangles)
+  std::vector<Eigen::Vector3i>& triangles, bool& overlaid)
 {
+  overlaid = false;
   Points embeddings[2];
   for (int s = 0; s < 2; ++s)
   {
@@ -1034,9 +1289,15 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
   }
   if (!invalid.empty())
   {
-    return failureOf("could not make valid isomorphic meshes: ", invalid.size(),
-      " triangles stay inverted after refinement; shapes this different in their concavities "
-      "need a dissection into several patches, which this version does not make yet");
+    overlayPatchPair(disks, embeddings, locators, walkLength, points, ngonMesh);
+    overlaid = true;
+    const size_t folded = static_cast<size_t>(std::count_if(ngonMesh.triangles.begin(),
+      ngonMesh.triangles.end(), [&](const Eigen::Vector3i& t) { return !ngonMesh.valid(t); }));
+    if (folded > 0)
+    {
+      return failureOf("could not make valid isomorphic meshes: ", folded,
+        " triangles of the overlay of a patch pair are degenerate");
+    }
   }
 
   // Final ids: the walk keeps the shapes' boundary and cut ids, interior points get new ones.
@@ -1103,21 +1364,26 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
   {
     lattice[s] = latticePoints(
       shapes[s], spacingScale * interiorSpacing(shapes[s], options.targetEdgeLength));
-    ShapeMesh& mesh = initial[s];
-    mesh.vertices.conservativeResize(boundaryCount + static_cast<Eigen::Index>(lattice[s].size()), 2);
-    for (size_t k = 0; k < lattice[s].size(); ++k)
-    {
-      mesh.vertices.row(boundaryCount + static_cast<Eigen::Index>(k)) = lattice[s][k].transpose();
-    }
-    mesh.triangles = constrainedDelaunay(mesh.vertices, mesh.constraints);
-    neighbours[s] = adjacency(mesh.vertices.rows(), mesh.triangles);
   }
+  const auto triangulateInitial = [&]() {
+    for (int s = 0; s < 2; ++s)
+    {
+      ShapeMesh& mesh = initial[s];
+      mesh.vertices.conservativeResize(
+        boundaryCount + static_cast<Eigen::Index>(lattice[s].size()), 2);
+      for (size_t k = 0; k < lattice[s].size(); ++k)
+      {
+        mesh.vertices.row(boundaryCount + static_cast<Eigen::Index>(k)) = lattice[s][k].transpose();
+      }
+      mesh.triangles = constrainedDelaunay(mesh.vertices, mesh.constraints);
+      neighbours[s] = adjacency(mesh.vertices.rows(), mesh.triangles);
+    }
+  };
 
   // Cuts: each hole joined to the outer loop by corresponding interior paths.
   std::vector<Cut> cuts;
   std::vector<Eigen::Vector2d> cutPoints[2];
-  std::vector<char> blocked[2] = { std::vector<char>(initial[0].vertices.rows(), 0),
-    std::vector<char>(initial[1].vertices.rows(), 0) };
+  std::vector<char> blocked[2];
   // A cut's points: both paths merged by arc length; their vertices blocked for later cuts.
   auto addCut = [&](Cut cut, const Points (&paths)[2], const std::vector<int> (&pathIds)[2]) {
     LoopPair merged;
@@ -1139,41 +1405,78 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     cuts.push_back(cut);
   };
   // Two cuts per hole, from about opposite points of it, so that every patch is a disk.
-  constexpr int cutsPerHole = 2;
-  constexpr int candidateCount = 16;
-  for (size_t hole = 1; hole < correspondence.loops.size(); ++hole)
-  {
-    const int begin = initial[0].loopStart[hole];
-    const int size = initial[0].loopStart[hole + 1] - begin;
-    int firstHolePoint = -1;
-    for (int c = 0; c < cutsPerHole; ++c)
+  const auto cutHoles = [&]() -> Status {
+    cuts.clear();
+    for (int s = 0; s < 2; ++s)
     {
-      // The first cut may start anywhere on the hole, the second in the third of the hole
-      // opposite the first.
-      std::vector<int> candidates;
-      const int from = c == 0 ? 0 : size / 3, to = c == 0 ? size : (2 * size) / 3 + 1;
-      const int span = std::max(1, to - from);
-      for (int k = 0; k < std::min(span, candidateCount); ++k)
-      {
-        const int offset = from + (k * span) / std::min(span, candidateCount);
-        candidates.push_back(c == 0 ? begin + offset
-                                    : begin + (firstHolePoint - begin + offset) % size);
-      }
-      const ShapeMesh* pair[2] = { &initial[0], &initial[1] };
-      const std::vector<char>* block[2] = { &blocked[0], &blocked[1] };
-      Points paths[2];
-      std::vector<int> pathIds[2];
-      Cut cut;
-      std::vector<int> everyPoint(static_cast<size_t>(size));
-      std::iota(everyPoint.begin(), everyPoint.end(), begin);
-      if (!chooseCut(pair, block, candidates, neighbours, paths, cut.outer, cut.hole, pathIds) &&
-        !chooseCut(pair, block, everyPoint, neighbours, paths, cut.outer, cut.hole, pathIds))
-      {
-        return failureOf("no cut joins hole ", hole, " to the outer boundary in both shapes");
-      }
-      firstHolePoint = c == 0 ? cut.hole : firstHolePoint;
-      addCut(cut, paths, pathIds);
+      cutPoints[s].clear();
+      blocked[s].assign(static_cast<size_t>(initial[s].vertices.rows()), 0);
     }
+    constexpr int cutsPerHole = 2;
+    constexpr int candidateCount = 16;
+    for (size_t hole = 1; hole < correspondence.loops.size(); ++hole)
+    {
+      const int begin = initial[0].loopStart[hole];
+      const int size = initial[0].loopStart[hole + 1] - begin;
+      int firstHolePoint = -1;
+      for (int c = 0; c < cutsPerHole; ++c)
+      {
+        // The first cut may start anywhere on the hole, the second in the third of the hole
+        // opposite the first.
+        std::vector<int> candidates;
+        const int from = c == 0 ? 0 : size / 3, to = c == 0 ? size : (2 * size) / 3 + 1;
+        const int span = std::max(1, to - from);
+        for (int k = 0; k < std::min(span, candidateCount); ++k)
+        {
+          const int offset = from + (k * span) / std::min(span, candidateCount);
+          candidates.push_back(c == 0 ? begin + offset
+                                      : begin + (firstHolePoint - begin + offset) % size);
+        }
+        const ShapeMesh* pair[2] = { &initial[0], &initial[1] };
+        const std::vector<char>* block[2] = { &blocked[0], &blocked[1] };
+        Points paths[2];
+        std::vector<int> pathIds[2];
+        Cut cut;
+        std::vector<int> everyPoint(static_cast<size_t>(size));
+        std::iota(everyPoint.begin(), everyPoint.end(), begin);
+        if (!chooseCut(pair, block, candidates, neighbours, paths, cut.outer, cut.hole, pathIds) &&
+          !chooseCut(pair, block, everyPoint, neighbours, paths, cut.outer, cut.hole, pathIds))
+        {
+          return failureOf("no cut joins hole ", hole, " to the outer boundary in both shapes");
+        }
+        firstHolePoint = c == 0 ? cut.hole : firstHolePoint;
+        addCut(cut, paths, pathIds);
+      }
+    }
+    return Status::success();
+  };
+  // Where the lattice is too sparse for paths (strokes thinner than its spacing), the
+  // triangles' centroids are added, in both shapes, until the cuts are found.
+  constexpr int maximumDensifications = 3;
+  triangulateInitial();
+  for (int round = 0;; ++round)
+  {
+    const Status status = cutHoles();
+    if (status.ok)
+    {
+      break;
+    }
+    if (round == maximumDensifications)
+    {
+      return status;
+    }
+    for (int s = 0; s < 2; ++s)
+    {
+      const Triangles& T = initial[s].triangles;
+      for (Eigen::Index t = 0; t < T.rows(); ++t)
+      {
+        lattice[s].push_back((initial[s].vertices.row(T(t, 0)) + initial[s].vertices.row(T(t, 1)) +
+                               initial[s].vertices.row(T(t, 2)))
+                               .transpose() /
+          3.0);
+      }
+    }
+    triangulateInitial();
   }
   // Chords across bottlenecks of the outer boundary, so that concave shapes are dissected
   // into less concave patches.
@@ -1270,6 +1573,8 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     }
   }
   std::vector<int> patchIds;
+  // The interior vertices of overlaid patch pairs (collapsible before optimization).
+  std::vector<char> spare(static_cast<size_t>(fixedCount), 0);
   int patch = 0;
   for (const auto& [key, sourcePatch] : patchKeys[0])
   {
@@ -1279,7 +1584,10 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
       return failureOf("internal error: a source patch has no counterpart in the target");
     }
     const Disk disks[2] = { patchDisks[0][sourcePatch], patchDisks[1][match->second] };
-    const Status status = meshPatchPair(disks, options, areaScale, positions, result.triangles);
+    bool overlaid = false;
+    const Status status =
+      meshPatchPair(disks, options, areaScale, positions, result.triangles, overlaid);
+    spare.resize(positions[0].size(), overlaid ? 1 : 0);
     if (!status.ok)
     {
       return status;
@@ -1288,6 +1596,31 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     if (!patchDone(patch, static_cast<int>(patchKeys[0].size())))
     {
       return Status::failure(meshingAborted);
+    }
+  }
+  // Slits close: their open loops were meshed around as holes; every triangle must stay valid.
+  for (const SlitPairing& pairing : correspondence.slits)
+  {
+    const int s = pairing.shape;
+    const int first = initial[s].loopStart[pairing.loop];
+    for (Eigen::Index i = 0; i < pairing.slit.closed.rows(); ++i)
+    {
+      positions[s][first + i] = pairing.slit.closed.row(i).transpose();
+    }
+  }
+  if (!correspondence.slits.empty())
+  {
+    for (int s = 0; s < 2; ++s)
+    {
+      for (const Eigen::Vector3i& t : result.triangles)
+      {
+        if (cross(positions[s][t(1)] - positions[s][t(0)], positions[s][t(2)] - positions[s][t(0)]) <=
+          2.0 * areaScale[s])
+        {
+          return failureOf("a triangle beside a slit of the ", s == 0 ? "source" : "target",
+            " shape folds when the slit closes");
+        }
+      }
     }
   }
   const int next = static_cast<int>(positions[0].size());
@@ -1313,6 +1646,14 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
   }
   if (options.optimize)
   {
+    // Overlays leave points to spare: collapse them where that does not lower the angles (at a
+    // requested density, only edges well below the requested length).
+    const double collapsible = options.targetEdgeLength > 0.0
+      ? 0.5 * spacingScale * options.targetEdgeLength
+      : std::numeric_limits<double>::infinity();
+    while (collapsePass(result, patchIds, spare, collapsible) > 0)
+    {
+    }
     for (int pass = 0; pass < 4; ++pass)
     {
       flipPass(result, patchBorders, true);
@@ -1330,17 +1671,16 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
   {
     meshes.triangles.row(static_cast<Eigen::Index>(t)) = result.triangles[t].transpose();
   }
-  meshes.anchorIds.assign(static_cast<size_t>(next), -1);
+  meshes.anchorIds.assign(static_cast<size_t>(result.source.rows()), -1);
   std::copy(anchorIds.begin(), anchorIds.end(), meshes.anchorIds.begin());
   meshes.patches = patch;
   meshes.patchIds = patchIds;
-  for (int s = 0; s < 2; ++s)
+  for (const LoopPair& pair : correspondence.loops)
   {
-    for (const Points& loop : shapes[s].loops)
-    {
-      (s == 0 ? meshes.sourceBoundaryPoints : meshes.targetBoundaryPoints) +=
-        static_cast<int>(loop.rows());
-    }
+    meshes.sourceBoundaryPoints +=
+      static_cast<int>(std::count(pair.sourceInput.begin(), pair.sourceInput.end(), true));
+    meshes.targetBoundaryPoints +=
+      static_cast<int>(std::count(pair.targetInput.begin(), pair.targetInput.end(), true));
   }
   meshes.sourceMinimumAngle = minimumAngle(meshes.source, meshes.triangles);
   meshes.targetMinimumAngle = minimumAngle(meshes.target, meshes.triangles);
@@ -1434,6 +1774,18 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     return status;
   }
 
+  // Slits are meshed around as thin holes of their shape.
+  Shape meshedShapes[2] = { shapes[0], shapes[1] };
+  for (const SlitPairing& pairing : correspondence.slits)
+  {
+    Shape& shape = meshedShapes[pairing.shape];
+    shape.loops.push_back(pairing.slit.open);
+    if (!shape.anchors.empty())
+    {
+      shape.anchors.emplace_back(static_cast<size_t>(pairing.slit.open.rows()), -1);
+    }
+  }
+
   // At the automatic density, coarsen the interior lattice until the meshes have at most twice
   // as many points as the two boundaries together (the paper's economy), keeping the smallest.
   const bool automatic = options.targetEdgeLength == 0.0;
@@ -1463,7 +1815,7 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       return !progress || progress((attemptIndex + static_cast<double>(done) / count) / attempts);
     };
     const Status tried =
-      meshCorresponding(shapes, correspondence, options, scale, attempt, patchDone);
+      meshCorresponding(meshedShapes, correspondence, options, scale, attempt, patchDone);
     if (!tried.ok && tried.message == meshingAborted)
     {
       return tried;

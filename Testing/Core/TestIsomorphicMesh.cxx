@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
+#include <tuple>
 
 using namespace strainmorph;
 using namespace strainmorph::test;
@@ -158,6 +160,97 @@ TEST_CASE("isomorphic meshes of shapes with holes keep the holes", "[isomorphic]
   }
 }
 
+/// Signed areas of the boundary loops of the triangles T over V (edges in one triangle only).
+std::vector<double> boundaryLoopAreas(const Points& V, const Triangles& T)
+{
+  std::set<std::pair<int, int>> directed;
+  for (Eigen::Index t = 0; t < T.rows(); ++t)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      directed.emplace(T(t, k), T(t, (k + 1) % 3));
+    }
+  }
+  std::map<int, int> next;
+  for (const auto& [a, b] : directed)
+  {
+    if (!directed.count({ b, a }))
+    {
+      next[a] = b;
+    }
+  }
+  std::vector<double> areas;
+  std::set<int> seen;
+  for (const auto& [start, unused] : next)
+  {
+    if (seen.count(start))
+    {
+      continue;
+    }
+    double area = 0.0;
+    for (int v = start; seen.insert(v).second; v = next.at(v))
+    {
+      const int w = next.at(v);
+      area += 0.5 * (V(v, 0) * V(w, 1) - V(w, 0) * V(v, 1));
+    }
+    areas.push_back(area);
+  }
+  std::sort(areas.begin(), areas.end());
+  return areas;
+}
+
+TEST_CASE("a hole of one shape only opens from a zero-width slit in the other", "[isomorphic]")
+{
+  std::mt19937 random(12);
+  const Shape disk = shapeOf(circle(40, 2.0));
+  const Shape star = shapeOf(randomStar(50, 1.4, 2.2, random));
+  const Shape ring = shapeOf(circle(40, 2.0), { circle(18, 0.6, Eigen::Vector2d(0.3, -0.2)) });
+  const Shape twoHoles =
+    shapeOf(circle(48, 3.0), { circle(16, 0.6, Eigen::Vector2d(-1.2, 0.0)), circle(12, 0.7, Eigen::Vector2d(1.2, 0.4)) });
+  for (const double scale : { 1e-3, 1.0, 1e3 })
+  {
+    for (const auto& [a, b, name] : { std::tuple{ disk, ring, "disk -> ring" },
+           std::tuple{ ring, star, "ring -> star" }, std::tuple{ ring, twoHoles, "ring -> two holes" },
+           std::tuple{ twoHoles, disk, "two holes -> disk" }, std::tuple{ star, twoHoles, "star -> two holes" } })
+    {
+      INFO(name << " at scale " << scale);
+      Shape source = a, target = b;
+      for (Shape* shape : { &source, &target })
+      {
+        for (Points& loop : shape->loops)
+        {
+          loop *= scale;
+        }
+      }
+      const IsomorphicMeshes meshes = mesh(source, target);
+      checkMeshes(source, target, meshes);
+      // Both meshes have a boundary loop per hole of either shape: the shape's own holes
+      // (negative areas, as the input's) and, for the other's holes, slits enclosing no area.
+      const size_t holes = std::max(source.loops.size(), target.loops.size()) - 1;
+      for (const auto& [V, shape] : { std::pair{ &meshes.source, &source }, std::pair{ &meshes.target, &target } })
+      {
+        const std::vector<double> areas = boundaryLoopAreas(*V, meshes.triangles);
+        REQUIRE(areas.size() == holes + 1);
+        std::vector<double> expected{ std::abs(polygonArea(shape->loops[0])) };
+        for (size_t h = 1; h < shape->loops.size(); ++h)
+        {
+          expected.push_back(-std::abs(polygonArea(shape->loops[h])));
+        }
+        expected.resize(holes + 1, 0.0);
+        std::sort(expected.begin(), expected.end());
+        for (size_t l = 0; l < areas.size(); ++l)
+        {
+          CHECK(areas[l] == Approx(expected[l]).margin(1e-9 * expected.back()));
+        }
+      }
+      if (scale == 1.0)
+      {
+        checkMorph(meshes);
+      }
+    }
+  }
+}
+
 TEST_CASE("isomorphic meshes morph without inverting a cell", "[isomorphic]")
 {
   const auto shapes = sampleShapes();
@@ -237,8 +330,6 @@ TEST_CASE("bad shapes are refused with a message naming the problem", "[isomorph
   a.anchors[0][0] = 1, a.anchors[0][4] = 2, a.anchors[0][8] = 3, a.anchors[0][3] = -1;
   b.anchors[0][0] = 1, b.anchors[0][4] = 3, b.anchors[0][8] = 2;
   CHECK_THAT(errorOf(a, b), Contains("different order along the boundary"));
-  CHECK_THAT(errorOf(good, shapeOf(circle(12, 2.0), { circle(5, 0.5) })),
-    Contains("different numbers of holes"));
 }
 
 TEST_CASE("meshing reports rising progress that ends at 1 and stops when told to", "[isomorphic]")
@@ -269,5 +360,83 @@ TEST_CASE("meshing reports rising progress that ends at 1 and stops when told to
     CHECK_FALSE(aborted.ok);
     CHECK(aborted.message == "meshing was aborted");
     CHECK(calls == stopAfter);
+  }
+}
+
+TEST_CASE("the overlay of two triangulations lies inside a triangle of each", "[isomorphic]")
+{
+  std::mt19937 random(31);
+  std::uniform_real_distribution<double> unit(0.02, 0.98);
+  for (int trial = 0; trial < 5; ++trial)
+  {
+    // Two triangulations of the unit square with the same corners and different inner points.
+    Points triangulated[2];
+    Triangles triangles[2];
+    Points all(4 + 2 * 20, 2);
+    all.topRows<4>() << 0, 0, 1, 0, 1, 1, 0, 1;
+    const std::vector<std::pair<int, int>> square{ { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 } };
+    for (int s = 0; s < 2; ++s)
+    {
+      triangulated[s].resize(4 + 20, 2);
+      triangulated[s].topRows<4>() = all.topRows<4>();
+      for (int k = 0; k < 20; ++k)
+      {
+        triangulated[s].row(4 + k) << unit(random), unit(random);
+        all.row(4 + 20 * s + k) = triangulated[s].row(4 + k);
+      }
+      triangles[s] = constrainedDelaunay(triangulated[s], square);
+    }
+    std::vector<std::pair<int, int>> edges;
+    for (int s = 0; s < 2; ++s)
+    {
+      for (Eigen::Index t = 0; t < triangles[s].rows(); ++t)
+      {
+        for (int k = 0; k < 3; ++k)
+        {
+          auto id = [&](int v) { return v < 4 ? v : 4 + 20 * s + (v - 4); };
+          edges.emplace_back(id(triangles[s](t, k)), id(triangles[s](t, (k + 1) % 3)));
+        }
+      }
+    }
+    Points V = all;
+    const Triangles overlay = overlayTriangulation(V, edges);
+    CHECK(V.rows() > all.rows()); // the triangulations cross
+    double area = 0.0;
+    int flat = 0;
+    for (Eigen::Index t = 0; t < overlay.rows(); ++t)
+    {
+      const Eigen::Vector2d a = V.row(overlay(t, 0)), b = V.row(overlay(t, 1)), c = V.row(overlay(t, 2));
+      const double signedArea = 0.5 * ((b - a)(0) * (c - a)(1) - (b - a)(1) * (c - a)(0));
+      // Crossings are rounded to doubles: a sliver may come out flat, never inverted.
+      REQUIRE(signedArea >= 0.0);
+      flat += signedArea == 0.0 ? 1 : 0;
+      area += signedArea;
+      // The triangle of each triangulation holding the centroid holds all three corners.
+      const Eigen::Vector2d centroid = (a + b + c) / 3.0;
+      for (int s = 0; s < 2; ++s)
+      {
+        int holding = 0;
+        for (Eigen::Index u = 0; u < triangles[s].rows(); ++u)
+        {
+          const Eigen::Vector2d p = triangulated[s].row(triangles[s](u, 0));
+          const Eigen::Vector2d q = triangulated[s].row(triangles[s](u, 1));
+          const Eigen::Vector2d r = triangulated[s].row(triangles[s](u, 2));
+          auto inside = [&](const Eigen::Vector2d& x, double slack) {
+            auto side = [&](const Eigen::Vector2d& m, const Eigen::Vector2d& n) {
+              return (n - m)(0) * (x - m)(1) - (n - m)(1) * (x - m)(0);
+            };
+            return side(p, q) >= -slack && side(q, r) >= -slack && side(r, p) >= -slack;
+          };
+          if (inside(centroid, 0.0))
+          {
+            ++holding;
+            CHECK((inside(a, 1e-12) && inside(b, 1e-12) && inside(c, 1e-12)));
+          }
+        }
+        CHECK(holding >= 1);
+      }
+    }
+    CHECK(area == Approx(1.0).epsilon(1e-12));
+    CHECK(flat <= overlay.rows() / 100);
   }
 }

@@ -71,14 +71,46 @@ def mean_edge_length(mesh):
     return float(np.mean([np.linalg.norm(xy[t[:, k]] - xy[t[:, (k + 1) % 3]], axis=1).mean() for k in range(3)]))
 
 
-# Every ordered pair of sample letters with the same number of holes (different hole counts
-# are not supported yet and are refused, see test_bad_shapes).
-SAME_HOLES = [(a, b) for group in ("CSZ", "ADOP") for a in group for b in group if a != b] + [("B", "B")]
+# Every ordered pair of the sample letters, with 0 (C, S, Z), 1 (A, D, O, P) or 2 (B) holes.
+LETTERS = "ABCDOPSZ"
+EVERY_PAIR = [(a, b) for a in LETTERS for b in LETTERS if a != b] + [("B", "B")]
 
 
-@pytest.mark.parametrize("a,b", SAME_HOLES)
+def hole_count(shape):
+    return shape.GetNumberOfPolys() + shape.GetNumberOfLines() - 1
+
+
+@pytest.mark.parametrize("a,b", EVERY_PAIR)
 def test_letter_pairs_give_valid_isomorphic_meshes(data, a, b):
-    check_isomorphic(*mesh_pair(data, a, b))
+    """Valid, isomorphic, covering both letters; where the hole counts differ, the missing holes
+    are slits: boundary points the shape did not have, and no area lost."""
+    source, target, source_mesh, target_mesh = mesh_pair(data, a, b)
+    check_isomorphic(source, target, source_mesh, target_mesh)
+    holes = max(hole_count(source), hole_count(target))
+    for shape, mesh in ((source, source_mesh), (target, target_mesh)):
+        areas = boundary_loop_areas(mesh)
+        assert len(areas) == holes + 1
+        slits = [area for area in areas if abs(area) < 1e-9 * max(areas)]
+        assert len(slits) == holes - hole_count(shape)
+
+
+def boundary_loop_areas(mesh):
+    """Signed areas of the loops of edges that only one triangle has."""
+    xy = vtk_to_numpy(mesh.GetPoints().GetData())[:, :2]
+    edges = {(int(t[k]), int(t[(k + 1) % 3])) for t in triangles_of(mesh) for k in range(3)}
+    following = {a: b for a, b in edges if (b, a) not in edges}
+    areas = []
+    while following:
+        start, area = next(iter(following)), 0.0
+        v = start
+        while True:
+            w = following.pop(v)
+            area += 0.5 * (xy[v, 0] * xy[w, 1] - xy[w, 0] * xy[v, 1])
+            v = w
+            if v == start:
+                break
+        areas.append(area)
+    return areas
 
 
 @pytest.mark.parametrize("a,b", [("O", "D"), ("C", "S"), ("A", "P"), ("S", "Z")])
@@ -113,7 +145,8 @@ def test_subdivided_meshes_morph_without_inverting(data):
         assert (((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0]) > 0).all(), t
 
 
-@pytest.mark.parametrize("a,b,converges", [("O", "D", True), ("P", "O", False), ("C", "S", False)])
+@pytest.mark.parametrize("a,b,converges", [("O", "D", True), ("P", "O", False), ("C", "S", False),
+                                            ("A", "B", False), ("O", "C", False)])
 def test_letter_meshes_morph_without_inverting(data, a, b, converges):
     """Every frame keeps every cell valid; on the better-shaped O -> D meshes every frame also
     converges (on meshes with sliver triangles some frames stop at the best valid shape)."""
@@ -192,7 +225,6 @@ def test_bad_shapes(messages):
         (polygon([(0, 0), (float("nan"), 0), (1, 1)]), "non-finite coordinate"),
         (polygon(SQUARE, verts=[(5.0, 5.0)], anchors=[-1, -1, -1, -1, 3]), "inner anchor outside the shape"),
         (polygon(SQUARE, verts=[(1.0, 1.0)], anchors=[-1, -1, -1, -1, 3]), "inner anchors are not supported yet"),
-        (polygon(SQUARE, [(0.5, 0.5), (1.0, 0.5), (1.0, 1.0)]), "different numbers of holes"),
     ]
     for shape, expected in cases:
         assert expected in error_of(shape, good, messages)

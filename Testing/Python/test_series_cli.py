@@ -111,7 +111,6 @@ def test_cli_rejects_bad_input(data, tmp_path):
         assert expected in result.stderr, result.stderr
         assert "Traceback" not in result.stderr
     outline_cases = [
-        ((data / "letter_B.vtp", data / "letter_D.vtp", "-o", out), "different numbers of holes"),
         ((data / "letter_O.vtp", data / "bar_target.vtu", "-o", out, "--input", "outlines"),
          "outline must be polydata"),
         ((data / "letter_O.vtp", data / "letter_D.vtp", "-o", out, "--edge-length", "-1"),
