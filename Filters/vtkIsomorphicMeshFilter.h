@@ -21,8 +21,10 @@
  * Point array `AnchorId`, cell array `PatchId`, and field data `InputBoundaryPoints`,
  * `SteinerPoints`, `Triangles`, `Patches`, `MinimumAngle` (degrees) describe each mesh.
  *
- * Limits of this version: both shapes need the same number of holes, and inner anchor points
- * (vertex cells) are refused.
+ * Inner anchors are vertex cells whose points carry an `AnchorId` >= 0: each lands on one vertex
+ * of both meshes, at its exact position in each (two cuts from it to the outer boundary make it a
+ * point of a chord). A hole present in one shape only opens from a zero-width slit in the other:
+ * that mesh has a boundary loop of zero area there.
  */
 
 #ifndef vtkIsomorphicMeshFilter_h

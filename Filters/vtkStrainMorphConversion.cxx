@@ -237,11 +237,9 @@ Status readShape(vtkPolyData* polydata, const char* name, Shape& shape, double& 
         continue;
       }
       const double* x = polydata->GetPoint(ids[k]);
-      const bool inside = insideShape(shape, Eigen::Vector2d(x[0], x[1]));
-      message << (inside ? "has an inner anchor point (point " : "has an inner anchor outside the shape (point ")
-              << ids[k] << ", AnchorId " << anchorOf(ids[k]) << ")"
-              << (inside ? "; inner anchors are not supported yet" : "");
-      return Status::failure(message.str());
+      shape.innerAnchors.conservativeResize(shape.innerAnchors.rows() + 1, 2);
+      shape.innerAnchors.bottomRows<1>() << x[0], x[1];
+      shape.innerAnchorIds.push_back(anchorOf(ids[k]));
     }
   }
   return Status::success();

@@ -36,9 +36,9 @@ Status readPlanarMesh(vtkPointSet* dataset, const char* name, VtkPlanarMesh& mes
 
 /// Reads the boundary loops of a shape from polydata (named name in messages): polygon cells
 /// (last point may repeat the first), and line or polyline cells that close or chain into closed
-/// loops. The point array AnchorId, when present, gives the loops' anchors. Points must share one
-/// z, returned in z. Fails on open loops, non-planar points, and vertex cells with anchors
-/// (inner anchors are not supported yet; one outside the shape is named as such).
+/// loops. The point array AnchorId, when present, gives the loops' anchors, and vertex cells
+/// whose points have an AnchorId >= 0 the inner anchors. Points must share one z, returned in z.
+/// Fails on open loops and non-planar points.
 Status readShape(vtkPolyData* polydata, const char* name, Shape& shape, double& z);
 
 /// Writes (x, y) rows of V at height z into points, resizing it.

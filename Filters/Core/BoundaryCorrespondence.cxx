@@ -278,6 +278,16 @@ Status correspondBoundaries(
         }
       }
     }
+    // Inner anchors are on "loop" -1.
+    for (size_t a = 0; a < shape->innerAnchorIds.size(); ++a)
+    {
+      const int id = shape->innerAnchorIds[a];
+      if (id < 0 || !anchors->emplace(id, Location(-1, static_cast<Eigen::Index>(a))).second)
+      {
+        return failureOf(id < 0 ? "a negative inner anchor id (" : "anchor id ", id,
+          id < 0 ? ")" : " appears twice", " on the ", name, " shape");
+      }
+    }
   }
   for (const auto& [anchors, other, name] : { std::tuple{ &sourceAnchors, &targetAnchors, "source" },
          std::tuple{ &targetAnchors, &sourceAnchors, "target" } })
@@ -308,6 +318,15 @@ Status correspondBoundaries(
   for (const auto& [id, location] : sourceAnchors)
   {
     const int other = targetAnchors[id].first;
+    if ((location.first < 0) != (other < 0))
+    {
+      return failureOf("anchor id ", id, " is inside the ", location.first < 0 ? "source" : "target",
+        " shape but on the boundary of the ", location.first < 0 ? "target" : "source");
+    }
+    if (location.first < 0)
+    {
+      continue;
+    }
     if ((location.first == 0) != (other == 0) ||
       (partner[location.first] >= 0 && partner[location.first] != other) ||
       (partner[location.first] < 0 && taken[other]))
@@ -424,6 +443,21 @@ Status correspondBoundaries(
     if (!taken[g])
     {
       pairWithSlit(target.loops[g], 0);
+    }
+  }
+
+  // Inner anchors: one-point loops, in the order of their ids.
+  for (const auto& [id, location] : sourceAnchors)
+  {
+    if (location.first < 0)
+    {
+      LoopPair point;
+      point.source = source.innerAnchors.row(location.second);
+      point.target = target.innerAnchors.row(targetAnchors[id].second);
+      point.anchors = { id };
+      point.sourceInput = { false };
+      point.targetInput = { false };
+      correspondence.loops.push_back(point);
     }
   }
   return Status::success();

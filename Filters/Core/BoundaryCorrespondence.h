@@ -44,7 +44,8 @@ struct SlitPairing
 };
 
 /// The loops of two shapes, paired: loop 0 the outer boundaries, then the holes (those of both
-/// shapes first, then those of one shape with a slit in the other).
+/// shapes first, then those of one shape with a slit in the other), then each pair of inner
+/// anchors as a loop of one point.
 struct BoundaryCorrespondence
 {
   std::vector<LoopPair> loops;
@@ -57,9 +58,9 @@ struct BoundaryCorrespondence
 void appendMergedPolyline(const Points& source, const Points& target, LoopPair& pair);
 
 /// Pairs the loops of normalized shapes (see normalizeShape) and makes their points correspond.
-/// Fails, naming the problem, when an anchor id is
-/// on one shape only or twice on one, anchors of one loop are on different loops of the other,
-/// or anchors follow each other in a different order along the two boundaries.
+/// Fails, naming the problem, when an anchor id is on one shape only or twice on one, inside one
+/// shape but on the boundary of the other, anchors of one loop are on different loops of the
+/// other, or anchors follow each other in a different order along the two boundaries.
 Status correspondBoundaries(
   const Shape& source, const Shape& target, BoundaryCorrespondence& correspondence);
 } // namespace strainmorph

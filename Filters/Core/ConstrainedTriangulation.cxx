@@ -24,15 +24,15 @@ using Triangulation = CGAL::Constrained_Delaunay_triangulation_2<Kernel, DataStr
 using CrossingTriangulation =
   CGAL::Constrained_Delaunay_triangulation_2<Kernel, DataStructure, CGAL::Exact_predicates_tag>;
 
-/// Flood-fills nesting depths: faces reachable without crossing a constraint share a depth.
-template <typename Triangulation>
-void markDepths(Triangulation& triangulation)
+/// Flood-fills nesting depths: faces reachable without crossing a bounding constraint (an
+/// edge between vertices whose ids are in bounding) share a depth.
+void markDepths(Triangulation& triangulation, const std::set<std::pair<int, int>>& bounding)
 {
   for (auto face : triangulation.all_face_handles())
   {
     face->info() = -1;
   }
-  using Face = typename Triangulation::Face_handle;
+  using Face = Triangulation::Face_handle;
   std::list<Face> frontier{ triangulation.infinite_face() };
   int depth = 0;
   while (!frontier.empty())
@@ -58,7 +58,11 @@ void markDepths(Triangulation& triangulation)
           {
             continue;
           }
-          (triangulation.is_constrained({ face, i }) ? next : queue).push_back(neighbour);
+          const int a = face->vertex(Triangulation::ccw(i))->info();
+          const int b = face->vertex(Triangulation::cw(i))->info();
+          const bool crossesBoundary = triangulation.is_constrained({ face, i }) &&
+            bounding.count({ std::min(a, b), std::max(a, b) });
+          (crossesBoundary ? next : queue).push_back(neighbour);
         }
       }
     }
@@ -68,10 +72,9 @@ void markDepths(Triangulation& triangulation)
 }
 
 /// The triangles inside the domain: odd depth.
-template <typename Triangulation>
-Triangles domainTriangles(Triangulation& triangulation)
+Triangles domainTriangles(Triangulation& triangulation, const std::set<std::pair<int, int>>& bounding)
 {
-  markDepths(triangulation);
+  markDepths(triangulation, bounding);
   std::vector<Eigen::Vector3i> kept;
   for (auto face : triangulation.finite_face_handles())
   {
@@ -89,7 +92,8 @@ Triangles domainTriangles(Triangulation& triangulation)
 }
 } // namespace
 
-Triangles constrainedDelaunay(const Points& V, const std::vector<std::pair<int, int>>& constraints)
+Triangles constrainedDelaunay(
+  const Points& V, const std::vector<std::pair<int, int>>& constraints, size_t boundingCount)
 {
   Triangulation triangulation;
   std::vector<Triangulation::Vertex_handle> handles(static_cast<size_t>(V.rows()));
@@ -98,11 +102,17 @@ Triangles constrainedDelaunay(const Points& V, const std::vector<std::pair<int, 
     handles[v] = triangulation.insert(Kernel::Point_2(V(v, 0), V(v, 1)));
     handles[v]->info() = static_cast<int>(v);
   }
-  for (const auto& [a, b] : constraints)
+  std::set<std::pair<int, int>> bounding;
+  for (size_t c = 0; c < constraints.size(); ++c)
   {
+    const auto [a, b] = constraints[c];
     triangulation.insert_constraint(handles[a], handles[b]);
+    if (c < boundingCount)
+    {
+      bounding.emplace(std::min(a, b), std::max(a, b));
+    }
   }
-  return domainTriangles(triangulation);
+  return domainTriangles(triangulation, bounding);
 }
 
 Triangles overlayTriangulation(Points& V, const std::vector<std::pair<int, int>>& constraints)

@@ -7,6 +7,7 @@
 
 #include "Mesh.h"
 
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -16,9 +17,11 @@ namespace strainmorph
 using Triangles = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
 /// Triangulates the vertices V (#V by 2, distinct) with the segments constraints (pairs of
-/// vertex ids) kept as edges, and returns the triangles inside the domain the constraints bound:
-/// a triangle is kept when reaching it from outside crosses an odd number of constraints.
-Triangles constrainedDelaunay(const Points& V, const std::vector<std::pair<int, int>>& constraints);
+/// vertex ids) kept as edges, and returns the triangles inside the domain the first
+/// boundingCount constraints bound (the others are edges inside it): a triangle is kept when
+/// reaching it from outside crosses an odd number of bounding constraints.
+Triangles constrainedDelaunay(const Points& V, const std::vector<std::pair<int, int>>& constraints,
+  size_t boundingCount = std::numeric_limits<size_t>::max());
 
 /// Triangulates the convex hull of V with the segments constraints kept as edges, where the
 /// segments may cross each other: each crossing becomes a new vertex, appended to V (which grows

@@ -26,6 +26,8 @@ constexpr int maximumRefinementRounds = 40;
 constexpr size_t maximumGrowth = 12;
 /// Refinement gives up after this many rounds without fewer inverted triangles than before.
 constexpr int maximumStalledRounds = 15;
+/// Collapse passes over the points of overlaid patch pairs (later passes remove few).
+constexpr int maximumCollapsePasses = 4;
 /// At most this many chords dissect the outer boundary.
 constexpr int maximumChords = 6;
 /// A chord is taken when it is shorter than this fraction of the boundary it cuts off.
@@ -59,14 +61,6 @@ double triangleMinimumAngle(const Points& V, int a, int b, int c)
   const Eigen::Vector2d u = V.row(ids[(corner + 1) % 3]) - V.row(ids[corner]);
   const Eigen::Vector2d v = V.row(ids[(corner + 2) % 3]) - V.row(ids[corner]);
   return std::atan2(std::abs(cross(u, v)), u.dot(v));
-}
-
-/// Distance from p to segment ab.
-double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b)
-{
-  const Eigen::Vector2d d = b - a;
-  const double t = std::clamp((p - a).dot(d) / std::max(d.squaredNorm(), 1e-300), 0.0, 1.0);
-  return (p - a - t * d).norm();
 }
 
 /// One shape prepared for meshing: vertices are the boundary points (loops one after the
@@ -275,15 +269,16 @@ void tracePaths(const ShapeMesh* meshes[2], const std::vector<int> (&parents)[2]
   }
 }
 
-/// Chooses a cut from a hole to the outer loop in both shapes: among the hole points
-/// holeCandidates and the outer points, the corresponding pair joined by the shortest interior
-/// edge paths (relative to each shape's size) that avoid blocked vertices; returns both paths
-/// (as positions and vertex ids, from the outer loop to the hole).
+/// Chooses a cut from a hole (or an inner anchor) to the boundary in both shapes: among the
+/// hole points holeCandidates and the boundary points with ids below endCount, the
+/// corresponding pair joined by the shortest interior edge paths (relative to each shape's
+/// size) that avoid blocked vertices; returns both paths (as positions and vertex ids, from the
+/// boundary end to the hole).
 bool chooseCut(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2],
-  const std::vector<int>& holeCandidates, const std::vector<std::vector<int>> neighbours[2],
-  Points paths[2], int& outerId, int& holeId, std::vector<int> pathIds[2])
+  const std::vector<int>& holeCandidates, int endCount,
+  const std::vector<std::vector<int>> neighbours[2], Points paths[2], int& outerId, int& holeId,
+  std::vector<int> pathIds[2])
 {
-  const int outerEnd = meshes[0]->loopStart[1];
   double best = std::numeric_limits<double>::infinity();
   std::vector<double> distance[2];
   std::vector<int> parent[2];
@@ -301,7 +296,7 @@ bool chooseCut(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2],
     }
     const double scale[2] = { boundingBoxDiagonal(meshes[0]->vertices),
       boundingBoxDiagonal(meshes[1]->vertices) };
-    for (int a = 0; a < outerEnd; ++a)
+    for (int a = 0; a < endCount; ++a)
     {
       if ((*blocked[0])[a] || (*blocked[1])[a])
       {
@@ -805,11 +800,11 @@ void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& t
 /// keeps every triangle of the vertex's star valid in both and the star's smallest angle (the
 /// smaller of the two meshes) does not drop; shortest edges first. Removes the collapsed
 /// vertices (renumbering the others, and spare with them; vertices before the first spare one
-/// keep their ids) and their degenerate triangles, with their patch ids.
-/// Only edges shorter than maximumLength in both meshes collapse. Returns the number of
-/// vertices removed.
-int collapsePass(
-  MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& spare, double maximumLength)
+/// keep their ids) and their degenerate triangles, with their patch ids; survivors gets the old
+/// id of each vertex kept, in the new order. Only edges shorter than maximumLength in both
+/// meshes collapse. Returns the number of vertices removed.
+int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& spare,
+  double maximumLength, std::vector<int>& survivors)
 {
   const int vertexCount = static_cast<int>(mesh.source.rows());
   std::vector<std::vector<int>> incident(static_cast<size_t>(vertexCount));
@@ -928,11 +923,13 @@ int collapsePass(
   // Renumber: fixed vertices keep their ids, the remaining free ones close up.
   std::vector<int> newId(static_cast<size_t>(vertexCount));
   int next = 0;
+  survivors.clear();
   for (int v = 0; v < vertexCount; ++v)
   {
     newId[v] = gone[v] ? -1 : next;
     if (!gone[v])
     {
+      survivors.push_back(v);
       mesh.source.row(next) = mesh.source.row(v);
       mesh.target.row(next) = mesh.target.row(v);
       spare[next] = spare[v];
@@ -1291,8 +1288,26 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
   {
     overlayPatchPair(disks, embeddings, locators, walkLength, points, ngonMesh);
     overlaid = true;
-    const size_t folded = static_cast<size_t>(std::count_if(ngonMesh.triangles.begin(),
-      ngonMesh.triangles.end(), [&](const Eigen::Vector3i& t) { return !ngonMesh.valid(t); }));
+    // Crossings rounded next to each other or to a vertex can leave slivers: collapse them.
+    const auto foldedCount = [&]() {
+      return static_cast<size_t>(std::count_if(ngonMesh.triangles.begin(),
+        ngonMesh.triangles.end(), [&](const Eigen::Vector3i& t) { return !ngonMesh.valid(t); }));
+    };
+    std::vector<char> spare(points.size(), 1);
+    std::fill(spare.begin(), spare.begin() + static_cast<std::ptrdiff_t>(walkLength), 0);
+    std::vector<int> patchOf(ngonMesh.triangles.size(), 0), survivors;
+    for (int pass = 0; pass < maximumCollapsePasses && foldedCount() > 0 &&
+         collapsePass(ngonMesh, patchOf, spare, std::numeric_limits<double>::infinity(), survivors) > 0;
+         ++pass)
+    {
+      std::vector<NgonPoint> kept;
+      for (const int v : survivors)
+      {
+        kept.push_back(points[v]);
+      }
+      points.swap(kept);
+    }
+    const size_t folded = foldedCount();
     if (folded > 0)
     {
       return failureOf("could not make valid isomorphic meshes: ", folded,
@@ -1349,13 +1364,24 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     mesh.boundaryCount = static_cast<int>(mesh.vertices.rows());
     for (size_t l = 0; l + 1 < mesh.loopStart.size(); ++l)
     {
-      for (int v = mesh.loopStart[l]; v < mesh.loopStart[l + 1]; ++v)
+      const int first = mesh.loopStart[l], end = mesh.loopStart[l + 1];
+      // An inner anchor (a loop of one point) has no edges.
+      for (int v = first; end - first > 1 && v < end; ++v)
       {
-        mesh.constraints.emplace_back(v, v + 1 < mesh.loopStart[l + 1] ? v + 1 : mesh.loopStart[l]);
+        mesh.constraints.emplace_back(v, v + 1 < end ? v + 1 : first);
       }
     }
   }
   const int boundaryCount = initial[0].boundaryCount;
+  // Inner anchors, one-point loops, come last: the first one's id ends the loops' points.
+  int firstAnchor = boundaryCount;
+  for (size_t loop = 0; loop < correspondence.loops.size(); ++loop)
+  {
+    if (correspondence.loops[loop].source.rows() == 1)
+    {
+      firstAnchor = std::min(firstAnchor, initial[0].loopStart[loop]);
+    }
+  }
 
   // Interior lattice points, and a first triangulation of each shape to trace cuts in.
   std::vector<Eigen::Vector2d> lattice[2];
@@ -1404,8 +1430,9 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     }
     cuts.push_back(cut);
   };
-  // Two cuts per hole, from about opposite points of it, so that every patch is a disk.
-  const auto cutHoles = [&]() -> Status {
+  // Two cuts per hole, from about opposite points of it, so that every patch is a disk; two per
+  // inner anchor, which makes it a point of a chord. The loops are cut in the given order.
+  const auto cutHoles = [&](const std::vector<size_t>& order) -> Status {
     cuts.clear();
     for (int s = 0; s < 2; ++s)
     {
@@ -1414,7 +1441,7 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     }
     constexpr int cutsPerHole = 2;
     constexpr int candidateCount = 16;
-    for (size_t hole = 1; hole < correspondence.loops.size(); ++hole)
+    for (const size_t hole : order)
     {
       const int begin = initial[0].loopStart[hole];
       const int size = initial[0].loopStart[hole + 1] - begin;
@@ -1439,24 +1466,49 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
         Cut cut;
         std::vector<int> everyPoint(static_cast<size_t>(size));
         std::iota(everyPoint.begin(), everyPoint.end(), begin);
-        if (!chooseCut(pair, block, candidates, neighbours, paths, cut.outer, cut.hole, pathIds) &&
-          !chooseCut(pair, block, everyPoint, neighbours, paths, cut.outer, cut.hole, pathIds))
+        // Holes are cut to the outer loop; inner anchors to any loop (not to each other).
+        const int endCount = size == 1 ? firstAnchor : initial[0].loopStart[1];
+        if (!chooseCut(pair, block, candidates, endCount, neighbours, paths, cut.outer, cut.hole,
+              pathIds) &&
+          !chooseCut(pair, block, everyPoint, endCount, neighbours, paths, cut.outer, cut.hole,
+            pathIds))
         {
           return failureOf("no cut joins hole ", hole, " to the outer boundary in both shapes");
         }
         firstHolePoint = c == 0 ? cut.hole : firstHolePoint;
         addCut(cut, paths, pathIds);
+        if (size == 1)
+        {
+          // An inner anchor: the second cut leaves from it too, making it a point of a chord.
+          blocked[0][begin] = blocked[1][begin] = 0;
+        }
       }
     }
     return Status::success();
   };
   // Where the lattice is too sparse for paths (strokes thinner than its spacing), the
   // triangles' centroids are added, in both shapes, until the cuts are found.
+  // An inner anchor must be cut on the same side of the holes' cuts in both shapes: when cutting
+  // the holes first leaves it none, the anchors are cut first.
+  std::vector<size_t> holesFirst, anchorsFirst;
+  for (size_t loop = 1; loop < correspondence.loops.size(); ++loop)
+  {
+    holesFirst.push_back(loop);
+  }
+  std::stable_partition(holesFirst.begin(), holesFirst.end(),
+    [&](size_t loop) { return correspondence.loops[loop].source.rows() > 1; });
+  anchorsFirst = holesFirst;
+  std::stable_partition(anchorsFirst.begin(), anchorsFirst.end(),
+    [&](size_t loop) { return correspondence.loops[loop].source.rows() == 1; });
   constexpr int maximumDensifications = 3;
   triangulateInitial();
   for (int round = 0;; ++round)
   {
-    const Status status = cutHoles();
+    Status status = cutHoles(holesFirst);
+    if (!status.ok && anchorsFirst != holesFirst)
+    {
+      status = cutHoles(anchorsFirst);
+    }
     if (status.ok)
     {
       break;
@@ -1535,7 +1587,9 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
       }
       mesh.constraints.emplace_back(previous, cut.hole);
     }
-    mesh.triangles = constrainedDelaunay(mesh.vertices, mesh.constraints);
+    // The loops bound the shape; cuts are edges inside it.
+    mesh.triangles =
+      constrainedDelaunay(mesh.vertices, mesh.constraints, initial[s].constraints.size());
     patchDisks[s] = splitIntoPatches(mesh);
     for (size_t p = 0; p < patchDisks[s].size(); ++p)
     {
@@ -1651,7 +1705,10 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     const double collapsible = options.targetEdgeLength > 0.0
       ? 0.5 * spacingScale * options.targetEdgeLength
       : std::numeric_limits<double>::infinity();
-    while (collapsePass(result, patchIds, spare, collapsible) > 0)
+    std::vector<int> survivors;
+    for (int pass = 0;
+         pass < maximumCollapsePasses && collapsePass(result, patchIds, spare, collapsible, survivors) > 0;
+         ++pass)
     {
     }
     for (int pass = 0; pass < 4; ++pass)
@@ -1774,8 +1831,17 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     return status;
   }
 
-  // Slits are meshed around as thin holes of their shape.
+  // Slits are meshed around as thin holes of their shape, inner anchors kept clear of the
+  // lattice like boundary points.
   Shape meshedShapes[2] = { shapes[0], shapes[1] };
+  for (int s = 0; s < 2; ++s)
+  {
+    for (Eigen::Index a = 0; a < shapes[s].innerAnchors.rows(); ++a)
+    {
+      meshedShapes[s].loops.emplace_back(shapes[s].innerAnchors.row(a));
+      meshedShapes[s].anchors.emplace_back(1, shapes[s].innerAnchorIds[a]);
+    }
+  }
   for (const SlitPairing& pairing : correspondence.slits)
   {
     Shape& shape = meshedShapes[pairing.shape];

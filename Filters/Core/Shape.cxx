@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace strainmorph
@@ -124,6 +125,13 @@ double polygonPerimeter(const Points& loop)
   return length;
 }
 
+double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b)
+{
+  const Eigen::Vector2d d = b - a;
+  const double t = std::clamp((p - a).dot(d) / std::max(d.squaredNorm(), 1e-300), 0.0, 1.0);
+  return (p - a - t * d).norm();
+}
+
 bool insidePolygon(const Points& loop, const Eigen::Vector2d& p)
 {
   bool inside = false;
@@ -236,6 +244,42 @@ Status normalizeShape(Shape& shape, const char* name)
       Points& loop = shape.loops[l];
       loop = loop.colwise().reverse().eval();
       std::reverse(shape.anchors[l].begin(), shape.anchors[l].end());
+    }
+  }
+  // Inner anchors: inside, not on the boundary or on each other (relative to the shape's size).
+  const double size = boundingBoxDiagonal(shape.loops[0]);
+  if (shape.innerAnchorIds.size() != static_cast<size_t>(shape.innerAnchors.rows()))
+  {
+    message << "has " << shape.innerAnchors.rows() << " inner anchor points but "
+            << shape.innerAnchorIds.size() << " inner anchor ids";
+    return Status::failure(message.str());
+  }
+  for (Eigen::Index a = 0; a < shape.innerAnchors.rows(); ++a)
+  {
+    const Eigen::Vector2d p = shape.innerAnchors.row(a);
+    double clearance = std::numeric_limits<double>::infinity();
+    for (const Points& loop : shape.loops)
+    {
+      for (Eigen::Index i = 0; i < loop.rows(); ++i)
+      {
+        clearance = std::min(clearance,
+          segmentDistance(p, loop.row(i), loop.row((i + 1) % loop.rows())));
+      }
+    }
+    if (!p.allFinite() || !insideShape(shape, p) || clearance <= 1e-9 * size)
+    {
+      message << "has an inner anchor outside the shape (AnchorId " << shape.innerAnchorIds[a]
+              << (p.allFinite() ? ")" : ", non-finite coordinate)");
+      return Status::failure(message.str());
+    }
+    for (Eigen::Index b = 0; b < a; ++b)
+    {
+      if ((shape.innerAnchors.row(b) - shape.innerAnchors.row(a)).norm() <= 1e-9 * size)
+      {
+        message << "has two inner anchors at the same point (AnchorId " << shape.innerAnchorIds[b]
+                << " and " << shape.innerAnchorIds[a] << ")";
+        return Status::failure(message.str());
+      }
     }
   }
   return Status::success();

@@ -19,6 +19,9 @@ struct Shape
   std::vector<Points> loops;
   /// For each loop and point, its anchor id (>= 0) or -1. Empty vectors mean no anchors.
   std::vector<std::vector<int>> anchors;
+  /// #A by 2 anchor points inside the shape, and their anchor ids (>= 0).
+  Points innerAnchors = Points(0, 2);
+  std::vector<int> innerAnchorIds;
 };
 
 /// Signed area of a closed polygon (> 0 counter-clockwise).
@@ -26,6 +29,9 @@ double polygonArea(const Points& loop);
 
 /// Perimeter of a closed polygon.
 double polygonPerimeter(const Points& loop);
+
+/// Distance from p to the segment ab.
+double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b);
 
 /// Whether p lies strictly inside the closed polygon loop (even-odd rule).
 bool insidePolygon(const Points& loop, const Eigen::Vector2d& p);
@@ -36,7 +42,8 @@ bool insideShape(const Shape& shape, const Eigen::Vector2d& p);
 
 /// Checks a shape (named name in messages): at least 3 distinct points per loop, finite
 /// coordinates, no repeated points, loops simple and not touching each other, holes inside the
-/// outer loop and not nested. Then orients the outer loop counter-clockwise and holes clockwise
+/// outer loop and not nested, inner anchors finite, strictly inside the shape (clear of its
+/// boundary) and apart. Then orients the outer loop counter-clockwise and holes clockwise
 /// (reversing anchors with their points).
 Status normalizeShape(Shape& shape, const char* name);
 } // namespace strainmorph

@@ -16,13 +16,6 @@ constexpr int candidateGrid = 48;
 constexpr int maximumReachSteps = 4096;
 /// Half-width of the open slit loop, as a fraction of its closest point spacing.
 constexpr double openWidth = 0.02;
-
-double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b)
-{
-  const Eigen::Vector2d d = b - a;
-  const double t = std::clamp((p - a).dot(d) / std::max(d.squaredNorm(), 1e-300), 0.0, 1.0);
-  return (p - a - t * d).norm();
-}
 } // namespace
 
 SlitLoop placeSlit(const Shape& shape, const Points& hole, const std::vector<SlitLoop>& placed)

@@ -25,11 +25,16 @@ class OutlineError(ValueError):
     """An outline file could not be understood; the message names the file and the place."""
 
 
-def outline_polydata(loops: Sequence[Sequence[Point]], anchors: Optional[Sequence[Sequence[int]]] = None) -> vtkPolyData:
-    """Polydata with one polygon per loop; ``anchors[i][k]`` is the AnchorId of point k of loop i.
+def outline_polydata(
+    loops: Sequence[Sequence[Point]],
+    anchors: Optional[Sequence[Sequence[int]]] = None,
+    inner_anchors: Optional[Dict[int, Point]] = None,
+) -> vtkPolyData:
+    """Polydata with one polygon per loop; ``anchors[i][k]`` is the AnchorId of point k of loop i,
+    and ``inner_anchors`` maps AnchorIds to points inside the shape (vertex cells).
 
     A closing point equal to the first is dropped. Raises OutlineError for a loop with fewer
-    than 3 distinct points or a non-finite coordinate.
+    than 3 distinct points, a non-finite coordinate, or a negative inner AnchorId.
     """
     points, polys, anchor_ids = vtkPoints(), vtkCellArray(), vtkIntArray()
     points.SetDataTypeToDouble()
@@ -50,9 +55,16 @@ def outline_polydata(loops: Sequence[Sequence[Point]], anchors: Optional[Sequenc
         polys.InsertNextCell(len(loop), list(range(first, first + len(loop))))
     if not loops:
         raise OutlineError("no loop found")
+    verts = vtkCellArray()
+    for anchor, (x, y) in (inner_anchors or {}).items():
+        if anchor < 0 or not (math.isfinite(x) and math.isfinite(y)):
+            raise OutlineError(f"inner anchor {anchor} needs an id >= 0 and finite coordinates")
+        verts.InsertNextCell(1, [points.InsertNextPoint(float(x), float(y), 0.0)])
+        anchor_ids.InsertNextValue(anchor)
     shape = vtkPolyData()
     shape.SetPoints(points)
     shape.SetPolys(polys)
+    shape.SetVerts(verts)
     shape.GetPointData().AddArray(anchor_ids)
     return shape
 

@@ -37,8 +37,10 @@ int pointCount(const Shape& shape)
   return count;
 }
 
-/// The properties every pair of isomorphic meshes must have.
-void checkMeshes(const Shape& source, const Shape& target, const IsomorphicMeshes& meshes)
+/// The properties every pair of isomorphic meshes must have; and, unless told otherwise, the
+/// point budget of the automatic density (inner anchors' chords can need more points).
+void checkMeshes(const Shape& source, const Shape& target, const IsomorphicMeshes& meshes,
+  bool withinBudget = true)
 {
   const Triangles& T = meshes.triangles;
   REQUIRE(meshes.source.rows() == meshes.target.rows());
@@ -75,7 +77,10 @@ void checkMeshes(const Shape& source, const Shape& target, const IsomorphicMeshe
     }
     CHECK(missing == 0);
   }
-  CHECK(meshes.source.rows() <= 2 * (pointCount(source) + pointCount(target)));
+  if (withinBudget)
+  {
+    CHECK(meshes.source.rows() <= 2 * (pointCount(source) + pointCount(target)));
+  }
   CHECK(meshes.sourceBoundaryPoints == pointCount(source));
   CHECK(meshes.targetBoundaryPoints == pointCount(target));
   CHECK(meshes.patchIds.size() == static_cast<size_t>(T.rows()));
@@ -300,6 +305,71 @@ TEST_CASE("anchors land on one vertex in both meshes", "[isomorphic]")
   }
 }
 
+TEST_CASE("inner anchors land on one vertex at their exact positions in both meshes", "[isomorphic]")
+{
+  std::mt19937 random(17);
+  std::uniform_real_distribution<double> jitter(-0.15, 0.15);
+  const Shape ring = shapeOf(circle(40, 2.0), { circle(16, 0.5, Eigen::Vector2d(0.6, 0.5)) });
+  const Shape star = shapeOf(randomStar(50, 1.5, 2.2, random));
+  const Shape comb = shapeOf(2.0 * randomComb(4, random));
+  for (const auto& [a, b, name] :
+    { std::tuple{ star, comb, "star -> comb" }, std::tuple{ ring, star, "ring -> star" },
+      std::tuple{ star, ring, "star -> ring" } })
+  {
+    for (const int count : { 1, 2, 3 })
+    {
+      INFO(name << " with " << count << " inner anchors");
+      Shape source = a, target = b;
+      // Anchors near the middle of each shape's bounding box, where each shape has room.
+      for (Shape* shape : { &source, &target })
+      {
+        const Eigen::Vector2d lo = shape->loops[0].colwise().minCoeff(), hi = shape->loops[0].colwise().maxCoeff();
+        shape->innerAnchors.resize(0, 2);
+        for (int k = 0; k < 40 && static_cast<int>(shape->innerAnchorIds.size()) < count; ++k)
+        {
+          const Eigen::Vector2d p = 0.5 * (lo + hi) +
+            Eigen::Vector2d(jitter(random), jitter(random)).cwiseProduct(hi - lo) * 2.0;
+          bool clear = insideShape(*shape, p);
+          for (const Points& loop : shape->loops)
+          {
+            for (Eigen::Index i = 0; clear && i < loop.rows(); ++i)
+            {
+              clear = segmentDistance(p, loop.row(i), loop.row((i + 1) % loop.rows())) > 0.15;
+            }
+          }
+          for (Eigen::Index j = 0; clear && j < shape->innerAnchors.rows(); ++j)
+          {
+            clear = (shape->innerAnchors.row(j).transpose() - p).norm() > 0.3;
+          }
+          if (clear)
+          {
+            shape->innerAnchors.conservativeResize(shape->innerAnchors.rows() + 1, 2);
+            shape->innerAnchors.bottomRows<1>() = p.transpose();
+            shape->innerAnchorIds.push_back(100 + static_cast<int>(shape->innerAnchorIds.size()));
+          }
+        }
+      }
+      REQUIRE(static_cast<int>(source.innerAnchorIds.size()) == count);
+      REQUIRE(static_cast<int>(target.innerAnchorIds.size()) == count);
+      const IsomorphicMeshes meshes = mesh(source, target);
+      checkMeshes(source, target, meshes, false);
+      for (int k = 0; k < count; ++k)
+      {
+        const auto found = std::find(meshes.anchorIds.begin(), meshes.anchorIds.end(), 100 + k);
+        REQUIRE(found != meshes.anchorIds.end());
+        CHECK(std::count(meshes.anchorIds.begin(), meshes.anchorIds.end(), 100 + k) == 1);
+        const Eigen::Index v = found - meshes.anchorIds.begin();
+        CHECK(meshes.source.row(v) == source.innerAnchors.row(k));
+        CHECK(meshes.target.row(v) == target.innerAnchors.row(k));
+      }
+      if (count == 2)
+      {
+        checkMorph(meshes);
+      }
+    }
+  }
+}
+
 TEST_CASE("bad shapes are refused with a message naming the problem", "[isomorphic]")
 {
   auto errorOf = [](const Shape& source, const Shape& target) {
@@ -330,6 +400,25 @@ TEST_CASE("bad shapes are refused with a message naming the problem", "[isomorph
   a.anchors[0][0] = 1, a.anchors[0][4] = 2, a.anchors[0][8] = 3, a.anchors[0][3] = -1;
   b.anchors[0][0] = 1, b.anchors[0][4] = 3, b.anchors[0][8] = 2;
   CHECK_THAT(errorOf(a, b), Contains("different order along the boundary"));
+
+  Shape inner = shapeOf(circle(12, 1.0)), boundary = shapeOf(circle(12, 1.0));
+  inner.innerAnchors = Points(1, 2);
+  inner.innerAnchors << 0.1, 0.2;
+  inner.innerAnchorIds = { 4 };
+  CHECK_THAT(errorOf(inner, boundary), Contains("anchor id 4 is on the source shape only"));
+  boundary.anchors = { std::vector<int>(12, -1) };
+  boundary.anchors[0][2] = 4;
+  CHECK_THAT(errorOf(inner, boundary), Contains("anchor id 4 is inside the source shape but on the boundary of the target"));
+  Shape outside = inner;
+  outside.innerAnchors << 3.0, 0.0;
+  CHECK_THAT(errorOf(outside, good), Contains("source shape has an inner anchor outside the shape (AnchorId 4)"));
+  outside.innerAnchors << 1.0, 0.0; // on the boundary: a vertex of the circle
+  CHECK_THAT(errorOf(outside, good), Contains("inner anchor outside the shape"));
+  Shape twice = inner;
+  twice.innerAnchors = Points(2, 2);
+  twice.innerAnchors << 0.1, 0.2, 0.1, 0.2;
+  twice.innerAnchorIds = { 4, 5 };
+  CHECK_THAT(errorOf(twice, good), Contains("two inner anchors at the same point"));
 }
 
 TEST_CASE("meshing reports rising progress that ends at 1 and stops when told to", "[isomorphic]")

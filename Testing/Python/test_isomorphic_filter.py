@@ -224,10 +224,39 @@ def test_bad_shapes(messages):
         (polygon([(0, 0), (1, 0)]), "fewer than 3 distinct points"),
         (polygon([(0, 0), (float("nan"), 0), (1, 1)]), "non-finite coordinate"),
         (polygon(SQUARE, verts=[(5.0, 5.0)], anchors=[-1, -1, -1, -1, 3]), "inner anchor outside the shape"),
-        (polygon(SQUARE, verts=[(1.0, 1.0)], anchors=[-1, -1, -1, -1, 3]), "inner anchors are not supported yet"),
     ]
     for shape, expected in cases:
         assert expected in error_of(shape, good, messages)
+
+
+def test_inner_anchors_land_on_one_vertex():
+    """Vertex cells with an AnchorId inside the shapes: each is one vertex of both meshes, at its
+    exact position in each; the morph carries it from one to the other without folding."""
+    disk = [(2 + 1.5 * np.cos(a), 2 + 1.5 * np.sin(a)) for a in np.linspace(0, 2 * np.pi, 40, endpoint=False)]
+    inner = {"square": [(1.0, 1.3), (2.9, 2.6)], "disk": [(1.2, 2.4), (3.0, 1.8)]}
+    source = polygon([(4 * x, 4 * y) for x, y in SQUARE], verts=inner["square"], anchors=[-1] * 4 + [20, 21])
+    target = polygon(disk, verts=inner["disk"], anchors=[-1] * 40 + [20, 21])
+    alg = vtkIsomorphicMeshFilter()
+    alg.SetInputData(0, source)
+    alg.SetTargetData(target)
+    alg.Update()
+    source_mesh, target_mesh = alg.GetOutput(0), alg.GetOutput(1)
+    assert source_mesh.GetNumberOfPoints() > 0
+    for mesh in (source_mesh, target_mesh):
+        assert areas(mesh).min() > 0.0
+    ids = list(vtk_to_numpy(source_mesh.GetPointData().GetArray("AnchorId")))
+    for k in range(2):
+        v = ids.index(20 + k)
+        assert ids.count(20 + k) == 1
+        assert tuple(loop_points(source_mesh)[v]) == tuple(loop_points(source)[4 + k])
+        assert tuple(loop_points(target_mesh)[v]) == tuple(loop_points(target)[40 + k])
+    alg = morph(source_mesh, target_mesh, frames=6)
+    for t in time_steps(alg):
+        alg.UpdateTimeStep(t)
+        xy = vtk_to_numpy(alg.GetOutput().GetPoints().GetData())[:, :2]
+        tri = triangles_of(source_mesh)
+        p, q, r = xy[tri[:, 0]], xy[tri[:, 1]], xy[tri[:, 2]]
+        assert ((q - p)[:, 0] * (r - p)[:, 1] - (q - p)[:, 1] * (r - p)[:, 0]).min() > 0.0, t
 
 
 def test_open_polyline(messages):

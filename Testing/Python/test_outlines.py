@@ -6,7 +6,7 @@ import pytest
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
 from strainmorph import MorphError, isomorphic_meshes, morph, read_mesh, write_series
-from strainmorph.outlines import OutlineError, read_csv_outline, read_svg_outline
+from strainmorph.outlines import OutlineError, outline_polydata, read_csv_outline, read_svg_outline
 
 
 def loops_of(shape):
@@ -124,3 +124,17 @@ def test_csv_square_morphs_into_svg_disk(tmp_path):
     assert len(written) == 5
     last = vtk_to_numpy(read_mesh(written[-1]).GetPoints().GetData())[:, :2]
     assert np.allclose(last, vtk_to_numpy(target.GetPoints().GetData())[:, :2], atol=1e-9)
+
+
+def test_outline_inner_anchors_become_one_vertex_of_both_meshes():
+    square = [(0, 0), (4, 0), (4, 4), (0, 4)]
+    disk = [(2 + 2 * math.cos(a), 2 + 2 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 32, endpoint=False)]
+    source = outline_polydata([square], inner_anchors={7: (1.1, 2.9)})
+    target = outline_polydata([disk], inner_anchors={7: (2.7, 1.3)})
+    source_mesh, target_mesh = isomorphic_meshes(source, target)
+    ids = list(vtk_to_numpy(source_mesh.GetPointData().GetArray("AnchorId")))
+    v = ids.index(7)
+    assert tuple(vtk_to_numpy(source_mesh.GetPoints().GetData())[v, :2]) == (1.1, 2.9)
+    assert tuple(vtk_to_numpy(target_mesh.GetPoints().GetData())[v, :2]) == (2.7, 1.3)
+    with pytest.raises(OutlineError, match="inner anchor -1 needs an id >= 0"):
+        outline_polydata([square], inner_anchors={-1: (1.0, 1.0)})
