@@ -26,6 +26,10 @@ constexpr int maximumRefinementRounds = 40;
 constexpr size_t maximumGrowth = 12;
 /// Refinement gives up after this many rounds without fewer inverted triangles than before.
 constexpr int maximumStalledRounds = 15;
+/// The sine of the smallest triangle angle the optimization aims at, 15 degrees.
+constexpr double targetMinimumAngleSine = 0.25881904510252074;
+/// Rounds of splitting triangles sharper than that.
+constexpr int maximumAngleRounds = 6;
 /// Collapse passes over the points of overlaid patch pairs (later passes remove few).
 constexpr int maximumCollapsePasses = 4;
 /// At most this many chords dissect the outer boundary.
@@ -43,9 +47,11 @@ double triangleArea(const Points& V, int a, int b, int c)
   return 0.5 * cross(V.row(b) - V.row(a), V.row(c) - V.row(a));
 }
 
-double triangleMinimumAngle(const Points& V, int a, int b, int c)
+/// The sine of a triangle's smallest angle (at most 60 degrees, so the sine orders triangles as
+/// the angle does, without a trigonometric call).
+double smallestAngleSine(const Points& V, int a, int b, int c)
 {
-  // The smallest angle is the one opposite the shortest edge (law of sines): one atan2.
+  // The smallest angle is the one opposite the shortest edge (law of sines).
   const int ids[3] = { a, b, c };
   int corner = 0;
   double shortest = std::numeric_limits<double>::infinity();
@@ -60,7 +66,7 @@ double triangleMinimumAngle(const Points& V, int a, int b, int c)
   }
   const Eigen::Vector2d u = V.row(ids[(corner + 1) % 3]) - V.row(ids[corner]);
   const Eigen::Vector2d v = V.row(ids[(corner + 2) % 3]) - V.row(ids[corner]);
-  return std::atan2(std::abs(cross(u, v)), u.dot(v));
+  return std::abs(cross(u, v)) / std::max(std::sqrt(u.squaredNorm() * v.squaredNorm()), 1e-300);
 }
 
 /// One shape prepared for meshing: vertices are the boundary points (loops one after the
@@ -629,8 +635,8 @@ struct MeshPair
   bool valid(const Eigen::Vector3i& t) const { return valid(t(0), t(1), t(2)); }
   double quality(const Eigen::Vector3i& t) const
   {
-    return std::min(triangleMinimumAngle(source, t(0), t(1), t(2)),
-      triangleMinimumAngle(target, t(0), t(1), t(2)));
+    return std::min(smallestAngleSine(source, t(0), t(1), t(2)),
+      smallestAngleSine(target, t(0), t(1), t(2)));
   }
 };
 
@@ -662,11 +668,12 @@ bool flipped(const Eigen::Vector3i& s, const Eigen::Vector3i& t, const EdgeKey& 
 }
 
 /// Flips edges (not in fixed) while a flip makes invalid triangles valid or, when improve is
-/// set, raises the smaller minimum angle of the two triangles in both meshes.
-int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve)
+/// set, raises the smaller minimum angle of the two triangles in both meshes; at most
+/// maximumPasses passes over the edges.
+int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve, int maximumPasses = 8)
 {
   int flips = 0;
-  for (int pass = 0; pass < 8; ++pass)
+  for (int pass = 0; pass < maximumPasses; ++pass)
   {
     int passFlips = 0;
     const EdgeIndex edges(mesh.triangles);
@@ -744,10 +751,10 @@ struct NgonPoint
   int finalId = -1;
 };
 
-/// Moves free vertices (ids >= firstFree) of one mesh to their neighbours' centroid when that
-/// keeps every incident triangle valid in that mesh and does not lower its smallest angle.
+/// Moves the vertices not pinned of one mesh to their neighbours' centroid when that keeps
+/// every incident triangle valid in that mesh and does not lower its smallest angle.
 void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& triangles,
-  int firstFree)
+  const std::vector<char>& pinned)
 {
   std::vector<std::vector<int>> incident(static_cast<size_t>(V.rows()));
   for (size_t t = 0; t < triangles.size(); ++t)
@@ -757,15 +764,19 @@ void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& t
       incident[triangles[t](k)].push_back(static_cast<int>(t));
     }
   }
-  for (int v = firstFree; v < V.rows(); ++v)
+  for (int v = 0; v < V.rows(); ++v)
   {
+    if (pinned[v])
+    {
+      continue;
+    }
     Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
-    double before = pi;
+    double before = 1.0;
     int count = 0;
     for (const int t : incident[v])
     {
       const Eigen::Vector3i& tri = triangles[t];
-      before = std::min(before, triangleMinimumAngle(V, tri(0), tri(1), tri(2)));
+      before = std::min(before, smallestAngleSine(V, tri(0), tri(1), tri(2)));
       for (int k = 0; k < 3; ++k)
       {
         if (tri(k) != v)
@@ -781,19 +792,109 @@ void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& t
     }
     const Eigen::Vector2d old = V.row(v);
     V.row(v) = centroid / count;
-    double after = pi;
+    double after = 1.0;
     bool valid = true;
     for (const int t : incident[v])
     {
       const Eigen::Vector3i& tri = triangles[t];
       valid = valid && triangleArea(V, tri(0), tri(1), tri(2)) > minimumArea;
-      after = std::min(after, triangleMinimumAngle(V, tri(0), tri(1), tri(2)));
+      after = std::min(after, smallestAngleSine(V, tri(0), tri(1), tri(2)));
     }
     if (!valid || after < before)
     {
       V.row(v) = old;
     }
   }
+}
+
+/// Splits, in both meshes alike, the longest edge of each triangle whose smallest angle (in the
+/// mesh where it is smaller) has a sine below smallest, in that mesh, at its midpoint: sharpest
+/// triangles first, an edge's two triangles at most once per pass. A split border edge stays a
+/// border in its halves; a boundary edge's midpoint is pinned. At most maximumSplits edges are
+/// split. Returns the number of splits.
+int splitSharpTriangles(MeshPair& mesh, std::vector<int>& patchIds, std::set<EdgeKey>& borders,
+  std::vector<char>& pinned, double smallest, Eigen::Index maximumSplits)
+{
+  const EdgeIndex edges(mesh.triangles);
+  std::vector<std::pair<double, int>> sharp;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+  {
+    const double quality = mesh.quality(mesh.triangles[t]);
+    if (quality < smallest)
+    {
+      sharp.emplace_back(quality, static_cast<int>(t));
+    }
+  }
+  std::sort(sharp.begin(), sharp.end());
+  std::vector<char> touched(mesh.triangles.size(), 0);
+  std::vector<Eigen::Vector2d> midpoints[2];
+  const int firstNew = static_cast<int>(mesh.source.rows());
+  for (const auto& [quality, t] : sharp)
+  {
+    if (touched[t])
+    {
+      continue;
+    }
+    if (static_cast<Eigen::Index>(midpoints[0].size()) == maximumSplits)
+    {
+      break;
+    }
+    const Eigen::Vector3i tri = mesh.triangles[t];
+    const Points& V = smallestAngleSine(mesh.source, tri(0), tri(1), tri(2)) <=
+        smallestAngleSine(mesh.target, tri(0), tri(1), tri(2))
+      ? mesh.source
+      : mesh.target;
+    int longest = 0;
+    for (int k = 1; k < 3; ++k)
+    {
+      if ((V.row(tri(k)) - V.row(tri((k + 1) % 3))).squaredNorm() >
+        (V.row(tri(longest)) - V.row(tri((longest + 1) % 3))).squaredNorm())
+      {
+        longest = k;
+      }
+    }
+    const int a = tri(longest), b = tri((longest + 1) % 3);
+    const EdgeKey edge = edgeKey(a, b);
+    const auto [first, last] = edges.owners(edge);
+    if (std::any_of(first, last, [&](const EdgeIndex::Entry& e) { return touched[e.second]; }))
+    {
+      continue;
+    }
+    const int m = firstNew + static_cast<int>(midpoints[0].size());
+    midpoints[0].push_back(0.5 * (mesh.source.row(a) + mesh.source.row(b)).transpose());
+    midpoints[1].push_back(0.5 * (mesh.target.row(a) + mesh.target.row(b)).transpose());
+    pinned.push_back(last - first == 1 ? 1 : 0);
+    for (auto entry = first; entry != last; ++entry)
+    {
+      Eigen::Vector3i& owner = mesh.triangles[entry->second];
+      touched[entry->second] = 1;
+      // owner = (u, w, c) counter-clockwise with edge u -> w; halves (u, m, c) and (m, w, c).
+      int k = 0;
+      while (!((owner(k) == a || owner(k) == b) && (owner((k + 1) % 3) == a || owner((k + 1) % 3) == b)))
+      {
+        ++k;
+      }
+      const int u = owner(k), w = owner((k + 1) % 3), c = owner((k + 2) % 3);
+      owner = Eigen::Vector3i(u, m, c);
+      mesh.triangles.emplace_back(m, w, c);
+      patchIds.push_back(patchIds[entry->second]);
+      touched.push_back(1);
+    }
+    if (borders.erase(edge))
+    {
+      borders.insert(edgeKey(a, m));
+      borders.insert(edgeKey(m, b));
+    }
+  }
+  const Eigen::Index added = static_cast<Eigen::Index>(midpoints[0].size());
+  mesh.source.conservativeResize(firstNew + added, 2);
+  mesh.target.conservativeResize(firstNew + added, 2);
+  for (Eigen::Index k = 0; k < added; ++k)
+  {
+    mesh.source.row(firstNew + k) = midpoints[0][k].transpose();
+    mesh.target.row(firstNew + k) = midpoints[1][k].transpose();
+  }
+  return static_cast<int>(added);
 }
 
 /// Collapses spare vertices (spare[v] set) into a neighbour, in both meshes alike, where that
@@ -836,7 +937,7 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
       }
     }
     std::map<int, int> linkCount; // neighbour -> triangles of the star it is in
-    double before = pi;
+    double before = 1.0;
     for (const int t : star)
     {
       before = std::min(before, mesh.quality(mesh.triangles[t]));
@@ -882,7 +983,7 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
         continue;
       }
       bool acceptable = true;
-      double after = pi;
+      double after = 1.0;
       for (const int t : star)
       {
         Eigen::Vector3i moved = mesh.triangles[t];
@@ -1339,8 +1440,8 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
 /// Meshes both shapes at spacingScale times the interior spacing; patchDone(k, count) after each
 /// of the count patch pairs, false to abort.
 Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence& correspondence,
-  const IsomorphicMeshOptions& options, double spacingScale, IsomorphicMeshes& meshes,
-  const std::function<bool(int, int)>& patchDone)
+  const IsomorphicMeshOptions& options, double spacingScale, Eigen::Index pointBudget,
+  IsomorphicMeshes& meshes, const std::function<bool(int, int)>& patchDone)
 {
   // Boundary vertices: the corresponding loops one after the other, the same ids in both.
   ShapeMesh initial[2];
@@ -1711,13 +1812,60 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
          ++pass)
     {
     }
-    for (int pass = 0; pass < 4; ++pass)
-    {
+    // Boundary vertices stay where they are; interior and cut vertices move.
+    std::vector<char> pinned(static_cast<size_t>(result.source.rows()), 0);
+    std::fill(pinned.begin(), pinned.begin() + boundaryCount, 1);
+    const auto optimizeTogether = [&]() {
+      for (int pass = 0; pass < 4; ++pass)
+      {
+        flipPass(result, patchBorders, true);
+        smooth(result.source, areaScale[0], result.triangles, pinned);
+        smooth(result.target, areaScale[1], result.triangles, pinned);
+      }
       flipPass(result, patchBorders, true);
-      smooth(result.source, areaScale[0], result.triangles, boundaryCount);
-      smooth(result.target, areaScale[1], result.triangles, boundaryCount);
+    };
+    optimizeTogether();
+    // Triangles still sharper than the target angle in either mesh get their longest edge
+    // split (there), in both meshes alike, then a flip and a smoothing pass; the points may
+    // grow by half at most, and at the automatic density not beyond the point budget.
+    // Kept only when the smallest angle improves.
+    const auto smallestAngle = [&]() {
+      double smallest = 1.0;
+      for (const Eigen::Vector3i& t : result.triangles)
+      {
+        smallest = std::min(smallest, result.quality(t));
+      }
+      return smallest;
+    };
+    const double before = smallestAngle();
+    const MeshPair unrefined = result;
+    const std::vector<int> unrefinedPatchIds = patchIds;
+    const std::set<EdgeKey> unrefinedBorders = patchBorders;
+    const Eigen::Index limit = std::min<Eigen::Index>(3 * result.source.rows() / 2, pointBudget);
+    int splits = 0;
+    for (int round = 0; round < maximumAngleRounds && result.source.rows() < limit; ++round)
+    {
+      const int split = splitSharpTriangles(result, patchIds, patchBorders, pinned,
+        targetMinimumAngleSine, limit - result.source.rows());
+      if (split == 0)
+      {
+        break;
+      }
+      splits += split;
+      flipPass(result, patchBorders, true, 1);
+      smooth(result.source, areaScale[0], result.triangles, pinned);
+      smooth(result.target, areaScale[1], result.triangles, pinned);
     }
-    flipPass(result, patchBorders, true);
+    if (splits > 0)
+    {
+      optimizeTogether();
+      if (smallestAngle() <= before)
+      {
+        result = unrefined;
+        patchIds = unrefinedPatchIds;
+        patchBorders = unrefinedBorders;
+      }
+    }
   }
 
   meshes = IsomorphicMeshes{};
@@ -1881,7 +2029,8 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       return !progress || progress((attemptIndex + static_cast<double>(done) / count) / attempts);
     };
     const Status tried =
-      meshCorresponding(meshedShapes, correspondence, options, scale, attempt, patchDone);
+      meshCorresponding(meshedShapes, correspondence, options, scale,
+        automatic ? budget : std::numeric_limits<Eigen::Index>::max(), attempt, patchDone);
     if (!tried.ok && tried.message == meshingAborted)
     {
       return tried;
@@ -1937,11 +2086,11 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
 
 double minimumAngle(const Points& V, const Triangles& T)
 {
-  double smallest = pi;
+  double smallest = 1.0;
   for (Eigen::Index t = 0; t < T.rows(); ++t)
   {
-    smallest = std::min(smallest, triangleMinimumAngle(V, T(t, 0), T(t, 1), T(t, 2)));
+    smallest = std::min(smallest, smallestAngleSine(V, T(t, 0), T(t, 1), T(t, 2)));
   }
-  return smallest * 180.0 / pi;
+  return std::asin(smallest) * 180.0 / pi;
 }
 } // namespace strainmorph
