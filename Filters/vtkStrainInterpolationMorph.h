@@ -70,7 +70,8 @@ public:
   ///@}
 
   ///@{
-  /// Strain interpolation mode (default MODIFIED).
+  /// Strain interpolation mode (default PRINCIPAL_STRETCH: frame-invariant, and the one whose
+  /// frames converge on strongly different shapes such as letter pairs).
   vtkSetMacro(Interpolation, int);
   vtkGetMacro(Interpolation, int);
   void SetInterpolationToLinear() { this->SetInterpolation(LINEAR); }
@@ -138,7 +139,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int NumberOfTimeSteps = 31;
-  int Interpolation = MODIFIED;
+  int Interpolation = PRINCIPAL_STRETCH;
   int Method = STRAIN_FIELD;
   vtkIdType ReferencePointIds[2] = { -1, -1 };
   double Tolerance = 1e-6;

@@ -89,13 +89,13 @@
         <Documentation>Frames published, source and target included.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Interpolation" command="SetInterpolation" number_of_elements="1"
-        default_values="1">
+        default_values="2">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Linear"/>
           <Entry value="1" text="Modified"/>
           <Entry value="2" text="PrincipalStretch"/>
         </EnumerationDomain>
-        <Documentation>Strain interpolation: Linear (Eq. 2), Modified (Eq. 3, depends on the A -> B axis), PrincipalStretch (frame-invariant).</Documentation>
+        <Documentation>Strain interpolation: Linear (Eq. 2), Modified (Eq. 3, depends on the A -> B axis; its frames often fail to converge on strongly different shapes), PrincipalStretch (default: frame-invariant).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Method" command="SetMethod" number_of_elements="1"
         default_values="0">

@@ -8,7 +8,7 @@
 The letters O -> D are meshed at the automatic density (196 vertices), and the pair is refined
 by linear subdivision (each triangle into four, the same in both meshes, so they stay
 isomorphic: about 670, 2.5k, 9k vertices; the next level, 37k vertices, leaves the frames from
-t = 0.73 on unconverged: open); each is morphed (Modified interpolation, 31 frames): total
+t = 0.73 on unconverged: open); each is morphed (PrincipalStretch interpolation, the default, 31 frames): total
 time, time per frame, vertex-frames per second, Newton iterations and factorizations per frame. With --parallel (under MPI pvbatch)
 the same morphs run time-parallel (strainmorph.parallel.write_series_parallel, series under
 out/letters_bench/) and process 0 prints the wall time beside a serial run on one process, and
@@ -83,7 +83,7 @@ def main():
         if controller is None or controller.GetNumberOfProcesses() < 2:
             sys.exit("--parallel needs mpiexec -n P pvbatch --symmetric (P >= 2)")
         if controller.GetLocalProcessId() == 0:
-            print("letters O -> D, Modified, time-parallel on MPI pvbatch (wall times, s; serial and "
+            print("letters O -> D, PrincipalStretch, time-parallel on MPI pvbatch (wall times, s; serial and "
                   "parallel write the same .pvd + .vtu series)")
             print(f"{'vertices':>9} {'frames':>6} {'procs':>6} {'serial_s':>9} {'parallel_s':>10} {'speed-up':>8}")
         # One folder all processes see (a temporary one would differ between processes).
@@ -92,7 +92,7 @@ def main():
             source, target = meshes(level)
             parallel_figures(source, target, controller, folder / f"level{level}")
         return
-    print("letters O -> D, Modified interpolation, tolerance 1e-6 x diagonal")
+    print("letters O -> D, PrincipalStretch interpolation, tolerance 1e-6 x diagonal")
     print(f"{'vertices':>9} {'frames':>6} {'total_s':>9} {'s/frame':>10} {'vtx-frm/s':>11} {'it/frm':>7} {'fac/frm':>7}")
     for level in LEVELS:
         serial_figures(*meshes(level))

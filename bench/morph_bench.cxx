@@ -168,7 +168,7 @@ int main(int argc, char** argv)
   baselineMegabytes = peakMegabytes();
   const long largest = argc > 1 ? std::atol(argv[1]) : 20000;
   const long largestLong = argc > 2 ? std::atol(argv[2]) : 20000;
-  std::printf("bent bar 1 x 8 into a half ring, Modified interpolation, tolerance 1e-6 x diagonal\n");
+  std::printf("bent bar 1 x 8 into a half ring, PrincipalStretch interpolation (the default), tolerance 1e-6 x diagonal\n");
   std::printf("%9s %6s %9s %11s %12s %7s %7s %10s %9s %9s %9s %8s %8s %9s\n", "vertices", "frames",
     "total_s", "s/frame", "vtx-frm/s", "it/frm", "fac/frm", "max_W", "assem_s", "factor_s", "solve_s",
     "frm/step", "peak_MB", "lin/frm");

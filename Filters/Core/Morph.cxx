@@ -70,11 +70,11 @@ Status checkReference(const ReferencePoints& requested, const ReferencePoints& c
 }
 
 /// The configuration to start a solve at time t from: the previous solution extrapolated along
-/// the one before it when that keeps every cell valid.
+/// the one before it (either way in time) when that keeps every cell valid.
 Points warmStart(const Morph& morph, const FrameSolution* older, const FrameSolution& previous,
   double t)
 {
-  if (older && previous.time > older->time)
+  if (older && previous.time != older->time)
   {
     const double ratio = (t - previous.time) / (previous.time - older->time);
     Points guess = previous.local + ratio * (previous.local - older->local);
@@ -149,6 +149,42 @@ FrameSolution advance(Morph& morph, const FrameSolution* older, const FrameSolut
   return current;
 }
 
+/// When step k did not converge from the source, continues from the target back to step k and
+/// keeps whichever solution is better there: a converged one, else the smaller W. (Where the
+/// continuation from the source meets cells it may not invert, the target side often still
+/// reaches the minimum; the steps after k then follow on from the solution kept.)
+void preferBetterBranch(Morph& morph, int k)
+{
+  FrameSolution& forward = *morph.steps[k];
+  if (forward.converged)
+  {
+    return;
+  }
+  const int last = morph.options.numberOfTimeSteps - 1;
+  std::vector<std::optional<FrameSolution>>& backward = morph.backwardSteps;
+  if (backward.empty())
+  {
+    backward.resize(morph.steps.size());
+    backward[last] = morph.steps[last];
+  }
+  for (int j = last - 1; j >= k; --j)
+  {
+    if (!backward[j])
+    {
+      backward[j] = advance(morph, j + 2 <= last ? &*backward[j + 2] : nullptr, *backward[j + 1],
+        stepTime(morph, j), morph.options.continuationSteps);
+    }
+  }
+  const FrameSolution& other = *backward[k];
+  if (other.converged || other.residual < forward.residual)
+  {
+    SolverWork work = forward.work;
+    work += other.work;
+    forward = other;
+    forward.work = work;
+  }
+}
+
 /// Step k's solution if it is cached, else null.
 const FrameSolution* cachedStep(const Morph& morph, int k)
 {
@@ -185,6 +221,7 @@ const FrameSolution* solvedStep(Morph& morph, int step, const ProgressCallback& 
       static_cast<int>(std::ceil(std::sqrt(static_cast<double>(blockStart))));
     morph.steps[blockStart] =
       advance(morph, nullptr, *morph.steps[0], stepTime(morph, blockStart), substeps);
+    preferBetterBranch(morph, blockStart);
     ++done;
   }
   for (int k = first == blockStart ? blockStart + 1 : 1; k <= step; ++k)
@@ -197,6 +234,7 @@ const FrameSolution* solvedStep(Morph& morph, int step, const ProgressCallback& 
       }
       morph.steps[k] = advance(morph, cachedStep(morph, k - 2), *morph.steps[k - 1],
         stepTime(morph, k), morph.options.continuationSteps);
+      preferBetterBranch(morph, k);
       ++done;
     }
   }

@@ -33,7 +33,7 @@ enum class MorphMethod
 struct MorphOptions
 {
   MorphMethod method = MorphMethod::StrainField;
-  Interpolation interpolation = Interpolation::Modified;
+  Interpolation interpolation = Interpolation::PrincipalStretch;
   /// Translation (a) and rotation (b) reference vertices; -1 chooses automatically.
   ReferencePoints reference;
   /// Frames including source and target, at uniform times k / (count - 1). At least 2.
@@ -126,6 +126,9 @@ struct Morph
   NewtonWorkspace workspace;
   /// Solution of each time step once solved.
   std::vector<std::optional<FrameSolution>> steps;
+  /// Solutions of the steps continued back from the target, solved only down to steps the
+  /// continuation from the source leaves unconverged.
+  std::vector<std::optional<FrameSolution>> backwardSteps;
   /// Solutions at requested times between steps.
   std::map<double, FrameSolution> offStepFrames;
   /// Number of frame solves so far (each cached frame is solved once).

@@ -44,8 +44,8 @@ def _parser() -> argparse.ArgumentParser:
                         help="interior point spacing when meshing outlines (default 0 = automatic)")
     parser.add_argument("-o", "--output", required=True, help="the .pvd file to write")
     parser.add_argument("--frames", type=int, default=31, help="frames including source and target (default 31)")
-    parser.add_argument("--interpolation", choices=list(INTERPOLATIONS), default="modified",
-                        help="strain interpolation in time (default modified, Eq. 3)")
+    parser.add_argument("--interpolation", choices=list(INTERPOLATIONS), default="principal-stretch",
+                        help="strain interpolation in time (default principal-stretch: frame-invariant)")
     parser.add_argument("--method", choices=list(METHODS), default="strain-field",
                         help="strain-field (the paper) or linear-vertex (baseline)")
     parser.add_argument("--reference", type=int, nargs=2, metavar=("A", "B"), default=(-1, -1),

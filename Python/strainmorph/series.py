@@ -131,7 +131,7 @@ def morph(
     target: vtkPointSet,
     *,
     frames: int = 31,
-    interpolation: str = "modified",
+    interpolation: str = "principal-stretch",
     method: str = "strain-field",
     reference: Sequence[int] = (-1, -1),
     tolerance: float = 1e-6,

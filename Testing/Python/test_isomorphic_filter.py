@@ -130,6 +130,19 @@ def test_finer_requested_densities_are_reached(data, a, b, fraction):
         assert fine[2].GetNumberOfPoints() > source_mesh.GetNumberOfPoints()
 
 
+def test_frames_the_source_side_cannot_reach_are_reached_from_the_target(data):
+    """A -> D: continued from the source alone, the frames from t = 0.5 on stop at a cell they may
+    not invert, with W up to 18; reached from the target side too, every frame stays within 0.1
+    of its strain target (W) and the unconverged ones are the better of the two."""
+    _, _, source_mesh, target_mesh = mesh_pair(data, "A", "D")
+    alg = morph(source_mesh, target_mesh, frames=11)
+    residuals = []
+    for t in time_steps(alg):
+        alg.UpdateTimeStep(t)
+        residuals.append(alg.GetOutput().GetFieldData().GetArray("Residual").GetValue(0))
+    assert max(residuals) < 0.1, residuals
+
+
 def test_subdivided_meshes_morph_without_inverting(data):
     source, target, source_mesh, target_mesh = mesh_pair(data, "O", "D")
     bounds = source.GetBounds()

@@ -126,14 +126,14 @@ def test_progress_events_and_abort(bar, messages):
 
 
 def test_option_change_drops_the_cache(bar):
-    alg = morph(*bar, frames=7)
-    modified = points_of(frame(alg, 0.5))
+    alg = morph(*bar, frames=7)  # the default, PrincipalStretch
+    principal = points_of(frame(alg, 0.5))
     alg.SetInterpolationToLinear()
     linear = points_of(frame(alg, 0.5))
     assert alg.GetNumberOfFrameSolves() == 3  # steps 1..3 solved again from scratch
-    assert not np.allclose(linear, modified)
-    alg.SetInterpolationToModified()
-    assert np.array_equal(points_of(frame(alg, 0.5)), modified)
+    assert not np.allclose(linear, principal)
+    alg.SetInterpolationToPrincipalStretch()
+    assert np.array_equal(points_of(frame(alg, 0.5)), principal)
 
 
 def test_input_change_drops_the_cache(bar):
