@@ -7,8 +7,7 @@
 
 The letters O -> D are meshed at the automatic density (196 vertices), and the pair is refined
 by linear subdivision (each triangle into four, the same in both meshes, so they stay
-isomorphic: about 670, 2.5k, 9k vertices; the next level, 37k vertices, leaves the frames from
-t = 0.73 on unconverged: open); each is morphed (PrincipalStretch interpolation, the default, 31 frames): total
+isomorphic: about 670, 2.5k, 9k vertices); each is morphed (PrincipalStretch interpolation, the default, 31 frames): total
 time, time per frame, vertex-frames per second, Newton iterations and factorizations per frame. With --parallel (under MPI pvbatch)
 the same morphs run time-parallel (strainmorph.parallel.write_series_parallel, series under
 out/letters_bench/) and process 0 prints the wall time beside a serial run on one process, and
