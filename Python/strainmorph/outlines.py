@@ -72,10 +72,11 @@ def outline_polydata(
 def read_csv_outline(path: os.PathLike | str) -> vtkPolyData:
     """Reads loops from a CSV file: one point per row, a blank row between loops.
 
-    Rows are ``x,y`` or ``x,y,anchor`` (an integer AnchorId, -1 or empty for none); commas,
+    Rows are ``x,y`` or ``x,y,anchor`` (an integer AnchorId; -1, or nothing at the row's end, for none); commas,
     semicolons, tabs or spaces separate the values and ``#`` starts a comment. A header row naming
     the columns (``x``, ``y``, optionally ``anchor`` and ``loop``) may come first; with a ``loop``
-    column, rows are grouped into loops by its value instead of by blank rows.
+    column, rows are grouped into loops by its value instead of by blank rows, and rows whose
+    ``loop`` is ``inner`` are inner anchor points (each with its anchor id >= 0).
     """
     path = pathlib.Path(path)
     text = path.read_text()
@@ -96,6 +97,7 @@ def read_csv_outline(path: os.PathLike | str) -> vtkPolyData:
         rows = [(n, r) for n, r in rows if n != number]
 
     loops: Dict[object, Tuple[Loop, List[int]]] = {}
+    inner: Dict[int, Point] = {}
     blank_loop = 0
     for number, row in rows:
         if not row:
@@ -109,13 +111,18 @@ def read_csv_outline(path: os.PathLike | str) -> vtkPolyData:
         except (ValueError, IndexError):
             raise OutlineError(f"{path}:{number}: expected numbers x,y[,anchor], got {','.join(row)!r}") from None
         key = row[loop_column] if loop_column is not None and loop_column < len(row) else blank_loop
+        if key == "inner":
+            if anchor < 0 or anchor in inner:
+                raise OutlineError(f"{path}:{number}: an inner anchor needs its own anchor id >= 0")
+            inner[anchor] = (x, y)
+            continue
         loop, anchors = loops.setdefault(key, ([], []))
         loop.append((x, y))
         anchors.append(anchor)
     if not loops:
         raise OutlineError(f"{path}: no points found")
     try:
-        return outline_polydata([l for l, _ in loops.values()], [a for _, a in loops.values()])
+        return outline_polydata([l for l, _ in loops.values()], [a for _, a in loops.values()], inner)
     except OutlineError as error:
         raise OutlineError(f"{path}: {error}") from None
 

@@ -138,3 +138,21 @@ def test_outline_inner_anchors_become_one_vertex_of_both_meshes():
     assert tuple(vtk_to_numpy(target_mesh.GetPoints().GetData())[v, :2]) == (2.7, 1.3)
     with pytest.raises(OutlineError, match="inner anchor -1 needs an id >= 0"):
         outline_polydata([square], inner_anchors={-1: (1.0, 1.0)})
+
+
+def test_csv_inner_rows_are_inner_anchors(tmp_path):
+    square = tmp_path / "square.csv"
+    square.write_text("x,y,anchor,loop\n0,0,-1,a\n4,0,-1,a\n4,4,-1,a\n0,4,-1,a\n1.5,2.5,3,inner\n")
+    disk = tmp_path / "disk.csv"
+    rows = [f"{2 + 2 * math.cos(a)},{2 + 2 * math.sin(a)},-1,a" for a in np.linspace(0, 2 * math.pi, 24, endpoint=False)]
+    disk.write_text("x,y,anchor,loop\n" + "\n".join(rows) + "\n2.5,1.5,3,inner\n")
+    source, target = read_csv_outline(square), read_csv_outline(disk)
+    assert source.GetNumberOfVerts() == 1 and source.GetNumberOfPolys() == 1
+    source_mesh, target_mesh = isomorphic_meshes(source, target)
+    v = list(vtk_to_numpy(source_mesh.GetPointData().GetArray("AnchorId"))).index(3)
+    assert tuple(vtk_to_numpy(source_mesh.GetPoints().GetData())[v, :2]) == (1.5, 2.5)
+    assert tuple(vtk_to_numpy(target_mesh.GetPoints().GetData())[v, :2]) == (2.5, 1.5)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("x,y,anchor,loop\n0,0,-1,a\n4,0,-1,a\n4,4,-1,a\n1,1,-1,inner\n")
+    with pytest.raises(OutlineError, match="bad.csv:5: an inner anchor needs its own anchor id"):
+        read_csv_outline(bad)
