@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 
 namespace strainmorph
 {
@@ -276,12 +277,12 @@ void tracePaths(const ShapeMesh* meshes[2], const std::vector<int> (&parents)[2]
 }
 
 /// Chooses a cut from a hole (or an inner anchor) to the boundary in both shapes: among the
-/// hole points holeCandidates and the boundary points with ids below endCount, the
+/// hole points holeCandidates and the boundary points ends marks, the
 /// corresponding pair joined by the shortest interior edge paths (relative to each shape's
 /// size) that avoid blocked vertices; returns both paths (as positions and vertex ids, from the
 /// boundary end to the hole).
 bool chooseCut(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2],
-  const std::vector<int>& holeCandidates, int endCount,
+  const std::vector<int>& holeCandidates, const std::vector<char>& ends,
   const std::vector<std::vector<int>> neighbours[2], Points paths[2], int& outerId, int& holeId,
   std::vector<int> pathIds[2])
 {
@@ -302,8 +303,12 @@ bool chooseCut(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2],
     }
     const double scale[2] = { boundingBoxDiagonal(meshes[0]->vertices),
       boundingBoxDiagonal(meshes[1]->vertices) };
-    for (int a = 0; a < endCount; ++a)
+    for (int a = 0; a < static_cast<int>(ends.size()); ++a)
     {
+      if (!ends[a])
+      {
+        continue;
+      }
       if ((*blocked[0])[a] || (*blocked[1])[a])
       {
         continue;
@@ -1542,6 +1547,11 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     }
     constexpr int cutsPerHole = 2;
     constexpr int candidateCount = 16;
+    // Holes are cut to the outer loop or to holes cut before them (each patch stays a disk);
+    // inner anchors to any loop (not to each other).
+    std::vector<char> holeEnds(static_cast<size_t>(boundaryCount), 0), anchorEnds = holeEnds;
+    std::fill(holeEnds.begin(), holeEnds.begin() + initial[0].loopStart[1], 1);
+    std::fill(anchorEnds.begin(), anchorEnds.begin() + firstAnchor, 1);
     for (const size_t hole : order)
     {
       const int begin = initial[0].loopStart[hole];
@@ -1567,14 +1577,13 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
         Cut cut;
         std::vector<int> everyPoint(static_cast<size_t>(size));
         std::iota(everyPoint.begin(), everyPoint.end(), begin);
-        // Holes are cut to the outer loop; inner anchors to any loop (not to each other).
-        const int endCount = size == 1 ? firstAnchor : initial[0].loopStart[1];
-        if (!chooseCut(pair, block, candidates, endCount, neighbours, paths, cut.outer, cut.hole,
+        const std::vector<char>& ends = size == 1 ? anchorEnds : holeEnds;
+        if (!chooseCut(pair, block, candidates, ends, neighbours, paths, cut.outer, cut.hole,
               pathIds) &&
-          !chooseCut(pair, block, everyPoint, endCount, neighbours, paths, cut.outer, cut.hole,
-            pathIds))
+          !chooseCut(pair, block, everyPoint, ends, neighbours, paths, cut.outer, cut.hole, pathIds))
         {
-          return failureOf("no cut joins hole ", hole, " to the outer boundary in both shapes");
+          return failureOf("no cut joins hole ", hole,
+            " to the outer boundary or an earlier hole in both shapes");
         }
         firstHolePoint = c == 0 ? cut.hole : firstHolePoint;
         addCut(cut, paths, pathIds);
@@ -1584,31 +1593,55 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
           blocked[0][begin] = blocked[1][begin] = 0;
         }
       }
+      if (size > 1)
+      {
+        std::fill(holeEnds.begin() + begin, holeEnds.begin() + begin + size, 1);
+      }
     }
     return Status::success();
   };
   // Where the lattice is too sparse for paths (strokes thinner than its spacing), the
   // triangles' centroids are added, in both shapes, until the cuts are found.
-  // An inner anchor must be cut on the same side of the holes' cuts in both shapes: when cutting
-  // the holes first leaves it none, the anchors are cut first.
-  std::vector<size_t> holesFirst, anchorsFirst;
+  // A hole (or an inner anchor) must lie on the same side of the earlier cuts in both shapes:
+  // when one order of cutting leaves it no common path, the others are tried (holes or anchors
+  // first; the holes in each cyclic rotation of their order, forwards and backwards).
+  std::vector<size_t> holes, anchors;
   for (size_t loop = 1; loop < correspondence.loops.size(); ++loop)
   {
-    holesFirst.push_back(loop);
+    (correspondence.loops[loop].source.rows() > 1 ? holes : anchors).push_back(loop);
   }
-  std::stable_partition(holesFirst.begin(), holesFirst.end(),
-    [&](size_t loop) { return correspondence.loops[loop].source.rows() > 1; });
-  anchorsFirst = holesFirst;
-  std::stable_partition(anchorsFirst.begin(), anchorsFirst.end(),
-    [&](size_t loop) { return correspondence.loops[loop].source.rows() == 1; });
+  std::vector<std::vector<size_t>> orders;
+  for (int direction = 0; direction < 2; ++direction)
+  {
+    for (size_t rotation = 0; rotation < std::max<size_t>(1, holes.size()); ++rotation)
+    {
+      std::vector<size_t> holeOrder = holes;
+      std::rotate(holeOrder.begin(), holeOrder.begin() + static_cast<std::ptrdiff_t>(rotation),
+        holeOrder.end());
+      if (direction == 1)
+      {
+        std::reverse(holeOrder.begin(), holeOrder.end());
+      }
+      for (const bool holesFirst : { true, false })
+      {
+        std::vector<size_t> order = holesFirst ? holeOrder : anchors;
+        const std::vector<size_t>& rest = holesFirst ? anchors : holeOrder;
+        order.insert(order.end(), rest.begin(), rest.end());
+        if (std::find(orders.begin(), orders.end(), order) == orders.end())
+        {
+          orders.push_back(order);
+        }
+      }
+    }
+  }
   constexpr int maximumDensifications = 3;
   triangulateInitial();
   for (int round = 0;; ++round)
   {
-    Status status = cutHoles(holesFirst);
-    if (!status.ok && anchorsFirst != holesFirst)
+    Status status = Status::failure("no cutting order tried");
+    for (size_t o = 0; o < orders.size() && !status.ok; ++o)
     {
-      status = cutHoles(anchorsFirst);
+      status = cutHoles(orders[o]);
     }
     if (status.ok)
     {

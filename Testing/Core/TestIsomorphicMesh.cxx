@@ -256,6 +256,49 @@ TEST_CASE("a hole of one shape only opens from a zero-width slit in the other", 
   }
 }
 
+TEST_CASE("clusters of holes arranged differently in the two shapes are cut consistently", "[isomorphic]")
+{
+  // Three holes close together in a different arrangement in each shape (a random pair that
+  // failed when holes could only be cut to the outer loop: the second hole's cuts must end on
+  // the first hole).
+  struct Harmonic
+  {
+    int order;
+    double amplitude, phase;
+  };
+  struct Hole
+  {
+    Eigen::Vector2d centre;
+    double radius;
+    int points;
+  };
+  auto wavy = [](int n, double size, const std::vector<Harmonic>& harmonics, const std::vector<Hole>& holes) {
+    Points outer(n, 2);
+    for (int k = 0; k < n; ++k)
+    {
+      const double t = 2.0 * std::acos(-1.0) * k / n;
+      double r = 1.0;
+      for (const Harmonic& h : harmonics)
+      {
+        r += h.amplitude * std::sin(h.order * t + h.phase);
+      }
+      outer.row(k) << size * r * std::cos(t), size * r * std::sin(t);
+    }
+    std::vector<Points> loops;
+    for (const Hole& h : holes)
+    {
+      loops.push_back(circle(h.points, h.radius, h.centre));
+    }
+    return shapeOf(outer, loops);
+  };
+  const Shape a = wavy(89, 1.7888, { { 5, 0.1112, 1.0446 }, { 3, 0.0355, 3.4776 }, { 2, 0.1400, 5.4718 } },
+    { { { -0.0367, 0.3294 }, 0.2265, 29 }, { { -0.4278, -0.5156 }, 0.2132, 21 }, { { 0.3249, -0.4209 }, 0.2554, 11 } });
+  const Shape b = wavy(97, 0.7085, { { 3, 0.0521, 1.6277 }, { 4, 0.1153, 5.6882 }, { 2, 0.1329, 0.8531 } },
+    { { { -0.3241, -0.0065 }, 0.0738, 9 }, { { -0.0509, 0.0466 }, 0.1098, 6 }, { { -0.1613, 0.2841 }, 0.0923, 6 } });
+  checkMeshes(a, b, mesh(a, b), false);
+  checkMeshes(b, a, mesh(b, a), false);
+}
+
 TEST_CASE("isomorphic meshes morph without inverting a cell", "[isomorphic]")
 {
   const auto shapes = sampleShapes();
