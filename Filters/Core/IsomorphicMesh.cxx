@@ -70,6 +70,21 @@ double smallestAngleSine(const Points& V, int a, int b, int c)
   return std::abs(cross(u, v)) / std::max(std::sqrt(u.squaredNorm() * v.squaredNorm()), 1e-300);
 }
 
+/// The corner k of triangle tri whose edge to corner k + 1 is the longest at positions V.
+int longestEdge(const Points& V, const Eigen::Vector3i& tri)
+{
+  int longest = 0;
+  for (int k = 1; k < 3; ++k)
+  {
+    if ((V.row(tri(k)) - V.row(tri((k + 1) % 3))).squaredNorm() >
+      (V.row(tri(longest)) - V.row(tri((longest + 1) % 3))).squaredNorm())
+    {
+      longest = k;
+    }
+  }
+  return longest;
+}
+
 /// One shape prepared for meshing: vertices are the boundary points (loops one after the
 /// other), then the cut points, then interior points.
 struct ShapeMesh
@@ -849,15 +864,7 @@ int splitSharpTriangles(MeshPair& mesh, std::vector<int>& patchIds, std::set<Edg
         smallestAngleSine(mesh.target, tri(0), tri(1), tri(2))
       ? mesh.source
       : mesh.target;
-    int longest = 0;
-    for (int k = 1; k < 3; ++k)
-    {
-      if ((V.row(tri(k)) - V.row(tri((k + 1) % 3))).squaredNorm() >
-        (V.row(tri(longest)) - V.row(tri((longest + 1) % 3))).squaredNorm())
-      {
-        longest = k;
-      }
-    }
+    const int longest = longestEdge(V, tri);
     const int a = tri(longest), b = tri((longest + 1) % 3);
     const EdgeKey edge = edgeKey(a, b);
     const auto [first, last] = edges.owners(edge);
@@ -1356,15 +1363,7 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
     for (const int t : invalid)
     {
       const Eigen::Vector3i& tri = ngonMesh.triangles[t];
-      int longest = 0;
-      for (int k = 1; k < 3; ++k)
-      {
-        if ((disk.row(tri(k)) - disk.row(tri((k + 1) % 3))).squaredNorm() >
-          (disk.row(tri(longest)) - disk.row(tri((longest + 1) % 3))).squaredNorm())
-        {
-          longest = k;
-        }
-      }
+      const int longest = longestEdge(disk, tri);
       const int a = tri(longest), b = tri((longest + 1) % 3);
       if (!split.insert(edgeKey(a, b)).second)
       {
