@@ -348,14 +348,18 @@ Status correspondBoundaries(
       (targetFrame.scale * rotated(normalized(loop, sourceFrame), -angle)).rowwise() +
       targetFrame.centroid.transpose());
   };
+  std::vector<Eigen::RowVector2d> alignedCentres(targetLoops);
+  for (size_t g = 1; g < targetLoops; ++g)
+  {
+    alignedCentres[g] = toSource(target.loops[g]).colwise().mean();
+  }
   std::vector<std::tuple<double, size_t, size_t>> distances;
   for (size_t h = 1; h < sourceLoops; ++h)
   {
     const Eigen::RowVector2d centre = source.loops[h].colwise().mean();
     for (size_t g = 1; g < targetLoops; ++g)
     {
-      distances.emplace_back(
-        (toSource(target.loops[g]).colwise().mean() - centre).squaredNorm(), h, g);
+      distances.emplace_back((alignedCentres[g] - centre).squaredNorm(), h, g);
     }
   }
   std::sort(distances.begin(), distances.end());
