@@ -85,6 +85,7 @@ void run(int nx, int ny, int frames)
   int iterations = 0;
   int factorizations = 0;
   int projected = 0;
+  int conjugateGradient = 0;
   double residual = 0.0;
   double lastStep = 0.0;
   for (int k = 0; k < frames; ++k)
@@ -93,6 +94,7 @@ void run(int nx, int ny, int frames)
     iterations += frame.work.iterations;
     factorizations += frame.work.factorizations;
     projected += frame.work.projectedFactorizations;
+    conjugateGradient += frame.work.conjugateGradientIterations;
     residual = std::max(residual, frame.residual);
     lastStep = std::max(lastStep, frame.lastStep);
   }
@@ -152,10 +154,10 @@ void run(int nx, int ny, int frames)
     assembly, factorization, solve, perFrame / newtonStep, peak,
     (linearTotal / frames) / perFrame);
   std::printf("           accuracy: max W %.3g, largest last Newton step %.3g (tolerance %.3g); %s, "
-              "%d of %d factorizations projected; a step: assembly %.0f%%, factorization %.0f%%, "
+              "%d of %d factorizations projected, %.2f conjugate gradient iterations per frame; a step: assembly %.0f%%, factorization %.0f%%, "
               "solve %.0f%%; peak beyond the frames kept %.2f KB per vertex\n",
     residual, lastStep, morph.stepTolerance, morph.workspace.factorization->backend(), projected,
-    factorizations,
+    factorizations, static_cast<double>(conjugateGradient) / (frames - 2),
     100 * assembly / newtonStep, 100 * factorization / newtonStep, 100 * solve / newtonStep,
     perVertexKilobytes);
   std::fflush(stdout);

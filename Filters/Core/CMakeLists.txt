@@ -3,6 +3,7 @@
 set(strainmorph_core_sources
   Assembly.cxx
   BoundaryCorrespondence.cxx
+  ConjugateGradient.cxx
   Slit.cxx
   ConstrainedTriangulation.cxx
   IsomorphicMesh.cxx

@@ -3,6 +3,7 @@
 #include "MeshValidation.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace strainmorph
@@ -69,29 +70,70 @@ Status checkReference(const ReferencePoints& requested, const ReferencePoints& c
   return Status::success();
 }
 
-/// The configuration to start a solve at time t from: the previous solution extrapolated along
-/// the one before it (either way in time) when that keeps every cell valid.
-Points warmStart(const Morph& morph, const FrameSolution* older, const FrameSolution& previous,
-  double t)
+/// Solutions before the first one of the history (nearest first) used for extrapolation.
+constexpr int historyLength = 4;
+
+/// The solutions a solve starts from, nearest first: the latest one (never null) and up to
+/// historyLength - 1 before it (null where there are none).
+struct History
 {
-  if (older && previous.time != older->time)
+  std::array<const FrameSolution*, historyLength> solutions{};
+
+  const FrameSolution& latest() const { return *solutions[0]; }
+  /// This history followed by next.
+  History then(const FrameSolution& next) const
   {
-    const double ratio = (t - previous.time) / (previous.time - older->time);
-    Points guess = previous.local + ratio * (previous.local - older->local);
-    if (countInvalidCells(guess, morph.cells, &morph.minimumCornerArea) == 0)
+    History result;
+    result.solutions[0] = &next;
+    std::copy(solutions.begin(), solutions.end() - 1, result.solutions.begin() + 1);
+    return result;
+  }
+};
+
+/// The configuration to start a solve at time t from: the history's solutions extrapolated to t
+/// by the polynomial through the last n of them (either way in time), for n from the longest
+/// history (of converged solutions, beyond the last two) down to 2, the first that keeps every cell valid, else the latest solution. A frame
+/// of a smooth path thus starts within O(h^n) of its solution for time steps h.
+Points warmStart(const Morph& morph, const History& history, double t)
+{
+  // Beyond a line, only through converged solutions: unconverged ones are off the smooth path,
+  // and a higher degree amplifies their scatter.
+  int available = 1;
+  while (available < historyLength && history.solutions[available] &&
+    (available < 2 || std::all_of(history.solutions.begin(), history.solutions.begin() + available + 1,
+                        [](const FrameSolution* solution) { return solution->converged; })))
+  {
+    ++available;
+  }
+  for (int n = available; n >= 2; --n)
+  {
+    // Lagrange weights of the n nearest solutions at t; their times must be distinct.
+    Points guess = Points::Zero(history.latest().local.rows(), 2);
+    bool distinct = true;
+    for (int i = 0; i < n && distinct; ++i)
+    {
+      double weight = 1.0;
+      for (int j = 0; j < n; ++j)
+      {
+        const double ti = history.solutions[i]->time, tj = history.solutions[j]->time;
+        distinct = distinct && (i == j || ti != tj);
+        weight *= i == j || ti == tj ? 1.0 : (t - tj) / (ti - tj);
+      }
+      guess += weight * history.solutions[i]->local;
+    }
+    if (distinct && countInvalidCells(guess, morph.cells, &morph.minimumCornerArea) == 0)
     {
       return guess;
     }
   }
-  return previous.local;
+  return history.latest().local;
 }
 
-FrameSolution solveAt(Morph& morph, const FrameSolution* older, const FrameSolution& previous,
-  double t)
+FrameSolution solveAt(Morph& morph, const History& history, double t)
 {
   FrameSolution solution;
   solution.time = t;
-  solution.local = warmStart(morph, older, previous, t);
+  solution.local = warmStart(morph, history, t);
   const StrainField strain = interpolateStrains(morph.options.interpolation, morph.targetStrain, t);
   const StrainTarget target{ &morph.geometry, &strain, shearWeight(morph.options.interpolation),
     &morph.minimumCornerArea };
@@ -99,54 +141,54 @@ FrameSolution solveAt(Morph& morph, const FrameSolution* older, const FrameSolut
   newton.stepTolerance = morph.stepTolerance;
   newton.maximumIterations = morph.options.maximumIterations;
   const NewtonResult result = solveNewton(target, newton, morph.workspace, solution.local);
-  solution.work = { result.iterations, result.factorizations, result.projectedIterations };
+  solution.work = { result.iterations, result.factorizations, result.projectedIterations,
+    result.conjugateGradientIterations };
   solution.lastStep = result.stepNorms.empty() ? 0.0 : result.stepNorms.back();
   solution.residual = result.residual;
   solution.converged = result.status == NewtonStatus::Converged;
   return solution;
 }
 
-/// Solves time t from previous (and older); a solve that fails is replaced by two half steps.
-FrameSolution solveTowards(Morph& morph, const FrameSolution* older,
-  const FrameSolution& previous, double t, int depth)
+/// Solves time t from history; a solve that fails is replaced by two half steps.
+FrameSolution solveTowards(Morph& morph, const History& history, double t, int depth)
 {
-  FrameSolution attempt = solveAt(morph, older, previous, t);
+  FrameSolution attempt = solveAt(morph, history, t);
   if (attempt.converged || depth == maximumBisections)
   {
     return attempt;
   }
   const FrameSolution half =
-    solveTowards(morph, older, previous, 0.5 * (previous.time + t), depth + 1);
-  FrameSolution refined = solveTowards(morph, &previous, half, t, depth + 1);
+    solveTowards(morph, history, 0.5 * (history.latest().time + t), depth + 1);
+  FrameSolution refined = solveTowards(morph, history.then(half), t, depth + 1);
   refined.work += attempt.work;
   refined.work += half.work;
   refined.converged = refined.converged && half.converged;
   return refined;
 }
 
-/// Solves time t from previous (and older) in substeps sub-steps.
-FrameSolution advance(Morph& morph, const FrameSolution* older, const FrameSolution& previous,
-  double t, int substeps)
+/// Solves time t from history in substeps sub-steps.
+FrameSolution advance(Morph& morph, const History& history, double t, int substeps)
 {
-  FrameSolution before = older ? *older : FrameSolution{};
-  FrameSolution current = previous;
-  const FrameSolution* beforePtr = older;
+  const double start = history.latest().time;
+  // Reserved up front: the history points into it.
+  std::vector<FrameSolution> solved;
+  solved.reserve(substeps);
+  History current = history;
   SolverWork work;
   bool converged = true;
   for (int s = 1; s <= substeps; ++s)
   {
-    const double ts = s == substeps ? t : previous.time + (t - previous.time) * s / substeps;
-    FrameSolution next = solveTowards(morph, beforePtr, current, ts, 0);
-    work += next.work;
-    converged = converged && next.converged;
-    before = std::move(current);
-    beforePtr = &before;
-    current = std::move(next);
+    const double ts = s == substeps ? t : start + (t - start) * s / substeps;
+    solved.push_back(solveTowards(morph, current, ts, 0));
+    work += solved.back().work;
+    converged = converged && solved.back().converged;
+    current = current.then(solved.back());
   }
-  current.work = work;
-  current.converged = converged;
+  FrameSolution result = std::move(solved.back());
+  result.work = work;
+  result.converged = converged;
   ++morph.framesSolved;
-  return current;
+  return result;
 }
 
 /// When step k did not converge from the source, continues from the target back to step k and
@@ -171,8 +213,12 @@ void preferBetterBranch(Morph& morph, int k)
   {
     if (!backward[j])
     {
-      backward[j] = advance(morph, j + 2 <= last ? &*backward[j + 2] : nullptr, *backward[j + 1],
-        stepTime(morph, j), morph.options.continuationSteps);
+      History history;
+      for (int i = 0; i < historyLength && j + 1 + i <= last && backward[j + 1 + i]; ++i)
+      {
+        history.solutions[i] = &*backward[j + 1 + i];
+      }
+      backward[j] = advance(morph, history, stepTime(morph, j), morph.options.continuationSteps);
     }
   }
   const FrameSolution& other = *backward[k];
@@ -189,6 +235,17 @@ void preferBetterBranch(Morph& morph, int k)
 const FrameSolution* cachedStep(const Morph& morph, int k)
 {
   return k >= 0 && morph.steps[k] ? &*morph.steps[k] : nullptr;
+}
+
+/// The cached steps before step k, nearest first, as far back as they are contiguous.
+History historyBefore(const Morph& morph, int k)
+{
+  History history;
+  for (int i = 0; i < historyLength && cachedStep(morph, k - 1 - i); ++i)
+  {
+    history.solutions[i] = cachedStep(morph, k - 1 - i);
+  }
+  return history;
 }
 
 /// Reports progress; false when the callback asks to abort.
@@ -220,7 +277,7 @@ const FrameSolution* solvedStep(Morph& morph, int step, const ProgressCallback& 
     const int substeps = morph.options.continuationSteps *
       static_cast<int>(std::ceil(std::sqrt(static_cast<double>(blockStart))));
     morph.steps[blockStart] =
-      advance(morph, nullptr, *morph.steps[0], stepTime(morph, blockStart), substeps);
+      advance(morph, History{ { &*morph.steps[0] } }, stepTime(morph, blockStart), substeps);
     preferBetterBranch(morph, blockStart);
     ++done;
   }
@@ -232,8 +289,8 @@ const FrameSolution* solvedStep(Morph& morph, int step, const ProgressCallback& 
       {
         return nullptr;
       }
-      morph.steps[k] = advance(morph, cachedStep(morph, k - 2), *morph.steps[k - 1],
-        stepTime(morph, k), morph.options.continuationSteps);
+      morph.steps[k] =
+        advance(morph, historyBefore(morph, k), stepTime(morph, k), morph.options.continuationSteps);
       preferBetterBranch(morph, k);
       ++done;
     }
@@ -262,8 +319,8 @@ const FrameSolution* solution(Morph& morph, double t, const ProgressCallback& pr
     return nullptr;
   }
   return &morph.offStepFrames
-            .emplace(t, advance(morph, cachedStep(morph, below - 1), *previous, t,
-                          morph.options.continuationSteps))
+            .emplace(t,
+              advance(morph, historyBefore(morph, below + 1), t, morph.options.continuationSteps))
             .first->second;
 }
 

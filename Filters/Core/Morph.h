@@ -57,16 +57,19 @@ struct SolverWork
 {
   /// Newton steps.
   int iterations = 0;
-  /// Tangent factorizations among them (the other steps reused one).
+  /// Tangent factorizations among them (the other steps were solved iteratively).
   int factorizations = 0;
   /// Factorizations of the projected tangent (where the exact one was not positive definite).
   int projectedFactorizations = 0;
+  /// Conjugate gradient iterations of the iterative steps.
+  int conjugateGradientIterations = 0;
 
   SolverWork& operator+=(const SolverWork& other)
   {
     iterations += other.iterations;
     factorizations += other.factorizations;
     projectedFactorizations += other.projectedFactorizations;
+    conjugateGradientIterations += other.conjugateGradientIterations;
     return *this;
   }
 };

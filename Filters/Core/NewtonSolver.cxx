@@ -1,5 +1,7 @@
 #include "NewtonSolver.h"
 
+#include "ConjugateGradient.h"
+
 #include <cmath>
 #include <limits>
 
@@ -22,21 +24,21 @@ void shiftDiagonal(TangentPattern& pattern, double shift)
   }
 }
 
-/// Assembles and factorizes a positive definite tangent at V: the exact one when it is,
-/// else the projected one, shifted if need be. Returns whether projection was used.
-bool factorizeTangent(const StrainTarget& target, const Points& V, NewtonWorkspace& workspace,
-  Eigen::VectorXd& gradient, double& energy)
+/// Factorizes a positive definite tangent at V, whose exact tangent workspace.pattern holds:
+/// the exact one when it is, else the projected one, shifted if need be (pattern then holds
+/// that). Returns whether projection was used; workspace.factorizationValid tells success.
+bool factorizeTangent(const StrainTarget& target, const Points& V, NewtonWorkspace& workspace)
 {
-  energy = evaluateObjective(
-    target, V, workspace.dofs, &gradient, TangentKind::Exact, &workspace.pattern);
-  if (factorizePositiveDefinite(workspace))
+  workspace.factorizationValid = factorizePositiveDefinite(workspace);
+  if (workspace.factorizationValid)
   {
     return false;
   }
   evaluateObjective(target, V, workspace.dofs, nullptr, TangentKind::Projected, &workspace.pattern);
   double meanDiagonal = workspace.pattern.matrix.diagonal().cwiseAbs().mean();
   double shift = 1e-12 * (meanDiagonal > 0.0 ? meanDiagonal : 1.0);
-  while (!factorizePositiveDefinite(workspace) && std::isfinite(shift))
+  while (!(workspace.factorizationValid = factorizePositiveDefinite(workspace)) &&
+    std::isfinite(shift))
   {
     shiftDiagonal(workspace.pattern, shift);
     shift *= 100.0;
@@ -77,27 +79,67 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
   constexpr int maximumHalvings = 40;
   constexpr double shortStep = 1.0 / 64.0;
   constexpr int maximumShortSteps = 5;
-  constexpr double fastContraction = 1e-2;
   int shortSteps = 0;
   const Cells& cells = target.geometry->cells;
+  const DofMap& dofs = workspace.dofs;
+  TangentPattern& pattern = workspace.pattern;
+  ConjugateGradientOptions iterative;
+  iterative.relativeTolerance = options.iterativeTolerance;
+  // Below a tenth of the tolerance the step's error no longer matters: the step that ends the
+  // solve is below the tolerance itself.
+  iterative.absoluteTolerance = 0.1 * options.stepTolerance;
+  iterative.maximumIterations = options.maximumIterativeSteps;
   NewtonResult result;
   Eigen::VectorXd gradient;
   Eigen::VectorXd trialGradient;
+  Eigen::VectorXd step;
   Points trial;
-  // The first step factorizes, which evaluates W and its gradient at V as well.
-  bool refactorize = true;
-  double energy =
-    options.maximumIterations > 0 ? 0.0 : evaluateObjective(target, V, workspace.dofs, nullptr);
-  double previousStepNorm = std::numeric_limits<double>::infinity();
+  // pattern.matrix holds the exact tangent at V when tangentAtV.
+  double energy = options.maximumIterations > 0
+    ? evaluateObjective(target, V, dofs, &gradient, TangentKind::Exact, &pattern)
+    : evaluateObjective(target, V, dofs, nullptr);
+  bool tangentAtV = true;
+  bool refactorize = !options.reuseFactorization;
   while (result.iterations < options.maximumIterations)
   {
-    const bool freshStep = refactorize;
-    if (refactorize)
+    bool iterativeStep = !refactorize && workspace.factorizationValid;
+    if (iterativeStep)
     {
-      result.projectedIterations += factorizeTangent(target, V, workspace, gradient, energy) ? 1 : 0;
-      ++result.factorizations;
+      // A preconditioner whose last step cost more than the average since its factorization is
+      // renewed, unless its first solve already gives a step below the floor (the last step of
+      // a solve often does).
+      const double averageSolves =
+        (options.factorizationCost + workspace.solvesSinceFactorization) /
+        std::max(1, workspace.stepsSinceFactorization);
+      ConjugateGradientOptions budget = iterative;
+      if (workspace.lastStepSolves > averageSolves)
+      {
+        budget.maximumIterations = 0;
+      }
+      const ConjugateGradientResult solve =
+        solveConjugateGradient(pattern.matrix, *workspace.factorization, -gradient, budget, step);
+      result.conjugateGradientIterations += solve.iterations;
+      iterativeStep = solve.converged && gradient.dot(step) < 0.0;
+      workspace.lastStepSolves = solve.iterations + 1;
+      workspace.solvesSinceFactorization += workspace.lastStepSolves;
+      ++workspace.stepsSinceFactorization;
+    
     }
-    const Eigen::VectorXd step = -workspace.factorization->solve(gradient);
+    if (!iterativeStep)
+    {
+      if (!tangentAtV)
+      {
+        energy = evaluateObjective(target, V, dofs, &gradient, TangentKind::Exact, &pattern);
+      }
+      result.projectedIterations += factorizeTangent(target, V, workspace) ? 1 : 0;
+      tangentAtV = false; // the factorization may have replaced it by the projected one
+      ++result.factorizations;
+      workspace.stepsSinceFactorization = 1;
+      workspace.solvesSinceFactorization = 1;
+      workspace.lastStepSolves = 1;
+      step = -workspace.factorization->solve(gradient);
+    }
+    refactorize = !options.reuseFactorization;
     ++result.iterations;
     const double stepNorm = step.norm();
     result.stepNorms.push_back(stepNorm);
@@ -111,33 +153,35 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     // quadratically converging step does).
     const double slack = 64.0 * std::numeric_limits<double>::epsilon() * std::abs(energy);
     const double slope = gradient.dot(step);
-    // A Newton step below tolerance leaves an error of its square; a step with a kept
-    // factorization leaves about its contraction times itself, so it ends the solve only when
-    // that contraction is as small (else a fresh step follows). A full step that would end the
-    // solve needs no gradient at its end, unless the noise-level rule has to look at it.
-    const bool fastEnough = freshStep || stepNorm <= fastContraction * previousStepNorm;
-    const bool wouldConverge = stepNorm < options.stepTolerance && fastEnough;
+    // A Newton step below tolerance leaves an error of its square. A full step that would end
+    // the solve needs no gradient at its end, unless the noise-level rule has to look at it;
+    // any other full step brings the tangent along for the next step.
+    const bool wouldConverge = stepNorm < options.stepTolerance;
     double alpha = 1.0;
     double trialEnergy = energy;
     bool accepted = false;
     bool trialGradientKnown = false;
+    bool trialTangentKnown = false;
     int halving = 0;
     for (; halving <= maximumHalvings && !accepted; ++halving, alpha *= 0.5)
     {
-      applyStep(V, step, alpha, workspace.dofs, trial);
+      applyStep(V, step, alpha, dofs, trial);
       if (countInvalidCells(trial, cells, target.minimumCornerArea) > 0)
       {
         continue;
       }
       trialGradientKnown = halving == 0 && !wouldConverge;
-      trialEnergy = evaluateObjective(
-        target, trial, workspace.dofs, trialGradientKnown ? &trialGradient : nullptr);
+      trialTangentKnown = trialGradientKnown;
+      tangentAtV = tangentAtV && !trialTangentKnown;
+      trialEnergy = evaluateObjective(target, trial, dofs,
+        trialGradientKnown ? &trialGradient : nullptr,
+        trialTangentKnown ? TangentKind::Exact : TangentKind::None, &pattern);
       accepted = trialEnergy <= energy + armijo * alpha * slope + slack;
       if (!accepted && halving == 0 && std::abs(trialEnergy - energy) <= 1e-9 * std::abs(energy))
       {
         if (!trialGradientKnown)
         {
-          evaluateObjective(target, trial, workspace.dofs, &trialGradient);
+          evaluateObjective(target, trial, dofs, &trialGradient);
           trialGradientKnown = true;
         }
         accepted = trialGradient.norm() <= 0.5 * gradient.norm();
@@ -147,9 +191,9 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
         break;
       }
     }
-    if (!accepted && !freshStep)
+    if (!accepted && iterativeStep)
     {
-      refactorize = true; // a kept factorization that no longer leads anywhere: a fresh one
+      refactorize = true; // an inexact step, or a stale preconditioner: a fresh factorization
       continue;
     }
     if (!accepted)
@@ -166,19 +210,18 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
       result.status = NewtonStatus::Converged;
       break;
     }
-    // The full step's gradient is at hand; after a shortened step it is computed anew.
-    if (halving == 0 && trialGradientKnown)
+    // The full step's gradient and tangent are at hand; after a shortened step they are
+    // computed anew.
+    if (halving == 0 && trialTangentKnown)
     {
       gradient.swap(trialGradient);
+      tangentAtV = true;
     }
     else
     {
-      energy = evaluateObjective(target, V, workspace.dofs, &gradient);
+      energy = evaluateObjective(target, V, dofs, &gradient, TangentKind::Exact, &pattern);
+      tangentAtV = true;
     }
-    const bool slowTail = !fastEnough && stepNorm < options.stepTolerance;
-    refactorize = !options.reuseFactorization || halving > 0 || slowTail ||
-      stepNorm > options.maximumContraction * previousStepNorm;
-    previousStepNorm = stepNorm;
     // Short steps again and again: stuck against a cell about to invert. Give up so that the
     // caller can approach this target in smaller steps instead.
     shortSteps = alpha < shortStep ? shortSteps + 1 : 0;

@@ -6,13 +6,14 @@
  * element's tangent is projected to positive semi-definite (a Gauss-Newton-like fallback); steps
  * backtrack until W decreases (Armijo) and no cell inverts, so the iterate is always valid.
  *
- * Factorization reuse: a positive definite factorization from an earlier iterate still gives a
- * descent direction, and near the solution it is nearly the current tangent. So a solve keeps
- * it while its steps shrink fast enough and are taken in full, and refactorizes when they do
- * not (a modified Newton method; each refactorized step is a true Newton step). Each solve
- * starts with a fresh factorization: one carried over from the previous frame measured worse
- * (its first steps contract poorly on the bent bar), and a solve then depends only on its start,
- * not on which frames were solved before it.
+ * Factorization reuse: the tangents of nearby iterates and frames are nearly equal, so the
+ * factorization of an earlier one preconditions conjugate gradients on the current one (a few
+ * solves instead of a factorization). The factorization is kept in the workspace across solves
+ * and renewed when a step's solves cost more than the average step since the factorization,
+ * counting the factorization in (the renewal rule: a fresh one then pays for itself), when
+ * conjugate gradients do not converge within their budget or meet negative curvature, or when
+ * the line search rejects their step. Every step is thus a Newton step on the current tangent
+ * to a relative accuracy of iterativeTolerance, and converges as Newton does.
  */
 #ifndef strainmorph_NewtonSolver_h
 #define strainmorph_NewtonSolver_h
@@ -33,12 +34,16 @@ struct NewtonOptions
   double stepTolerance = 1e-9;
   /// Give up after this many Newton steps.
   int maximumIterations = 50;
-  /// Keep the factorization of an earlier step's tangent while it converges fast enough; false
-  /// factorizes the current tangent at every step (plain Newton).
+  /// Solve with conjugate gradients preconditioned by a kept factorization while they converge
+  /// within budget; false factorizes the current tangent at every step (plain Newton).
   bool reuseFactorization = true;
-  /// A step taken with a kept factorization must be at most this fraction of the step before it,
-  /// or the next step refactorizes.
-  double maximumContraction = 0.5;
+  /// Relative accuracy of an iterative Newton step (error estimate over step norm).
+  double iterativeTolerance = 1e-2;
+  /// Conjugate gradient iterations an iterative step may take before a refactorization.
+  int maximumIterativeSteps = 8;
+  /// The cost of a factorization in solves with it (7-9 measured with Eigen's simplicial LDL^T
+  /// from 100 to 20k unknowns), for the choice of when to refactorize.
+  double factorizationCost = 8.0;
 };
 
 /// How a solve ended.
@@ -58,8 +63,10 @@ struct NewtonResult
   int iterations = 0;
   /// Iterations that used the projected tangent.
   int projectedIterations = 0;
-  /// Tangent factorizations (the rest of the iterations reused one).
+  /// Tangent factorizations (the rest of the iterations were solved iteratively).
   int factorizations = 0;
+  /// Conjugate gradient iterations, over all iterative steps (failed ones included).
+  int conjugateGradientIterations = 0;
   /// W at the returned positions.
   double residual = 0.0;
   /// Norm of each full Newton step, in order (for convergence-rate checks).
@@ -71,8 +78,14 @@ struct NewtonWorkspace
 {
   DofMap dofs;
   TangentPattern pattern;
-  /// Factorization of the tangent; its symbolic analysis is done on first use and then reused.
+  /// Factorization of a tangent; its symbolic analysis is done on first use and then reused.
   std::unique_ptr<SparseCholesky> factorization;
+  /// Whether factorization holds a positive definite factorization (kept across solves).
+  bool factorizationValid = false;
+  /// Newton steps since the last factorization, the solves they took, and those of the last.
+  int stepsSinceFactorization = 0;
+  int solvesSinceFactorization = 0;
+  int lastStepSolves = 0;
 };
 
 /// Prepares a workspace for cells on vertexCount vertices with the dofs fixedDofs held.

@@ -141,6 +141,8 @@ TEST_CASE("uniform stretch with Modified changes edge lengths linearly", "[morph
       Eigen::Vector2d(1.0, 2.0));
     MorphOptions options;
     options.numberOfTimeSteps = 11;
+    // Tight: a solve ends within a tenth of the tolerance of the exact minimizer.
+    options.tolerance = 1e-12;
     // A and B on one row of the grid: the reference x axis is the stretch axis.
     options.reference = { 0, nx };
     Morph morph = makeMorph({ "stretch", grid.points, target, grid.cells }, options);
@@ -267,9 +269,11 @@ TEST_CASE("a block started without the steps before it agrees with the sequentia
         CHECK((frame.positions - expected[k].positions).cwiseAbs().maxCoeff() <= 1e-5 * diagonal);
       }
       CHECK(block.framesSolved == last - blockStart);
-      // Steps before the block still come from the source in order, exactly as sequentially.
+      // Steps before the block still come from the source in order, as sequentially (up to
+      // the tolerance: the kept factorization that preconditions them differs).
       const Frame before = morphFrame(block, stepTime(block, blockStart - 1));
-      CHECK(before.positions == expected[blockStart - 1].positions);
+      CHECK((before.positions - expected[blockStart - 1].positions).cwiseAbs().maxCoeff() <=
+        1e-6 * diagonal);
     }
   }
   MorphOptions bad;
