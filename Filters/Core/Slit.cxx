@@ -72,12 +72,13 @@ SlitLoop placeSlit(const Shape& shape, const Points& hole, const std::vector<Sli
   }
   if (room(centre) < 0.25 * roomiest)
   {
+    const Eigen::Vector2d aligned = centre;
     double nearest = std::numeric_limits<double>::infinity();
     for (const auto& [p, r] : candidates)
     {
-      if (r >= 0.5 * roomiest && (p - centre).norm() < nearest)
+      if (r >= 0.5 * roomiest && (p - aligned).norm() < nearest)
       {
-        nearest = (p - centre).norm();
+        nearest = (p - aligned).norm();
         centre = p;
       }
     }
