@@ -258,8 +258,8 @@ void appendMergedPolyline(const Points& source, const Points& target, LoopPair& 
   }
 }
 
-Status correspondBoundaries(
-  const Shape& source, const Shape& target, BoundaryCorrespondence& correspondence)
+Status correspondBoundaries(const Shape& source, const Shape& target,
+  BoundaryCorrespondence& correspondence, SlitPlacement placement)
 {
   // Anchor id -> (loop, point) on each shape.
   using Location = std::pair<int, Eigen::Index>;
@@ -423,7 +423,8 @@ Status correspondBoundaries(
     SlitPairing pairing;
     pairing.loop = correspondence.loops.size();
     pairing.shape = slitShape;
-    pairing.slit = placeSlit(host, slitShape == 0 ? toSource(hole) : toTarget(hole), placed[slitShape]);
+    pairing.slit = placeSlit(host, slitShape == 0 ? toSource(hole) : toTarget(hole), placed[slitShape],
+      placement);
     placed[slitShape].push_back(pairing.slit);
     const size_t n = static_cast<size_t>(hole.rows());
     LoopPair pair;

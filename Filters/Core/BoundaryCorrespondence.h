@@ -60,9 +60,10 @@ void appendMergedPolyline(const Points& source, const Points& target, LoopPair& 
 /// Pairs the loops of normalized shapes (see normalizeShape) and makes their points correspond.
 /// Fails, naming the problem, when an anchor id is on one shape only or twice on one, inside one
 /// shape but on the boundary of the other, anchors of one loop are on different loops of the
-/// other, or anchors follow each other in a different order along the two boundaries.
-Status correspondBoundaries(
-  const Shape& source, const Shape& target, BoundaryCorrespondence& correspondence);
+/// other, or anchors follow each other in a different order along the two boundaries. Holes of
+/// one shape only get slits placed as placement says.
+Status correspondBoundaries(const Shape& source, const Shape& target,
+  BoundaryCorrespondence& correspondence, SlitPlacement placement = SlitPlacement::NearestRoomy);
 } // namespace strainmorph
 
 #endif

@@ -772,9 +772,10 @@ struct NgonPoint
 };
 
 /// Moves the vertices not pinned of one mesh to their neighbours' centroid when that keeps
-/// every incident triangle valid in that mesh and does not lower its smallest angle.
+/// every incident triangle valid in that mesh and does not lower its smallest angle, or, when
+/// repair is set, when it makes valid a star that was not.
 void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& triangles,
-  const std::vector<char>& pinned)
+  const std::vector<char>& pinned, bool repair = false)
 {
   std::vector<std::vector<int>> incident(static_cast<size_t>(V.rows()));
   for (size_t t = 0; t < triangles.size(); ++t)
@@ -792,11 +793,13 @@ void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& t
     }
     Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
     double before = 1.0;
+    bool wasValid = true;
     int count = 0;
     for (const int t : incident[v])
     {
       const Eigen::Vector3i& tri = triangles[t];
       before = std::min(before, smallestAngleSine(V, tri(0), tri(1), tri(2)));
+      wasValid = wasValid && triangleArea(V, tri(0), tri(1), tri(2)) > minimumArea;
       for (int k = 0; k < 3; ++k)
       {
         if (tri(k) != v)
@@ -820,7 +823,7 @@ void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& t
       valid = valid && triangleArea(V, tri(0), tri(1), tri(2)) > minimumArea;
       after = std::min(after, smallestAngleSine(V, tri(0), tri(1), tri(2)));
     }
-    if (!valid || after < before)
+    if (!valid || ((wasValid || !repair) && after < before))
     {
       V.row(v) = old;
     }
@@ -1795,21 +1798,6 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
       positions[s][first + i] = pairing.slit.closed.row(i).transpose();
     }
   }
-  if (!correspondence.slits.empty())
-  {
-    for (int s = 0; s < 2; ++s)
-    {
-      for (const Eigen::Vector3i& t : result.triangles)
-      {
-        if (cross(positions[s][t(1)] - positions[s][t(0)], positions[s][t(2)] - positions[s][t(0)]) <=
-          2.0 * areaScale[s])
-        {
-          return failureOf("a triangle beside a slit of the ", s == 0 ? "source" : "target",
-            " shape folds when the slit closes");
-        }
-      }
-    }
-  }
   const int next = static_cast<int>(positions[0].size());
   result.source.resize(next, 2);
   result.target.resize(next, 2);
@@ -1831,6 +1819,30 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     }
     patchBorders.insert(edgeKey(previous, cut.hole));
   }
+  // A triangle beside a slit can fold as it closes (one with an edge along the slit and its
+  // third point ahead of the tip, on the slit's line): edge flips repair it.
+  const auto allValid = [&]() {
+    return std::all_of(result.triangles.begin(), result.triangles.end(),
+      [&](const Eigen::Vector3i& t) { return result.valid(t); });
+  };
+  // Boundary vertices stay where they are; interior and cut vertices move.
+  const auto pinnedBoundary = [&]() {
+    std::vector<char> pinned(static_cast<size_t>(result.source.rows()), 0);
+    std::fill(pinned.begin(), pinned.begin() + boundaryCount, 1);
+    return pinned;
+  };
+  if (!correspondence.slits.empty() && !allValid())
+  {
+    flipPass(result, patchBorders, false);
+    const std::vector<char> pinned = pinnedBoundary();
+    smooth(result.source, areaScale[0], result.triangles, pinned, true);
+    smooth(result.target, areaScale[1], result.triangles, pinned, true);
+    flipPass(result, patchBorders, false);
+    if (!allValid())
+    {
+      return failureOf("a triangle beside a slit folds when the slit closes");
+    }
+  }
   if (options.optimize)
   {
     // Overlays leave points to spare: collapse them where that does not lower the angles (at a
@@ -1844,9 +1856,7 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
          ++pass)
     {
     }
-    // Boundary vertices stay where they are; interior and cut vertices move.
-    std::vector<char> pinned(static_cast<size_t>(result.source.rows()), 0);
-    std::fill(pinned.begin(), pinned.begin() + boundaryCount, 1);
+    std::vector<char> pinned = pinnedBoundary();
     const auto optimizeTogether = [&]() {
       for (int pass = 0; pass < 4; ++pass)
       {
@@ -2005,79 +2015,96 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       return status;
     }
   }
-  BoundaryCorrespondence correspondence;
-  if (const Status status = correspondBoundaries(shapes[0], shapes[1], correspondence); !status.ok)
-  {
-    return status;
-  }
-
-  // Slits are meshed around as thin holes of their shape, inner anchors kept clear of the
-  // lattice like boundary points.
-  Shape meshedShapes[2] = { shapes[0], shapes[1] };
-  for (int s = 0; s < 2; ++s)
-  {
-    for (Eigen::Index a = 0; a < shapes[s].innerAnchors.rows(); ++a)
-    {
-      meshedShapes[s].loops.emplace_back(shapes[s].innerAnchors.row(a));
-      meshedShapes[s].anchors.emplace_back(1, shapes[s].innerAnchorIds[a]);
-    }
-  }
-  for (const SlitPairing& pairing : correspondence.slits)
-  {
-    Shape& shape = meshedShapes[pairing.shape];
-    shape.loops.push_back(pairing.slit.open);
-    if (!shape.anchors.empty())
-    {
-      shape.anchors.emplace_back(static_cast<size_t>(pairing.slit.open.rows()), -1);
-    }
-  }
-
-  // At the automatic density, coarsen the interior lattice until the meshes have at most twice
-  // as many points as the two boundaries together (the paper's economy), keeping the smallest.
+  // Slits go near where their holes land; if no density meshes that, at the roomiest point
+  // (a retry that reports no further progress, only checks for an abort).
+  Status status = Status::failure("no meshing attempt was made");
+  bool found = false;
   const bool automatic = options.targetEdgeLength == 0.0;
   int budget = 0;
-  for (const Shape& shape : shapes)
-  {
-    for (const Points& loop : shape.loops)
-    {
-      budget += 2 * static_cast<int>(loop.rows());
-    }
-  }
-  Status status = Status::failure("no meshing attempt was made");
-  IsomorphicMeshes attempt;
-  bool found = false;
   // Coarser first (fewer points); finer only if no coarser attempt succeeds.
-  // Each attempt has its share of the progress; the last one ends at 1 however many ran.
   const double scales[] = { 1.0, 1.4, 2.0, 2.8, 4.0, 0.7, 0.5 };
   const int attempts = static_cast<int>(std::size(scales));
-  for (int attemptIndex = 0; attemptIndex < attempts; ++attemptIndex)
+  for (const SlitPlacement placement : { SlitPlacement::NearestRoomy, SlitPlacement::Roomiest })
   {
-    const double scale = scales[attemptIndex];
-    if (found && scale < 1.0)
+    const bool retry = placement != SlitPlacement::NearestRoomy;
+    BoundaryCorrespondence correspondence;
+    if (const Status corresponded =
+          correspondBoundaries(shapes[0], shapes[1], correspondence, placement);
+        !corresponded.ok)
+    {
+      return corresponded;
+    }
+    if (retry && correspondence.slits.empty())
     {
       break;
     }
-    const auto patchDone = [&](int done, int count) {
-      return !progress || progress((attemptIndex + static_cast<double>(done) / count) / attempts);
-    };
-    const Status tried =
-      meshCorresponding(meshedShapes, correspondence, options, scale,
-        automatic ? budget : std::numeric_limits<Eigen::Index>::max(), attempt, patchDone);
-    if (!tried.ok && tried.message == meshingAborted)
+    // Slits are meshed around as thin holes of their shape, inner anchors kept clear of the
+    // lattice like boundary points.
+    Shape meshedShapes[2] = { shapes[0], shapes[1] };
+    for (int s = 0; s < 2; ++s)
     {
-      return tried;
+      for (Eigen::Index a = 0; a < shapes[s].innerAnchors.rows(); ++a)
+      {
+        meshedShapes[s].loops.emplace_back(shapes[s].innerAnchors.row(a));
+        meshedShapes[s].anchors.emplace_back(1, shapes[s].innerAnchorIds[a]);
+      }
     }
-    if (tried.ok && (!found || attempt.source.rows() < meshes.source.rows()))
+    for (const SlitPairing& pairing : correspondence.slits)
     {
-      meshes = attempt;
-      found = true;
+      Shape& shape = meshedShapes[pairing.shape];
+      shape.loops.push_back(pairing.slit.open);
+      if (!shape.anchors.empty())
+      {
+        shape.anchors.emplace_back(static_cast<size_t>(pairing.slit.open.rows()), -1);
+      }
     }
-    status = found ? Status::success() : tried;
-    if (found && (!automatic || meshes.source.rows() <= budget))
+
+    // At the automatic density, coarsen the interior lattice until the meshes have at most twice
+    // as many points as the two boundaries together (the paper's economy), keeping the smallest.
+    budget = 0;
+    for (const Shape& shape : shapes)
     {
-      break;
+      for (const Points& loop : shape.loops)
+      {
+        budget += 2 * static_cast<int>(loop.rows());
+      }
     }
-    if (!automatic && !found && scale == 1.0)
+    IsomorphicMeshes attempt;
+    // Each attempt has its share of the progress; the last one ends at 1 however many ran.
+    for (int attemptIndex = 0; attemptIndex < attempts; ++attemptIndex)
+    {
+      const double scale = scales[attemptIndex];
+      if (found && scale < 1.0)
+      {
+        break;
+      }
+      const auto patchDone = [&](int done, int count) {
+        return !progress ||
+          progress(retry ? 1.0 - 1.0 / attempts : (attemptIndex + static_cast<double>(done) / count) / attempts);
+      };
+      const Status tried =
+        meshCorresponding(meshedShapes, correspondence, options, scale,
+          automatic ? budget : std::numeric_limits<Eigen::Index>::max(), attempt, patchDone);
+      if (!tried.ok && tried.message == meshingAborted)
+      {
+        return tried;
+      }
+      if (tried.ok && (!found || attempt.source.rows() < meshes.source.rows()))
+      {
+        meshes = attempt;
+        found = true;
+      }
+      status = found ? Status::success() : tried;
+      if (found && (!automatic || meshes.source.rows() <= budget))
+      {
+        break;
+      }
+      if (!automatic && !found && scale == 1.0)
+      {
+        break;
+      }
+    }
+    if (found || status.message == meshingAborted)
     {
       break;
     }

@@ -18,7 +18,8 @@ constexpr int maximumReachSteps = 4096;
 constexpr double openWidth = 0.02;
 } // namespace
 
-SlitLoop placeSlit(const Shape& shape, const Points& hole, const std::vector<SlitLoop>& placed)
+SlitLoop placeSlit(const Shape& shape, const Points& hole, const std::vector<SlitLoop>& placed,
+  SlitPlacement placement)
 {
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> obstacles;
   for (const Points& loop : shape.loops)
@@ -76,7 +77,8 @@ SlitLoop placeSlit(const Shape& shape, const Points& hole, const std::vector<Sli
     double nearest = std::numeric_limits<double>::infinity();
     for (const auto& [p, r] : candidates)
     {
-      if (r >= 0.5 * roomiest && (p - aligned).norm() < nearest)
+      const bool eligible = placement == SlitPlacement::Roomiest ? r == roomiest : r >= 0.5 * roomiest;
+      if (eligible && (p - aligned).norm() < nearest)
       {
         nearest = (p - aligned).norm();
         centre = p;

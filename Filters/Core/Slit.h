@@ -5,7 +5,7 @@
  *
  * The slit is a straight segment inside the shape, placed where the hole lands after aligning
  * the two shapes (or, when that is outside or too near the boundary, at the nearest roomy
- * point), along the hole's longest extent and no longer than it, kept clear of the boundary and
+ * point, or on request the roomiest one), along the hole's longest extent and no longer than it, kept clear of the boundary and
  * of earlier slits. The hole's points go, in order and by arc length, to one side of the segment
  * from tip to tip and back along the other side: one slit point per hole point.
  */
@@ -30,10 +30,20 @@ struct SlitLoop
   Eigen::Vector2d tips[2];
 };
 
+/// Where a slit goes when the aligned hole centre has too little room.
+enum class SlitPlacement
+{
+  /// The roomy point nearest the aligned hole centre (the default).
+  NearestRoomy,
+  /// The roomiest point of the shape (a fallback for where the nearest one meshes badly).
+  Roomiest
+};
+
 /// Places a slit in shape for hole (#P by 2, at least 3 points, already mapped into the
 /// shape's frame), clear of the shape's loops and of the segments between the tips of the
 /// slits already placed.
-SlitLoop placeSlit(const Shape& shape, const Points& hole, const std::vector<SlitLoop>& placed);
+SlitLoop placeSlit(const Shape& shape, const Points& hole, const std::vector<SlitLoop>& placed,
+  SlitPlacement placement = SlitPlacement::NearestRoomy);
 } // namespace strainmorph
 
 #endif

@@ -1,6 +1,7 @@
 // Isomorphic meshes of two shapes: validity in both, exact boundaries, anchors, sizes, errors.
 #include "IsomorphicMesh.h"
 #include "Morph.h"
+#include "Slit.h"
 #include "TestShapes.h"
 
 #include <catch2/catch.hpp>
@@ -202,6 +203,34 @@ std::vector<double> boundaryLoopAreas(const Points& V, const Triangles& T)
   }
   std::sort(areas.begin(), areas.end());
   return areas;
+}
+
+TEST_CASE("a slit whose hole lands outside the shape goes to the roomy point nearest it",
+  "[isomorphic]")
+{
+  // A dumbbell: two 2 x 2 rooms joined by a thin corridor. The hole lands above the room on
+  // one side; its slit belongs in that room, whichever side it is, at every scale.
+  for (const double scale : { 1e-3, 1.0, 1e3 })
+  {
+    for (const double side : { -1.0, 1.0 })
+    {
+      Points dumbbell(12, 2);
+      dumbbell << -5, -1, -3, -1, -3, -0.1, 3, -0.1, 3, -1, 5, -1, 5, 1, 3, 1, 3, 0.1, -3, 0.1,
+        -3, 1, -5, 1;
+      const Shape host = shapeOf(scale * dumbbell);
+      const Points hole = scale * circle(12, 0.5, Eigen::Vector2d(4.0 * side, 3.0));
+      INFO("scale " << scale << ", side " << side);
+      for (const SlitPlacement placement : { SlitPlacement::NearestRoomy, SlitPlacement::Roomiest })
+      {
+        const SlitLoop slit = placeSlit(host, hole, {}, placement);
+        const Eigen::Vector2d middle = 0.5 * (slit.tips[0] + slit.tips[1]) / scale;
+        // The roomiest point is in either room (they tie); the nearest roomy one in the right one.
+        CHECK(middle.x() * (placement == SlitPlacement::Roomiest ? std::copysign(1.0, middle.x()) : side) > 3.0);
+        CHECK(std::abs(middle.y()) < 1.0);
+        CHECK(slit.closed.rows() == hole.rows());
+      }
+    }
+  }
 }
 
 TEST_CASE("a hole of one shape only opens from a zero-width slit in the other", "[isomorphic]")
