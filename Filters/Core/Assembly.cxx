@@ -30,31 +30,44 @@ TangentPattern analyseTangentPattern(const Cells& cells, const DofMap& dofs)
     }
   };
 
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(static_cast<size_t>(cells.rows()) * 36);
-  int dofIds[8];
-  for (Eigen::Index c = 0; c < cells.rows(); ++c)
+  // The triplets (16 bytes per entry) are the peak of the setup: freed before the slots grow.
+  size_t slotCount = 0;
   {
-    const int n = cellSize(cells, c);
-    elementDofs(c, n, dofIds);
-    for (int a = 0; a < 2 * n; ++a)
+    std::vector<Eigen::Triplet<double>> triplets;
+    size_t lowerCount = 0;
+    for (Eigen::Index c = 0; c < cells.rows(); ++c)
     {
-      for (int b = 0; b < 2 * n; ++b)
+      const size_t n = static_cast<size_t>(cellSize(cells, c));
+      lowerCount += n * (2 * n + 1);
+      slotCount += 4 * n * n;
+    }
+    triplets.reserve(lowerCount);
+    int dofIds[8];
+    for (Eigen::Index c = 0; c < cells.rows(); ++c)
+    {
+      const int n = cellSize(cells, c);
+      elementDofs(c, n, dofIds);
+      for (int a = 0; a < 2 * n; ++a)
       {
-        if (dofIds[a] >= 0 && dofIds[b] >= 0 && dofIds[a] >= dofIds[b])
+        for (int b = 0; b < 2 * n; ++b)
         {
-          triplets.emplace_back(dofIds[a], dofIds[b], 0.0);
+          if (dofIds[a] >= 0 && dofIds[b] >= 0 && dofIds[a] >= dofIds[b])
+          {
+            triplets.emplace_back(dofIds[a], dofIds[b], 0.0);
+          }
         }
       }
     }
+    pattern.matrix.resize(dofs.freeCount, dofs.freeCount);
+    pattern.matrix.setFromTriplets(triplets.begin(), triplets.end());
+    pattern.matrix.makeCompressed();
   }
-  pattern.matrix.resize(dofs.freeCount, dofs.freeCount);
-  pattern.matrix.setFromTriplets(triplets.begin(), triplets.end());
-  pattern.matrix.makeCompressed();
 
   const int* outer = pattern.matrix.outerIndexPtr();
   const int* inner = pattern.matrix.innerIndexPtr();
   pattern.firstSlot.reserve(cells.rows() + 1);
+  pattern.slots.reserve(slotCount);
+  int dofIds[8];
   for (Eigen::Index c = 0; c < cells.rows(); ++c)
   {
     pattern.firstSlot.push_back(static_cast<int>(pattern.slots.size()));
