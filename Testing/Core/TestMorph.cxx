@@ -440,3 +440,29 @@ TEST_CASE("the bent bar: monotone strains, no inversion, no squeezing", "[morph]
     }
   }
 }
+
+TEST_CASE("close frames start near their solution and share factorizations", "[morph][bar]")
+{
+  // With many frames the warm start (the cubic through the last four frames) is within the
+  // tolerance of most solutions, and the factorization kept across frames preconditions the
+  // steps: far fewer factorizations than frames.
+  for (const CellKind kind : { CellKind::Triangles, CellKind::Quads, CellKind::Mixed })
+  {
+    const MeshPair pair = bentBar(48, 6, kind);
+    MorphOptions options;
+    options.numberOfTimeSteps = 201;
+    Morph morph = makeMorph(pair, options);
+    SolverWork work;
+    int solved = 0;
+    for (const Frame& frame : allFrames(morph))
+    {
+      REQUIRE(frame.converged);
+      work += frame.work;
+      solved += frame.time > 0.0 && frame.time < 1.0 ? 1 : 0;
+    }
+    INFO(pair.name << ": " << work.iterations << " Newton steps, " << work.factorizations
+                   << " factorizations over " << solved << " frames");
+    CHECK(work.iterations < 1.3 * solved);
+    CHECK(work.factorizations < 0.2 * solved);
+  }
+}

@@ -1,5 +1,7 @@
 // SparseCholesky on both sides of the supernodal threshold: solutions, refactorization on the
-// same pattern, and refusal of matrices that are not positive definite.
+// same pattern, and refusal of matrices that are not positive definite; conjugate gradients
+// preconditioned by a factorization.
+#include "ConjugateGradient.h"
 #include "SparseCholesky.h"
 
 #include <catch2/catch.hpp>
@@ -78,4 +80,70 @@ TEST_CASE("sparse Cholesky solves and refuses what is not positive definite", "[
     REQUIRE(cholesky.factorize(A));
     CHECK(relativeResidual(A, cholesky.solve(b), b) < 1e-10);
   }
+}
+
+TEST_CASE("conjugate gradients preconditioned by a nearby factorization", "[cholesky][cg]")
+{
+  for (const int n : { 5, 20 })
+  {
+    for (const double shift : { 0.01, 1.0, 10.0 })
+    {
+      INFO("grid " << n << ", shift " << shift);
+      const Eigen::SparseMatrix<double> lower = gridLaplacian(n, shift);
+      Eigen::VectorXd b(n * n);
+      for (int i = 0; i < b.size(); ++i)
+      {
+        b(i) = std::sin(1.0 + 0.37 * i);
+      }
+      SparseCholesky exact;
+      REQUIRE(exact.factorize(lower));
+      const Eigen::VectorXd expected = exact.solve(b);
+      ConjugateGradientOptions options;
+      options.relativeTolerance = 1e-8;
+      Eigen::VectorXd x;
+
+      // Its own factorization: the first iterate is the solution.
+      ConjugateGradientResult result = solveConjugateGradient(lower, exact, b, options, x);
+      CHECK(result.converged);
+      CHECK(result.iterations == 1);
+      CHECK((x - expected).norm() <= 1e-10 * expected.norm());
+
+      // A factorization of a matrix 30 % off in its shift: a few iterations, to the tolerance.
+      SparseCholesky nearby;
+      REQUIRE(nearby.factorize(gridLaplacian(n, 1.3 * shift)));
+      options.maximumIterations = 50;
+      result = solveConjugateGradient(lower, nearby, b, options, x);
+      CHECK(result.converged);
+      CHECK(result.iterations > 1);
+      CHECK(result.errorEstimate <= 1e-8 * x.norm());
+      CHECK((x - expected).norm() <= 1e-6 * expected.norm());
+      CHECK(relativeResidual(lower, x, b) < 1e-6);
+
+      // A budget too small is reported, with the last iterate.
+      options.maximumIterations = 1;
+      result = solveConjugateGradient(lower, nearby, b, options, x);
+      CHECK_FALSE(result.converged);
+      CHECK(result.iterations == 1);
+
+      // A right-hand side below the absolute floor: the preconditioner's solution, no iteration.
+      options.absoluteTolerance = 1.0;
+      const Eigen::VectorXd small = 1e-12 * b;
+      result = solveConjugateGradient(lower, nearby, small, options, x);
+      CHECK(result.converged);
+      CHECK(result.iterations == 0);
+      CHECK((x - nearby.solve(small)).norm() == 0.0);
+    }
+  }
+  // Negative curvature: the Laplacian shifted below zero is indefinite.
+  const Eigen::SparseMatrix<double> indefinite = gridLaplacian(8, -4.0);
+  SparseCholesky positive;
+  REQUIRE(positive.factorize(gridLaplacian(8, 1.0)));
+  ConjugateGradientOptions options;
+  options.maximumIterations = 100;
+  options.relativeTolerance = 1e-12;
+  Eigen::VectorXd b = Eigen::VectorXd::Ones(64);
+  Eigen::VectorXd x;
+  const ConjugateGradientResult result = solveConjugateGradient(indefinite, positive, b, options, x);
+  CHECK(result.negativeCurvature);
+  CHECK_FALSE(result.converged);
 }
