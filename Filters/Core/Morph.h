@@ -3,7 +3,9 @@
  * @brief A whole strain-field morph (paper, steps 1-5): setup once, then frames on request.
  *
  * Frames are solved in time order from the source, each warm-started from an extrapolation of
- * the two before it, and cached; any frame therefore equals what a sequential run returns.
+ * up to four before it, and cached; any frame therefore equals what a sequential run returns
+ * (to within the tolerance when a block or the target side solved frames in another order: the
+ * factorization that preconditions the solves is kept across them).
  */
 #ifndef strainmorph_Morph_h
 #define strainmorph_Morph_h
