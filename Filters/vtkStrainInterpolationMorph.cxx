@@ -291,6 +291,8 @@ int vtkStrainInterpolationMorph::RequestData(
   addFieldValue<vtkDoubleArray>(fields, "Time", t);
   addFieldValue<vtkIntArray>(fields, "NewtonIterations", frame.work.iterations);
   addFieldValue<vtkIntArray>(fields, "Factorizations", frame.work.factorizations);
+  addFieldValue<vtkIntArray>(
+    fields, "ConjugateGradientIterations", frame.work.conjugateGradientIterations);
   addFieldValue<vtkDoubleArray>(fields, "Residual", frame.residual);
   addFieldValue<vtkIntArray>(fields, "Converged", frame.converged ? 1 : 0);
   vtkNew<vtkIdTypeArray> reference;

@@ -48,6 +48,7 @@ def test_walks_all_steps_with_arrays_and_exact_endpoints(bar):
     times = time_steps(alg)
     assert len(times) == 31
     scale = diagonal(points_of(source))
+    factorizations = iterative = 0
     for t in times:
         out = frame(alg, t)
         assert alg.GetOutputDataObject(0).GetInformation().Get(out.DATA_TIME_STEP()) == t
@@ -62,6 +63,11 @@ def test_walks_all_steps_with_arrays_and_exact_endpoints(bar):
         assert fields.GetArray("ReferencePointIds").GetNumberOfTuples() == 2
         assert fields.GetArray("NewtonIterations").GetValue(0) >= 0
         assert fields.GetArray("Residual").GetValue(0) >= 0.0
+        factorizations += fields.GetArray("Factorizations").GetValue(0)
+        iterative += fields.GetArray("ConjugateGradientIterations").GetValue(0)
+    # The factorization is kept across frames: most steps are solved iteratively with it.
+    assert iterative > 0
+    assert factorizations < len(times) - 2
     assert np.abs(points_of(frame(alg, 0.0)) - points_of(source)).max() <= 1e-9 * scale
     assert np.abs(points_of(frame(alg, 1.0)) - points_of(target)).max() <= 1e-9 * scale
     strain_end = frame(alg, 1.0).GetCellData().GetArray("epsilon_x")
