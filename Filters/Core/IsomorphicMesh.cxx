@@ -1934,6 +1934,28 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
   return Status::success();
 }
 
+/// How unevenly the meshes' triangles change area between source and target: the root mean
+/// square, weighted by source area, of log((target area share) / (source area share)); 0 when
+/// every triangle keeps its share.
+double areaDistortion(const IsomorphicMeshes& meshes)
+{
+  const Triangles& T = meshes.triangles;
+  Eigen::VectorXd source(T.rows()), target(T.rows());
+  for (Eigen::Index t = 0; t < T.rows(); ++t)
+  {
+    source(t) = triangleArea(meshes.source, T(t, 0), T(t, 1), T(t, 2));
+    target(t) = triangleArea(meshes.target, T(t, 0), T(t, 1), T(t, 2));
+  }
+  const double sourceTotal = source.sum(), targetTotal = target.sum();
+  double sum = 0.0;
+  for (Eigen::Index t = 0; t < T.rows(); ++t)
+  {
+    const double logRatio = std::log((target(t) / targetTotal) / (source(t) / sourceTotal));
+    sum += source(t) / sourceTotal * logRatio * logRatio;
+  }
+  return std::sqrt(sum);
+}
+
 /// Mean edge length of the triangles T at positions V (each edge counted once per triangle).
 double meanEdgeLength(const Points& V, const Triangles& T)
 {
@@ -2015,8 +2037,9 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       return status;
     }
   }
-  // Slits go near where their holes land; if no density meshes that, at the roomiest point
-  // (a retry that reports no further progress, only checks for an abort).
+  // Slits go near where their holes land, and again at the roomiest point; the better pair of
+  // meshes is kept: within the point budget first, then the less distorted (the second
+  // placement reports no further progress, only checks for an abort).
   Status status = Status::failure("no meshing attempt was made");
   bool found = false;
   const bool automatic = options.targetEdgeLength == 0.0;
@@ -2070,11 +2093,14 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       }
     }
     IsomorphicMeshes attempt;
+    IsomorphicMeshes placed;
+    bool placedFound = false;
+    Status placedStatus = Status::failure("no meshing attempt was made");
     // Each attempt has its share of the progress; the last one ends at 1 however many ran.
     for (int attemptIndex = 0; attemptIndex < attempts; ++attemptIndex)
     {
       const double scale = scales[attemptIndex];
-      if (found && scale < 1.0)
+      if (placedFound && scale < 1.0)
       {
         break;
       }
@@ -2089,25 +2115,33 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       {
         return tried;
       }
-      if (tried.ok && (!found || attempt.source.rows() < meshes.source.rows()))
+      if (tried.ok && (!placedFound || attempt.source.rows() < placed.source.rows()))
       {
-        meshes = attempt;
-        found = true;
+        placed = attempt;
+        placedFound = true;
       }
-      status = found ? Status::success() : tried;
-      if (found && (!automatic || meshes.source.rows() <= budget))
+      placedStatus = placedFound ? Status::success() : tried;
+      if (placedFound && (!automatic || placed.source.rows() <= budget))
       {
         break;
       }
-      if (!automatic && !found && scale == 1.0)
+      if (!automatic && !placedFound && scale == 1.0)
       {
         break;
       }
     }
-    if (found || status.message == meshingAborted)
+    const auto withinBudget = [&](const IsomorphicMeshes& m) {
+      return !automatic || m.source.rows() <= budget;
+    };
+    if (placedFound &&
+      (!found || (withinBudget(placed) && !withinBudget(meshes)) ||
+        (withinBudget(placed) == withinBudget(meshes) &&
+          areaDistortion(placed) < areaDistortion(meshes))))
     {
-      break;
+      meshes = std::move(placed);
+      found = true;
     }
+    status = found ? Status::success() : placedStatus;
   }
   if (!found && !automatic && status.message != meshingAborted)
   {

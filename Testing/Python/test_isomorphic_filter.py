@@ -94,6 +94,25 @@ def test_letter_pairs_give_valid_isomorphic_meshes(data, a, b):
         assert len(slits) == holes - hole_count(shape)
 
 
+@pytest.mark.parametrize("a,b", [("A", "B"), ("B", "A"), ("O", "C"), ("C", "O")])
+def test_slit_pairs_within_the_point_budget(data, a, b):
+    """Pairs reconciled by a slit stay within the point budget, 2 x (source + target boundary
+    points), with the slit where its hole lands (A -> B took 925 points for 232 while a placement
+    bug put the slit in A's far corner); no triangle changes its share of the area a hundredfold."""
+    source, target, source_mesh, target_mesh = mesh_pair(data, a, b)
+    check_isomorphic(source, target, source_mesh, target_mesh)
+    budget = 2 * (source.GetNumberOfPoints() + target.GetNumberOfPoints())
+    assert source_mesh.GetNumberOfPoints() <= budget
+    shares = []
+    for mesh in (source_mesh, target_mesh):
+        xy = vtk_to_numpy(mesh.GetPoints().GetData())[:, :2]
+        t = triangles_of(mesh)
+        e1, e2 = xy[t[:, 1]] - xy[t[:, 0]], xy[t[:, 2]] - xy[t[:, 0]]
+        area = 0.5 * (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+        shares.append(area / area.sum())
+    assert np.abs(np.log(shares[1] / shares[0])).max() < np.log(100.0)
+
+
 def boundary_loop_areas(mesh):
     """Signed areas of the loops of edges that only one triangle has."""
     xy = vtk_to_numpy(mesh.GetPoints().GetData())[:, :2]
