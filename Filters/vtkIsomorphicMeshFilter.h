@@ -24,7 +24,9 @@
  * Inner anchors are vertex cells whose points carry an `AnchorId` >= 0: each lands on one vertex
  * of both meshes, at its exact position in each (two cuts from it to the outer boundary make it a
  * point of a chord). A hole present in one shape only opens from a zero-width slit in the other:
- * that mesh has a boundary loop of zero area there.
+ * that mesh has a boundary loop of zero area there. The slit goes near where the hole lands after
+ * the alignment or at the roomiest point of the shape, whichever meshes within the point budget
+ * (else with less distortion).
  */
 
 #ifndef vtkIsomorphicMeshFilter_h

@@ -35,7 +35,7 @@ enum class SlitPlacement
 {
   /// The roomy point nearest the aligned hole centre (the default).
   NearestRoomy,
-  /// The roomiest point of the shape (a fallback for where the nearest one meshes badly).
+  /// The roomiest point of the shape (the meshing tries both and keeps the better meshes).
   Roomiest
 };
 
