@@ -2,6 +2,7 @@
 
 #include "ConjugateGradient.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -123,7 +124,6 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
       workspace.lastStepSolves = solve.iterations + 1;
       workspace.solvesSinceFactorization += workspace.lastStepSolves;
       ++workspace.stepsSinceFactorization;
-    
     }
     if (!iterativeStep)
     {
