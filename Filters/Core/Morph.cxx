@@ -170,6 +170,10 @@ FrameSolution solveTowards(Morph& morph, const History& history, double t, int d
 FrameSolution advance(Morph& morph, const History& history, double t, int substeps)
 {
   const double start = history.latest().time;
+  if (start != morph.lastSolvedTime)
+  {
+    morph.workspace.factorizationValid = false;
+  }
   // Reserved up front: the history points into it.
   std::vector<FrameSolution> solved;
   solved.reserve(substeps);
@@ -188,6 +192,7 @@ FrameSolution advance(Morph& morph, const History& history, double t, int subste
   result.work = work;
   result.converged = converged;
   ++morph.framesSolved;
+  morph.lastSolvedTime = t;
   return result;
 }
 

@@ -3,9 +3,11 @@
  * @brief A whole strain-field morph (paper, steps 1-5): setup once, then frames on request.
  *
  * Frames are solved in time order from the source, each warm-started from an extrapolation of
- * up to four before it, and cached; any frame therefore equals what a sequential run returns
- * (to within the tolerance when a block or the target side solved frames in another order: the
- * factorization that preconditions the solves is kept across them).
+ * up to four before it, and cached; any frame therefore equals what a sequential run returns.
+ * The factorization that preconditions the solves is kept from frame to frame, and dropped when
+ * a solve does not go on from the frame solved last (a block start, the continuation back from
+ * the target, a frame between steps), so that a run of frames gives the same result whatever
+ * was solved before it.
  */
 #ifndef strainmorph_Morph_h
 #define strainmorph_Morph_h
@@ -16,6 +18,7 @@
 #include "RigidMotion.h"
 #include "Status.h"
 
+#include <limits>
 #include <map>
 #include <optional>
 #include <vector>
@@ -138,6 +141,9 @@ struct Morph
   std::map<double, FrameSolution> offStepFrames;
   /// Number of frame solves so far (each cached frame is solved once).
   int framesSolved = 0;
+  /// Time of the last frame solved (NaN before the first): a solve that does not go on from it
+  /// drops the kept factorization, so that a frame depends only on the run it continues.
+  double lastSolvedTime = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Validates the inputs (see validateMeshPair; reference ids in range, distinct and apart in both

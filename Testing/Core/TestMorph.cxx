@@ -269,11 +269,9 @@ TEST_CASE("a block started without the steps before it agrees with the sequentia
         CHECK((frame.positions - expected[k].positions).cwiseAbs().maxCoeff() <= 1e-5 * diagonal);
       }
       CHECK(block.framesSolved == last - blockStart);
-      // Steps before the block still come from the source in order, as sequentially (up to
-      // the tolerance: the kept factorization that preconditions them differs).
+      // Steps before the block still come from the source in order, exactly as sequentially.
       const Frame before = morphFrame(block, stepTime(block, blockStart - 1));
-      CHECK((before.positions - expected[blockStart - 1].positions).cwiseAbs().maxCoeff() <=
-        1e-6 * diagonal);
+      CHECK(before.positions == expected[blockStart - 1].positions);
     }
   }
   MorphOptions bad;
