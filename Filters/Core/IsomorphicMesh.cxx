@@ -1820,7 +1820,8 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     patchBorders.insert(edgeKey(previous, cut.hole));
   }
   // A triangle beside a slit can fold as it closes (one with an edge along the slit and its
-  // third point ahead of the tip, on the slit's line): edge flips repair it.
+  // third point ahead of the tip, on the slit's line): edge flips and a smoothing pass that
+  // moves a vertex wherever that makes its star valid repair it, else this placement fails.
   const auto allValid = [&]() {
     return std::all_of(result.triangles.begin(), result.triangles.end(),
       [&](const Eigen::Vector3i& t) { return result.valid(t); });

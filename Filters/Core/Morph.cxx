@@ -70,7 +70,7 @@ Status checkReference(const ReferencePoints& requested, const ReferencePoints& c
   return Status::success();
 }
 
-/// Solutions before the first one of the history (nearest first) used for extrapolation.
+/// Most solutions a warm start extrapolates from (4: a cubic).
 constexpr int historyLength = 4;
 
 /// The solutions a solve starts from, nearest first: the latest one (never null) and up to
@@ -91,19 +91,21 @@ struct History
 };
 
 /// The configuration to start a solve at time t from: the history's solutions extrapolated to t
-/// by the polynomial through the last n of them (either way in time), for n from the longest
-/// history (of converged solutions, beyond the last two) down to 2, the first that keeps every cell valid, else the latest solution. A frame
-/// of a smooth path thus starts within O(h^n) of its solution for time steps h.
+/// by the polynomial through the last n of them (either way in time), from the largest n the
+/// history allows down to 2, the first guess that keeps every cell valid, else the latest
+/// solution. A frame of a smooth path thus starts within O(h^n) of its solution for steps h.
 Points warmStart(const Morph& morph, const History& history, double t)
 {
+  const auto& solutions = history.solutions;
+  int available = solutions[1] ? 2 : 1;
   // Beyond a line, only through converged solutions: unconverged ones are off the smooth path,
   // and a higher degree amplifies their scatter.
-  int available = 1;
-  while (available < historyLength && history.solutions[available] &&
-    (available < 2 || std::all_of(history.solutions.begin(), history.solutions.begin() + available + 1,
-                        [](const FrameSolution* solution) { return solution->converged; })))
+  if (available == 2 && solutions[0]->converged && solutions[1]->converged)
   {
-    ++available;
+    while (available < historyLength && solutions[available] && solutions[available]->converged)
+    {
+      ++available;
+    }
   }
   for (int n = available; n >= 2; --n)
   {
@@ -115,11 +117,11 @@ Points warmStart(const Morph& morph, const History& history, double t)
       double weight = 1.0;
       for (int j = 0; j < n; ++j)
       {
-        const double ti = history.solutions[i]->time, tj = history.solutions[j]->time;
+        const double ti = solutions[i]->time, tj = solutions[j]->time;
         distinct = distinct && (i == j || ti != tj);
         weight *= i == j || ti == tj ? 1.0 : (t - tj) / (ti - tj);
       }
-      guess += weight * history.solutions[i]->local;
+      guess += weight * solutions[i]->local;
     }
     if (distinct && countInvalidCells(guess, morph.cells, &morph.minimumCornerArea) == 0)
     {
