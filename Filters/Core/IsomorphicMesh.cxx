@@ -2044,13 +2044,27 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   Status status = Status::failure("no meshing attempt was made");
   bool found = false;
   const bool automatic = options.targetEdgeLength == 0.0;
+  // At the automatic density, coarsen the interior lattice until the meshes have at most twice
+  // as many points as the two boundaries together (the paper's economy), keeping the smallest.
   int budget = 0;
+  for (const Shape& shape : shapes)
+  {
+    for (const Points& loop : shape.loops)
+    {
+      budget += 2 * static_cast<int>(loop.rows());
+    }
+  }
+  bool slitsPlaced = false;
   // Coarser first (fewer points); finer only if no coarser attempt succeeds.
   const double scales[] = { 1.0, 1.4, 2.0, 2.8, 4.0, 0.7, 0.5 };
   const int attempts = static_cast<int>(std::size(scales));
   for (const SlitPlacement placement : { SlitPlacement::NearestRoomy, SlitPlacement::Roomiest })
   {
     const bool retry = placement != SlitPlacement::NearestRoomy;
+    if (retry && !slitsPlaced)
+    {
+      break; // no slit: the placement changes nothing
+    }
     BoundaryCorrespondence correspondence;
     if (const Status corresponded =
           correspondBoundaries(shapes[0], shapes[1], correspondence, placement);
@@ -2058,10 +2072,7 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     {
       return corresponded;
     }
-    if (retry && correspondence.slits.empty())
-    {
-      break;
-    }
+    slitsPlaced = !correspondence.slits.empty();
     // Slits are meshed around as thin holes of their shape, inner anchors kept clear of the
     // lattice like boundary points.
     Shape meshedShapes[2] = { shapes[0], shapes[1] };
@@ -2083,16 +2094,6 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       }
     }
 
-    // At the automatic density, coarsen the interior lattice until the meshes have at most twice
-    // as many points as the two boundaries together (the paper's economy), keeping the smallest.
-    budget = 0;
-    for (const Shape& shape : shapes)
-    {
-      for (const Points& loop : shape.loops)
-      {
-        budget += 2 * static_cast<int>(loop.rows());
-      }
-    }
     IsomorphicMeshes attempt;
     IsomorphicMeshes placed;
     bool placedFound = false;
