@@ -438,15 +438,36 @@ public:
 
   explicit EdgeIndex(const std::vector<Eigen::Vector3i>& triangles)
   {
-    entries.reserve(3 * triangles.size());
+    // A counting sort by the edge's first vertex, then a sort of each (short) bucket: the order
+    // of a full sort, in linear time (indexes are rebuilt on every flip pass).
+    int vertexCount = 0;
+    for (const Eigen::Vector3i& t : triangles)
+    {
+      vertexCount = std::max(vertexCount, t.maxCoeff() + 1);
+    }
+    std::vector<int> bucketStart(static_cast<size_t>(vertexCount) + 1, 0);
+    for (const Eigen::Vector3i& t : triangles)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        ++bucketStart[edgeKey(t(k), t((k + 1) % 3)).first + 1];
+      }
+    }
+    std::partial_sum(bucketStart.begin(), bucketStart.end(), bucketStart.begin());
+    entries.resize(3 * triangles.size());
+    std::vector<int> fill(bucketStart.begin(), bucketStart.end() - 1);
     for (size_t t = 0; t < triangles.size(); ++t)
     {
       for (int k = 0; k < 3; ++k)
       {
-        entries.emplace_back(edgeKey(triangles[t](k), triangles[t]((k + 1) % 3)), static_cast<int>(t));
+        const EdgeKey key = edgeKey(triangles[t](k), triangles[t]((k + 1) % 3));
+        entries[fill[key.first]++] = Entry{ key, static_cast<int>(t) };
       }
     }
-    std::sort(entries.begin(), entries.end());
+    for (int v = 0; v < vertexCount; ++v)
+    {
+      std::sort(entries.begin() + bucketStart[v], entries.begin() + bucketStart[v + 1]);
+    }
   }
 
   /// The entries of edge e, [first, last); empty when e is no edge.
@@ -698,6 +719,7 @@ int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve, int m
     int passFlips = 0;
     const EdgeIndex edges(mesh.triangles);
     std::vector<char> touched(mesh.triangles.size(), 0);
+    std::vector<double> quality(mesh.triangles.size(), -1.0);
     edges.forEachEdge([&](const EdgeKey& edge, const EdgeIndex::Entry* first,
                         const EdgeIndex::Entry* last) {
       if (last - first != 2)
@@ -705,24 +727,39 @@ int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve, int m
         return;
       }
       const int owners[2] = { first[0].second, first[1].second };
-      if (fixed.count(edge) || touched[owners[0]] || touched[owners[1]])
+      if (touched[owners[0]] || touched[owners[1]] || fixed.count(edge))
       {
         return;
       }
       const Eigen::Vector3i& s = mesh.triangles[owners[0]];
       const Eigen::Vector3i& t = mesh.triangles[owners[1]];
-      Eigen::Vector3i a, b;
-      if (!flipped(s, t, edge, a, b) || !mesh.valid(a) || !mesh.valid(b) ||
-        edges.contains(edgeKey(a(0), a(2))))
+      const bool wasValid = mesh.valid(s) && mesh.valid(t);
+      if (wasValid && !improve)
       {
         return;
       }
-      const bool wasValid = mesh.valid(s) && mesh.valid(t);
-      const bool better = !wasValid ||
-        (improve &&
-          std::min(mesh.quality(a), mesh.quality(b)) >
-            std::min(mesh.quality(s), mesh.quality(t)) + 1e-9);
-      if (!better)
+      Eigen::Vector3i a, b;
+      if (!flipped(s, t, edge, a, b) || !mesh.valid(a) || !mesh.valid(b))
+      {
+        return;
+      }
+      if (wasValid)
+      {
+        // Untouched triangles keep their quality through a pass: each is computed once.
+        for (const int owner : owners)
+        {
+          if (quality[owner] < 0.0)
+          {
+            quality[owner] = mesh.quality(mesh.triangles[owner]);
+          }
+        }
+        const double before = std::min(quality[owners[0]], quality[owners[1]]) + 1e-9;
+        if (mesh.quality(a) <= before || mesh.quality(b) <= before)
+        {
+          return;
+        }
+      }
+      if (edges.contains(edgeKey(a(0), a(2))))
       {
         return;
       }
@@ -828,6 +865,126 @@ void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& t
       V.row(v) = old;
     }
   }
+}
+
+/// Moves the vertices not pinned of one mesh V, by a compass search from where they are, to
+/// raise the smallest angle of their star in that mesh, every triangle of the star kept above
+/// minimumArea; vertices whose star's smallest angle has a sine of goal or more stay. Laplacian
+/// smoothing only averages; this climbs the max-min angle objective itself, which is what the
+/// angle target measures. A move may not raise the star's largest change of area share between
+/// V and the other mesh (both meshes move independently; the morph pays for such changes).
+/// Returns the number of vertices moved.
+int raiseSmallestAngles(Points& V, const Points& other, double minimumArea,
+  const std::vector<Eigen::Vector3i>& triangles, const std::vector<char>& pinned, double goal)
+{
+  constexpr int directions = 8;
+  constexpr int halvings = 3;
+  constexpr int maximumSteps = 12;
+  std::vector<std::vector<int>> incident(static_cast<size_t>(V.rows()));
+  double totalArea = 0.0, otherTotalArea = 0.0;
+  for (size_t t = 0; t < triangles.size(); ++t)
+  {
+    const Eigen::Vector3i& tri = triangles[t];
+    for (int k = 0; k < 3; ++k)
+    {
+      incident[tri(k)].push_back(static_cast<int>(t));
+    }
+    totalArea += triangleArea(V, tri(0), tri(1), tri(2));
+    otherTotalArea += triangleArea(other, tri(0), tri(1), tri(2));
+  }
+  // |log| of a triangle's area share in V over its share in the other mesh.
+  const auto shareChange = [&](const Eigen::Vector3i& tri, double area) {
+    return std::abs(std::log(area * otherTotalArea /
+      (totalArea * std::max(triangleArea(other, tri(0), tri(1), tri(2)), 1e-300))));
+  };
+  Eigen::Vector2d unit[directions];
+  for (int d = 0; d < directions; ++d)
+  {
+    unit[d] = Eigen::Vector2d(std::cos(2.0 * M_PI * d / directions), std::sin(2.0 * M_PI * d / directions));
+  }
+  // The star's smallest angle sine with vertex v at p, or -1 when a triangle is too small or
+  // changes its area share by more than allowedChange; evaluation stops (returning a value not
+  // above floor) once a triangle is not above floor.
+  const auto starQuality = [&](int v, const Eigen::Vector2d& p, double floor, double allowedChange) {
+    V.row(v) = p.transpose();
+    double quality = 1.0;
+    for (const int t : incident[v])
+    {
+      const Eigen::Vector3i& tri = triangles[t];
+      const double area = triangleArea(V, tri(0), tri(1), tri(2));
+      if (area <= minimumArea || shareChange(tri, area) > allowedChange)
+      {
+        return -1.0;
+      }
+      quality = std::min(quality, smallestAngleSine(V, tri(0), tri(1), tri(2)));
+      if (quality <= floor)
+      {
+        return quality;
+      }
+    }
+    return quality;
+  };
+  int moved = 0;
+  for (int v = 0; v < V.rows(); ++v)
+  {
+    if (pinned[v] || incident[v].empty())
+    {
+      continue;
+    }
+    Eigen::Vector2d position = V.row(v).transpose();
+    double allowedChange = 0.0;
+    for (const int t : incident[v])
+    {
+      const Eigen::Vector3i& tri = triangles[t];
+      allowedChange = std::max(allowedChange, shareChange(tri, std::max(triangleArea(V, tri(0), tri(1), tri(2)), 1e-300)));
+    }
+    double best = starQuality(v, position, -1.0, allowedChange);
+    if (best < 0.0 || best >= goal)
+    {
+      V.row(v) = position.transpose();
+      continue;
+    }
+    double step = std::numeric_limits<double>::infinity();
+    for (const int t : incident[v])
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        if (triangles[t](k) != v)
+        {
+          step = std::min(step, (V.row(triangles[t](k)) - position.transpose()).norm());
+        }
+      }
+    }
+    step *= 0.25;
+    const Eigen::Vector2d start = position;
+    for (int halved = 0, steps = 0; halved < halvings && steps < maximumSteps;)
+    {
+      Eigen::Vector2d bestCandidate = position;
+      for (int d = 0; d < directions; ++d)
+      {
+        const Eigen::Vector2d candidate = position + step * unit[d];
+        const double quality = starQuality(v, candidate, best + 1e-12, allowedChange);
+        if (quality > best + 1e-12)
+        {
+          best = quality;
+          bestCandidate = candidate;
+        }
+      }
+      if (bestCandidate == position)
+      {
+        step *= 0.5;
+        ++halved;
+      }
+      else
+      {
+        position = bestCandidate;
+        ++steps;
+      }
+    }
+    V.row(v) = position.transpose();
+    moved += position != start ? 1 : 0;
+  }
+  return moved;
 }
 
 /// Splits, in both meshes alike, the longest edge of each triangle whose smallest angle (in the
@@ -1864,6 +2021,10 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
         flipPass(result, patchBorders, true);
         smooth(result.source, areaScale[0], result.triangles, pinned);
         smooth(result.target, areaScale[1], result.triangles, pinned);
+        raiseSmallestAngles(
+          result.source, result.target, areaScale[0], result.triangles, pinned, targetMinimumAngleSine);
+        raiseSmallestAngles(
+          result.target, result.source, areaScale[1], result.triangles, pinned, targetMinimumAngleSine);
       }
       flipPass(result, patchBorders, true);
     };
