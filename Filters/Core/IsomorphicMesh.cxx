@@ -27,8 +27,14 @@ constexpr int maximumRefinementRounds = 40;
 constexpr size_t maximumGrowth = 12;
 /// Refinement gives up after this many rounds without fewer inverted triangles than before.
 constexpr int maximumStalledRounds = 15;
-/// The sine of the smallest triangle angle the optimization aims at, 15 degrees.
+/// The smallest triangle angle the optimization aims at, in degrees, and its sine.
+constexpr double targetMinimumAngle = 15.0;
 constexpr double targetMinimumAngleSine = 0.25881904510252074;
+/// The coarsest lattice scale tried for a better angle once a mesh is within the point budget.
+constexpr double maximumAngleScale = 2.0;
+/// A coarser lattice's mesh replaces a finer one within the budget when its smallest angle is
+/// larger by this factor.
+constexpr double clearAngleGain = 1.25;
 /// Rounds of splitting triangles sharper than that.
 constexpr int maximumAngleRounds = 6;
 /// Collapse passes over the points of overlaid patch pairs (later passes remove few).
@@ -2215,6 +2221,12 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       budget += 2 * static_cast<int>(loop.rows());
     }
   }
+  const auto withinBudget = [&](const IsomorphicMeshes& m) {
+    return !automatic || m.source.rows() <= budget;
+  };
+  const auto smallerAngle = [](const IsomorphicMeshes& m) {
+    return std::min(m.sourceMinimumAngle, m.targetMinimumAngle);
+  };
   bool slitsPlaced = false;
   // Coarser first (fewer points); finer only if no coarser attempt succeeds.
   const double scales[] = { 1.0, 1.4, 2.0, 2.8, 4.0, 0.7, 0.5 };
@@ -2278,13 +2290,24 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       {
         return tried;
       }
-      if (tried.ok && (!placedFound || attempt.source.rows() < placed.source.rows()))
+      // Fewer points first; among attempts within the budget, a clearly larger smallest angle
+      // (the finer lattice, tried first, otherwise stays: it resolves the strain field better).
+      if (tried.ok &&
+        (!placedFound ||
+          (withinBudget(placed)
+              ? withinBudget(attempt) && smallerAngle(attempt) > clearAngleGain * smallerAngle(placed)
+              : attempt.source.rows() < placed.source.rows())))
       {
         placed = attempt;
         placedFound = true;
       }
       placedStatus = placedFound ? Status::success() : tried;
-      if (placedFound && (!automatic || placed.source.rows() <= budget))
+      // Within the budget but sharper than the angle target, a coarser lattice leaves the
+      // angle splitting more of the budget: it is tried up to maximumAngleScale.
+      if (placedFound &&
+        (!automatic ||
+          (withinBudget(placed) &&
+            (smallerAngle(placed) >= targetMinimumAngle || scale >= maximumAngleScale))))
       {
         break;
       }
@@ -2293,9 +2316,6 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
         break;
       }
     }
-    const auto withinBudget = [&](const IsomorphicMeshes& m) {
-      return !automatic || m.source.rows() <= budget;
-    };
     if (placedFound &&
       (!found || (withinBudget(placed) && !withinBudget(meshes)) ||
         (withinBudget(placed) == withinBudget(meshes) &&

@@ -601,3 +601,34 @@ TEST_CASE("the overlay of two triangulations lies inside a triangle of each", "[
     CHECK(flat <= overlay.rows() / 100);
   }
 }
+
+TEST_CASE("optimization raises the smallest angle of star-shaped and comb-shaped pairs", "[isomorphic]")
+{
+  // Sharper than 15 degrees is common between such different shapes within the point budget;
+  // the optimization must never lose angle and must lift nearly all pairs well clear of slivers
+  // (Laplacian smoothing and flips alone left 2 degrees, and 8 degrees in under a third).
+  const auto shapes = sampleShapes();
+  int pairs = 0, clear = 0;
+  for (size_t i = 0; i < shapes.size(); ++i)
+  {
+    for (size_t j = 0; j < shapes.size(); ++j)
+    {
+      if (i == j)
+      {
+        continue;
+      }
+      INFO(shapes[i].first << " -> " << shapes[j].first);
+      IsomorphicMeshOptions options;
+      IsomorphicMeshes optimized, unoptimized;
+      REQUIRE(buildIsomorphicMeshes(shapes[i].second, shapes[j].second, options, optimized).ok);
+      options.optimize = false;
+      REQUIRE(buildIsomorphicMeshes(shapes[i].second, shapes[j].second, options, unoptimized).ok);
+      const double smallest = std::min(optimized.sourceMinimumAngle, optimized.targetMinimumAngle);
+      CHECK(smallest >= std::min(unoptimized.sourceMinimumAngle, unoptimized.targetMinimumAngle));
+      CHECK(smallest >= 5.0);
+      ++pairs;
+      clear += smallest >= 8.0 ? 1 : 0;
+    }
+  }
+  CHECK(4 * clear >= 3 * pairs);
+}
