@@ -2015,10 +2015,19 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
       ? 0.5 * spacingScale * options.targetEdgeLength
       : std::numeric_limits<double>::infinity();
     std::vector<int> survivors;
-    for (int pass = 0;
-         pass < maximumCollapsePasses && collapsePass(result, patchIds, spare, collapsible, survivors) > 0;
-         ++pass)
+    const auto collapseSpare = [&]() {
+      for (int pass = 0; pass < maximumCollapsePasses &&
+           collapsePass(result, patchIds, spare, collapsible, survivors) > 0;
+           ++pass)
+      {
+      }
+    };
+    collapseSpare();
+    // Still over the budget: any interior point may go on the same terms.
+    if (result.source.rows() > pointBudget)
     {
+      std::fill(spare.begin() + fixedCount, spare.end(), 1);
+      collapseSpare();
     }
     std::vector<char> pinned = pinnedBoundary();
     const auto optimizeTogether = [&]() {

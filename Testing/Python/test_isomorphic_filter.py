@@ -113,6 +113,18 @@ def test_slit_pairs_within_the_point_budget(data, a, b):
     assert np.abs(np.log(shares[1] / shares[0])).max() < np.log(100.0)
 
 
+@pytest.mark.parametrize("a,b", [("S", "Z"), ("Z", "S"), ("C", "B"), ("B", "C")])
+def test_overlaid_pairs_collapse_into_the_point_budget(data, a, b):
+    """Pairs whose patches need overlays stay within the point budget: when the overlays' own
+    points do not collapse far enough, any interior point may go, on the same terms (every
+    triangle valid in both meshes, no star's smallest angle lower). They took 676, 830, 575 and
+    567 points for budgets of 316, 316, 406 and 406 while only overlay points collapsed."""
+    source, target, source_mesh, target_mesh = mesh_pair(data, a, b)
+    check_isomorphic(source, target, source_mesh, target_mesh)
+    budget = 2 * (source.GetNumberOfPoints() + target.GetNumberOfPoints())
+    assert source_mesh.GetNumberOfPoints() <= budget
+
+
 def boundary_loop_areas(mesh):
     """Signed areas of the loops of edges that only one triangle has."""
     xy = vtk_to_numpy(mesh.GetPoints().GetData())[:, :2]
