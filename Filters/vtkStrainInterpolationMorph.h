@@ -95,8 +95,8 @@ public:
   ///@}
 
   ///@{
-  /// Newton stops when its step is below Tolerance times the source's bounding-box diagonal
-  /// (default 1e-6).
+  /// Newton stops when its step (or the error it predicts a step leaves) is below Tolerance
+  /// times the source's bounding-box diagonal (default 1e-6).
   vtkSetMacro(Tolerance, double);
   vtkGetMacro(Tolerance, double);
   ///@}

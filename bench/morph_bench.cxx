@@ -128,6 +128,24 @@ void run(int nx, int ny, int frames)
   const Eigen::VectorXd step = morph.workspace.factorization->solve(gradient);
   const double solve = seconds(solveStart);
   const double newtonStep = assembly + factorization + solve;
+
+  // The true error of the frames (the solver may stop on a predicted one): each solved frame,
+  // or 5 of them on large meshes, solved on to a hundredth of the tolerance without prediction.
+  NewtonOptions exact;
+  exact.stepTolerance = 0.01 * morph.stepTolerance;
+  exact.predictConvergence = false;
+  double largestError = 0.0;
+  const int checkEvery = source.rows() <= 20000 ? 1 : std::max(1, (frames - 1) / 4);
+  for (int k = 1; k + 1 < frames; k += checkEvery)
+  {
+    const StrainField frameStrain =
+      interpolateStrains(options.interpolation, morph.targetStrain, stepTime(morph, k));
+    const StrainTarget frameProblem{ &morph.geometry, &frameStrain,
+      shearWeight(options.interpolation), &morph.minimumCornerArea };
+    Points refined = morph.steps[k]->local;
+    solveNewton(frameProblem, exact, morph.workspace, refined);
+    largestError = std::max(largestError, (refined - morph.steps[k]->local).norm());
+  }
   // Peak memory of the strain-field morph (before the baseline below adds its own), and per
   // vertex beyond the process at start and the frames it keeps (#V x 2 doubles each). The peak
   // is the process's high-water mark: a smaller case run after a larger one shows the larger.
@@ -153,10 +171,11 @@ void run(int nx, int ny, int frames)
     static_cast<double>(factorizations) / (frames - 2), residual,
     assembly, factorization, solve, perFrame / newtonStep, peak,
     (linearTotal / frames) / perFrame);
-  std::printf("           accuracy: max W %.3g, largest last Newton step %.3g (tolerance %.3g); %s, "
+  std::printf("           accuracy: max W %.3g, largest last Newton step %.3g, largest error %.3g "
+              "(tolerance %.3g); %s, "
               "%d of %d factorizations projected, %.2f conjugate gradient iterations per frame; a step: assembly %.0f%%, factorization %.0f%%, "
               "solve %.0f%%; peak beyond the frames kept %.2f KB per vertex\n",
-    residual, lastStep, morph.stepTolerance, morph.workspace.factorization->backend(), projected,
+    residual, lastStep, largestError, morph.stepTolerance, morph.workspace.factorization->backend(), projected,
     factorizations, static_cast<double>(conjugateGradient) / (frames - 2),
     100 * assembly / newtonStep, 100 * factorization / newtonStep, 100 * solve / newtonStep,
     perVertexKilobytes);

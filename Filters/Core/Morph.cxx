@@ -142,6 +142,7 @@ FrameSolution solveAt(Morph& morph, const History& history, double t)
   NewtonOptions newton;
   newton.stepTolerance = morph.stepTolerance;
   newton.maximumIterations = morph.options.maximumIterations;
+  newton.predictConvergence = morph.options.predictConvergence;
   const NewtonResult result = solveNewton(target, newton, morph.workspace, solution.local);
   solution.work = { result.iterations, result.factorizations, result.projectedIterations,
     result.conjugateGradientIterations };
@@ -175,6 +176,7 @@ FrameSolution advance(Morph& morph, const History& history, double t, int subste
   if (start != morph.lastSolvedTime)
   {
     morph.workspace.factorizationValid = false;
+    morph.workspace.convergenceConstant = std::numeric_limits<double>::quiet_NaN();
   }
   // Reserved up front: the history points into it.
   std::vector<FrameSolution> solved;

@@ -43,10 +43,14 @@ struct MorphOptions
   ReferencePoints reference;
   /// Frames including source and target, at uniform times k / (count - 1). At least 2.
   int numberOfTimeSteps = 31;
-  /// Newton stops when its step is below tolerance times the source bounding-box diagonal.
+  /// Newton stops when its step (or, see predictConvergence, the error it predicts a step
+  /// leaves) is below tolerance times the source bounding-box diagonal.
   double tolerance = 1e-6;
   /// Newton steps allowed per solve before it is refined in time.
   int maximumIterations = 50;
+  /// Newton may also stop on a predicted error below half the tolerance (see
+  /// NewtonOptions::predictConvergence); false waits for a step below the tolerance.
+  bool predictConvergence = true;
   /// Sub-steps each frame interval is split into (a homotopy in time, in place of Eq. 12);
   /// a sub-step that does not converge is halved again, up to 6 times.
   int continuationSteps = 1;
@@ -88,7 +92,8 @@ struct FrameSolution
   SolverWork work;
   /// W at local.
   double residual = 0.0;
-  /// Norm of the last Newton step (a length; below the step tolerance when converged).
+  /// Norm of the last Newton step (a length; when converged, below the step tolerance or with a
+  /// predicted remaining error below half of it).
   double lastStep = 0.0;
   bool converged = true;
 };

@@ -101,9 +101,13 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     : evaluateObjective(target, V, dofs, nullptr);
   bool tangentAtV = true;
   bool refactorize = !options.reuseFactorization;
+  // Norm of the last step when it was a full step on the exact tangent, else NaN.
+  double lastExactStep = std::numeric_limits<double>::quiet_NaN();
   while (result.iterations < options.maximumIterations)
   {
     bool iterativeStep = !refactorize && workspace.factorizationValid;
+    double solveError = 0.0;
+    bool projected = false;
     if (iterativeStep)
     {
       // A preconditioner whose last step cost more than the average since its factorization is
@@ -121,6 +125,7 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
         solveConjugateGradient(pattern.matrix, *workspace.factorization, -gradient, budget, step);
       result.conjugateGradientIterations += solve.iterations;
       iterativeStep = solve.converged && gradient.dot(step) < 0.0;
+      solveError = solve.errorEstimate;
       workspace.lastStepSolves = solve.iterations + 1;
       workspace.solvesSinceFactorization += workspace.lastStepSolves;
       ++workspace.stepsSinceFactorization;
@@ -131,7 +136,8 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
       {
         energy = evaluateObjective(target, V, dofs, &gradient, TangentKind::Exact, &pattern);
       }
-      result.projectedIterations += factorizeTangent(target, V, workspace) ? 1 : 0;
+      projected = factorizeTangent(target, V, workspace);
+      result.projectedIterations += projected ? 1 : 0;
       tangentAtV = false; // the factorization may have replaced it by the projected one
       ++result.factorizations;
       workspace.stepsSinceFactorization = 1;
@@ -156,7 +162,16 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     // A Newton step below tolerance leaves an error of its square. A full step that would end
     // the solve needs no gradient at its end, unless the noise-level rule has to look at it;
     // any other full step brings the tangent along for the next step.
-    const bool wouldConverge = stepNorm < options.stepTolerance;
+    const double constant = workspace.convergenceConstant;
+    if (std::isfinite(lastExactStep) && lastExactStep > 0.0)
+    {
+      const double ratio = stepNorm / (lastExactStep * lastExactStep);
+      workspace.convergenceConstant = std::isnan(constant) ? ratio : std::max(constant, ratio);
+    }
+    const bool predictedConverged = options.predictConvergence && !projected &&
+      std::isfinite(workspace.convergenceConstant) &&
+      workspace.convergenceConstant * stepNorm * stepNorm + solveError < 0.5 * options.stepTolerance;
+    const bool wouldConverge = stepNorm < options.stepTolerance || predictedConverged;
     double alpha = 1.0;
     double trialEnergy = energy;
     bool accepted = false;
@@ -205,7 +220,9 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     }
     V.swap(trial);
     energy = trialEnergy;
-    if (wouldConverge)
+    lastExactStep = halving == 0 && !projected ? stepNorm : std::numeric_limits<double>::quiet_NaN();
+    // A shortened step leaves more than the predicted error: only a small one ends the solve.
+    if (stepNorm < options.stepTolerance || (wouldConverge && halving == 0))
     {
       result.status = NewtonStatus::Converged;
       break;

@@ -22,6 +22,7 @@
 #include "SparseCholesky.h"
 
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -44,6 +45,11 @@ struct NewtonOptions
   /// The cost of a factorization in solves with it (7-9 measured with Eigen's simplicial LDL^T
   /// from 100 to 20k unknowns), for the choice of when to refactorize.
   double factorizationCost = 8.0;
+  /// Also stop after a full step on the exact tangent whose predicted remaining error is below
+  /// half the step tolerance: the quadratic convergence constant seen (workspace) times the
+  /// step's square, plus the iterative solve's error estimate. This saves the confirming step
+  /// (an assembly and a solve) that a step just above the tolerance otherwise needs.
+  bool predictConvergence = true;
 };
 
 /// How a solve ended.
@@ -86,6 +92,10 @@ struct NewtonWorkspace
   int stepsSinceFactorization = 0;
   int solvesSinceFactorization = 0;
   int lastStepSolves = 0;
+  /// The largest ratio s_k+1 / s_k^2 of consecutive Newton steps after a full exact step s_k
+  /// (NaN before any): the constant of quadratic convergence, kept across solves. Callers that
+  /// drop the factorization for determinism reset it too.
+  double convergenceConstant = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Prepares a workspace for cells on vertexCount vertices with the dofs fixedDofs held.

@@ -51,7 +51,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--reference", type=int, nargs=2, metavar=("A", "B"), default=(-1, -1),
                         help="point ids of the translation and rotation references (-1 = automatic)")
     parser.add_argument("--tolerance", type=float, default=1e-6,
-                        help="Newton step tolerance relative to the bounding-box diagonal (default 1e-6)")
+                        help="Newton tolerance (on the step, or on the error predicted after it) relative to the bounding-box diagonal (default 1e-6)")
     parser.add_argument("--png", metavar="DIR",
                         help="also draw every frame (cells coloured by --color-by, one colour range for "
                         "the whole sequence) and a contact sheet into DIR")

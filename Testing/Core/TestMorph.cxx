@@ -464,3 +464,44 @@ TEST_CASE("close frames start near their solution and share factorizations", "[m
     CHECK(work.factorizations < 0.2 * solved);
   }
 }
+
+TEST_CASE("a solve stopped on a predicted error is within the tolerance and saves steps", "[morph][bar]")
+{
+  // With 31 frames the warm start is a little above the tolerance: one Newton step gets there,
+  // and the quadratic convergence seen so far tells so without the confirming step.
+  for (const CellKind kind : { CellKind::Triangles, CellKind::Quads, CellKind::Mixed })
+  {
+    const MeshPair pair = bentBar(48, 6, kind);
+    MorphOptions options;
+    options.numberOfTimeSteps = 31;
+    int steps[2] = { 0, 0 };
+    for (const bool predict : { false, true })
+    {
+      options.predictConvergence = predict;
+      Morph morph = makeMorph(pair, options);
+      for (const Frame& frame : allFrames(morph))
+      {
+        REQUIRE(frame.converged);
+        steps[predict] += frame.work.iterations;
+      }
+      // Each frame solved on without prediction to a hundredth of the tolerance moves less
+      // than the tolerance.
+      NewtonOptions exact;
+      exact.stepTolerance = 0.01 * morph.stepTolerance;
+      exact.predictConvergence = false;
+      for (int k = 1; k + 1 < options.numberOfTimeSteps; ++k)
+      {
+        const StrainField strain =
+          interpolateStrains(options.interpolation, morph.targetStrain, stepTime(morph, k));
+        const StrainTarget target{ &morph.geometry, &strain, shearWeight(options.interpolation),
+          &morph.minimumCornerArea };
+        Points refined = morph.steps[k]->local;
+        REQUIRE(solveNewton(target, exact, morph.workspace, refined).status == NewtonStatus::Converged);
+        INFO(pair.name << " frame " << k << (predict ? " with" : " without") << " prediction");
+        CHECK((refined - morph.steps[k]->local).norm() < morph.stepTolerance);
+      }
+    }
+    INFO(pair.name << ": " << steps[1] << " Newton steps with prediction, " << steps[0] << " without");
+    CHECK(steps[1] < 0.85 * steps[0]);
+  }
+}
