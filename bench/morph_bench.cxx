@@ -102,8 +102,7 @@ void run(int nx, int ny, int frames)
 
   // One full Newton step on the same mesh: assembly, factorization, solve.
   const StrainField strain = interpolateStrains(options.interpolation, morph.targetStrain, 0.5);
-  const StrainTarget problem{ &morph.geometry, &strain, shearWeight(options.interpolation),
-    &morph.minimumCornerArea };
+  const StrainTarget problem = frameObjective(morph, strain);
   const Points& middle = morph.steps[frames / 2]->local; // solved above
   Eigen::VectorXd gradient;
   const auto stepStart = Clock::now();
@@ -140,8 +139,7 @@ void run(int nx, int ny, int frames)
   {
     const StrainField frameStrain =
       interpolateStrains(options.interpolation, morph.targetStrain, stepTime(morph, k));
-    const StrainTarget frameProblem{ &morph.geometry, &frameStrain,
-      shearWeight(options.interpolation), &morph.minimumCornerArea };
+    const StrainTarget frameProblem = frameObjective(morph, frameStrain);
     Points refined = morph.steps[k]->local;
     solveNewton(frameProblem, exact, morph.workspace, refined);
     largestError = std::max(largestError, (refined - morph.steps[k]->local).norm());

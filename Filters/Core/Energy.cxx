@@ -2,6 +2,9 @@
 
 #include "SymmetricEigen.h"
 
+#include <cmath>
+#include <limits>
+
 namespace strainmorph
 {
 namespace
@@ -62,6 +65,90 @@ void elementTerms(const StrainTarget& target, const Points& V, Eigen::Index c, b
   }
 }
 
+/// The barrier of a cell's corners (see Energy.h), added to its terms when any corner is in the
+/// barrier zone; energy only when tangent is null. Returns false when a corner is at or below
+/// its minimum (the barrier is infinite there).
+template <int N>
+bool addCornerBarrier(const StrainTarget& target, const Points& V, Eigen::Index c,
+  double& energy, Eigen::Matrix<double, 2 * N, 1>* gradient,
+  Eigen::Matrix<double, 2 * N, 2 * N>* tangent)
+{
+  if (target.barrierActivation <= 1.0 || !target.minimumCornerArea)
+  {
+    return true;
+  }
+  const ReferenceGeometry& geometry = *target.geometry;
+  const double minimum = (*target.minimumCornerArea)(c);
+  const double zone = (target.barrierActivation - 1.0) * minimum;
+  double cellArea = -1.0; // the reference area, summed once a corner is in the zone
+  for (int k = 0; k < N; ++k)
+  {
+    // Corner area a = (q - p) x (r - p) of corner p with next vertex q and previous vertex r.
+    const int ids[3] = { k, (k + 1) % N, (k + N - 1) % N };
+    const Eigen::Vector2d p = V.row(geometry.cells(c, ids[0]));
+    const Eigen::Vector2d u = V.row(geometry.cells(c, ids[1])).transpose() - p;
+    const Eigen::Vector2d v = V.row(geometry.cells(c, ids[2])).transpose() - p;
+    const double a = u(0) * v(1) - u(1) * v(0);
+    const double d = (a - minimum) / zone;
+    if (d >= 1.0)
+    {
+      continue;
+    }
+    if (d <= 0.0)
+    {
+      return false;
+    }
+    if (cellArea < 0.0)
+    {
+      cellArea = 0.0;
+      for (int p = geometry.firstPoint[c]; p < geometry.firstPoint[c + 1]; ++p)
+      {
+        cellArea += geometry.points[p].weight;
+      }
+    }
+    const double log = std::log(d);
+    energy += -cellArea * (d - 1.0) * (d - 1.0) * log;
+    if (!gradient)
+    {
+      continue;
+    }
+    const double first = -cellArea * (2.0 * (d - 1.0) * log + (d - 1.0) * (d - 1.0) / d) / zone;
+    // da/d(q, r); d(p) is minus their sum.
+    const Eigen::Vector2d dq(v(1), -v(0)), dr(-u(1), u(0));
+    Eigen::Matrix<double, 6, 1> da;
+    da << -(dq + dr), dq, dr;
+    for (int i = 0; i < 3; ++i)
+    {
+      gradient->template segment<2>(2 * ids[i]) += first * da.segment<2>(2 * i);
+    }
+    if (!tangent)
+    {
+      continue;
+    }
+    const double second = -cellArea *
+      (2.0 * log + 4.0 * (d - 1.0) / d - (d - 1.0) * (d - 1.0) / (d * d)) / (zone * zone);
+    // a is bilinear in u = q - p and v = r - p: d2a/du dv = [[0, 1], [-1, 0]].
+    Eigen::Matrix2d J;
+    J << 0.0, 1.0, -1.0, 0.0;
+    Eigen::Matrix<double, 6, 6> d2a = Eigen::Matrix<double, 6, 6>::Zero();
+    d2a.block<2, 2>(2, 4) = J;
+    d2a.block<2, 2>(4, 2) = J.transpose();
+    d2a.block<2, 2>(0, 2) = -J.transpose();
+    d2a.block<2, 2>(2, 0) = -J;
+    d2a.block<2, 2>(0, 4) = -J;
+    d2a.block<2, 2>(4, 0) = -J.transpose();
+    const Eigen::Matrix<double, 6, 6> local = second * da * da.transpose() + first * d2a;
+    for (int i = 0; i < 3; ++i)
+    {
+      for (int j = 0; j < 3; ++j)
+      {
+        tangent->template block<2, 2>(2 * ids[i], 2 * ids[j]) += local.block<2, 2>(2 * i, 2 * j);
+      }
+    }
+  }
+  return true;
+}
+
 template <int N>
 void projectToPositiveSemidefinite(Eigen::Matrix<double, 2 * N, 2 * N>& matrix)
 {
@@ -88,7 +175,10 @@ double cellEnergy(const StrainTarget& target, const Points& V, Eigen::Index c)
       target.strain->row(p).transpose();
     energy += 0.5 * q.weight * (r(0) * r(0) + r(1) * r(1) + target.shearWeight * r(2) * r(2));
   }
-  return energy;
+  const bool clear = cellSize(geometry.cells, c) == 3
+    ? addCornerBarrier<3>(target, V, c, energy, nullptr, nullptr)
+    : addCornerBarrier<4>(target, V, c, energy, nullptr, nullptr);
+  return clear ? energy : std::numeric_limits<double>::infinity();
 }
 
 template <int N>
@@ -97,6 +187,11 @@ double accumulateCell(const StrainTarget& target, const Points& V, const DofMap&
 {
   ElementTerms<N> terms;
   elementTerms<N>(target, V, c, kind != TangentKind::None, terms);
+  if (!addCornerBarrier<N>(target, V, c, terms.energy, &terms.gradient,
+        kind != TangentKind::None ? &terms.tangent : nullptr))
+  {
+    return std::numeric_limits<double>::infinity();
+  }
   const Cells& cells = target.geometry->cells;
   if (gradient)
   {

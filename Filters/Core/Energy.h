@@ -5,6 +5,15 @@
  * W(V) = 1/2 sum_q w_q [ (ex' - ex)^2 + (ey' - ey)^2 + s (gxy' - gxy)^2 ], summed over the
  * quadrature points q of the reference geometry, with e' the strain of positions V and e the
  * target. s is the shear weight (1 in the paper).
+ *
+ * W cannot see a mirrored cell (it has the same strain), so where the interpolated strains are
+ * incompatible the minimizer may want to fold a cell through zero area; the solver forbids that
+ * (corner areas stay above a minimum a_min). Against that bound alone Newton crawls: every step
+ * is cut short by the cell it would invert. A barrier makes the bound smooth: each corner area a
+ * below barrierActivation * a_min adds A_c * phi(d), with A_c the cell's reference area,
+ * d = (a - a_min) / ((barrierActivation - 1) a_min) in (0, 1) and phi(d) = -(d - 1)^2 ln d (zero
+ * with its first two derivatives at d = 1, infinite at d = 0; the clamped barrier of incremental
+ * potential contact). Cells clear of the zone are unaffected: there the objective is W exactly.
  */
 #ifndef strainmorph_Energy_h
 #define strainmorph_Energy_h
@@ -25,8 +34,12 @@ struct StrainTarget
   const StrainField* strain = nullptr;
   /// Weight of the squared shear error (see shearWeight()).
   double shearWeight = 1.0;
-  /// Per cell (#C), the smallest corner area a configuration may give it; null means 0.
+  /// Per cell (#C), the smallest corner area a configuration may give it; null means 0 (and
+  /// no barrier).
   const Eigen::VectorXd* minimumCornerArea = nullptr;
+  /// Corner areas below this many times their minimum feel the barrier (see above); 0 turns
+  /// the barrier off.
+  double barrierActivation = 0.0;
 };
 
 /// Which tangent matrix evaluateObjective assembles.
@@ -40,9 +53,10 @@ enum class TangentKind
   Projected
 };
 
-/// Evaluates W at positions V (#V by 2). When gradient is given, it is resized to dofs.freeCount
-/// and receives dW/dV over the free dofs. When kind is not None, pattern->matrix receives the
-/// lower triangle of the tangent over the free dofs. Returns W.
+/// Evaluates W (with the barrier, when active) at positions V (#V by 2). When gradient is
+/// given, it is resized to dofs.freeCount and receives dW/dV over the free dofs. When kind is
+/// not None, pattern->matrix receives the lower triangle of the tangent over the free dofs.
+/// Returns W, infinite when a corner area is at or below its minimum with the barrier on.
 double evaluateObjective(const StrainTarget& target, const Points& V, const DofMap& dofs,
   Eigen::VectorXd* gradient, TangentKind kind = TangentKind::None,
   TangentPattern* pattern = nullptr);

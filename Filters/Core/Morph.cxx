@@ -13,6 +13,8 @@ namespace
 constexpr int maximumBisections = 6;
 /// No frame may shrink a cell's corner below this fraction of its smaller endpoint one.
 constexpr double minimumCornerAreaFraction = 1e-4;
+/// Corners below this many times that minimum feel the barrier.
+constexpr double barrierActivation = 100.0;
 
 Status checkOptions(const MorphOptions& options)
 {
@@ -137,8 +139,7 @@ FrameSolution solveAt(Morph& morph, const History& history, double t)
   solution.time = t;
   solution.local = warmStart(morph, history, t);
   const StrainField strain = interpolateStrains(morph.options.interpolation, morph.targetStrain, t);
-  const StrainTarget target{ &morph.geometry, &strain, shearWeight(morph.options.interpolation),
-    &morph.minimumCornerArea };
+  const StrainTarget target = frameObjective(morph, strain);
   NewtonOptions newton;
   newton.stepTolerance = morph.stepTolerance;
   newton.maximumIterations = morph.options.maximumIterations;
@@ -389,6 +390,12 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
   morph.steps[0] = FrameSolution{ 0.0, sourceLocal, {}, 0.0, 0.0, true };
   morph.steps[last] = FrameSolution{ 1.0, targetLocal, {}, 0.0, 0.0, true };
   return Status::success();
+}
+
+StrainTarget frameObjective(const Morph& morph, const StrainField& strain)
+{
+  return { &morph.geometry, &strain, shearWeight(morph.options.interpolation),
+    &morph.minimumCornerArea, barrierActivation };
 }
 
 double stepTime(const Morph& morph, int step)

@@ -156,6 +156,10 @@ struct Morph
 Status createMorph(const Points& source, const Points& target, const Cells& cells,
   const MorphOptions& options, Morph& morph);
 
+/// The objective a frame minimizes, strain is its target strain field (#Q by 3; it must outlive
+/// the result): W with the barrier that keeps corner areas off their minimum (Energy.h).
+StrainTarget frameObjective(const Morph& morph, const StrainField& strain);
+
 /// Time of step k, k / (numberOfTimeSteps - 1).
 double stepTime(const Morph& morph, int step);
 

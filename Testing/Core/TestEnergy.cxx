@@ -7,6 +7,7 @@
 
 #include "SymmetricEigen.h"
 
+#include <cmath>
 #include <random>
 
 using namespace strainmorph;
@@ -53,6 +54,38 @@ Eigen::MatrixXd denseTangent(const TangentPattern& pattern)
 }
 } // namespace
 
+namespace
+{
+/// The gradient and exact tangent of target at V against central differences of step h.
+void checkAgainstCentralDifferences(
+  const StrainTarget& target, const Points& V, const DofMap& dofs, TangentPattern& pattern, double h)
+{
+  Eigen::VectorXd gradient;
+  evaluateObjective(target, V, dofs, &gradient, TangentKind::Exact, &pattern);
+  const Eigen::MatrixXd tangent = denseTangent(pattern);
+  Eigen::VectorXd fdGradient(dofs.freeCount);
+  Eigen::MatrixXd fdTangent(dofs.freeCount, dofs.freeCount);
+  for (size_t d = 0; d < dofs.reduced.size(); ++d)
+  {
+    const int r = dofs.reduced[d];
+    if (r < 0)
+    {
+      continue;
+    }
+    Points plus = V, minus = V;
+    plus.data()[d] += h;
+    minus.data()[d] -= h;
+    Eigen::VectorXd gPlus, gMinus;
+    const double wPlus = evaluateObjective(target, plus, dofs, &gPlus);
+    const double wMinus = evaluateObjective(target, minus, dofs, &gMinus);
+    fdGradient(r) = (wPlus - wMinus) / (2.0 * h);
+    fdTangent.col(r) = (gPlus - gMinus) / (2.0 * h);
+  }
+  CHECK((gradient - fdGradient).norm() <= 1e-6 * gradient.norm());
+  CHECK((tangent - fdTangent).norm() <= 1e-6 * tangent.norm());
+}
+} // namespace
+
 TEST_CASE("gradient and exact tangent match central differences on many meshes", "[energy]")
 {
   std::mt19937 random(11);
@@ -66,33 +99,47 @@ TEST_CASE("gradient and exact tangent match central differences on many meshes",
         const StrainTarget target{ &problem.geometry, &problem.strain, shear };
         const DofMap dofs = makeDofMap(problem.V.rows(), { 0, 1, 3 });
         TangentPattern pattern = analyseTangentPattern(grid.cells, dofs);
-        Eigen::VectorXd gradient;
-        evaluateObjective(target, problem.V, dofs, &gradient, TangentKind::Exact, &pattern);
-        const Eigen::MatrixXd tangent = denseTangent(pattern);
-
-        const double h = 1e-6 * scale;
-        Eigen::VectorXd fdGradient(dofs.freeCount);
-        Eigen::MatrixXd fdTangent(dofs.freeCount, dofs.freeCount);
-        for (size_t d = 0; d < dofs.reduced.size(); ++d)
-        {
-          const int r = dofs.reduced[d];
-          if (r < 0)
-          {
-            continue;
-          }
-          Points plus = problem.V, minus = problem.V;
-          plus.data()[d] += h;
-          minus.data()[d] -= h;
-          Eigen::VectorXd gPlus, gMinus;
-          const double wPlus = evaluateObjective(target, plus, dofs, &gPlus);
-          const double wMinus = evaluateObjective(target, minus, dofs, &gMinus);
-          fdGradient(r) = (wPlus - wMinus) / (2.0 * h);
-          fdTangent.col(r) = (gPlus - gMinus) / (2.0 * h);
-        }
         INFO("cells " << grid.cells.rows() << ", scale " << scale << ", shear weight " << shear);
-        CHECK((gradient - fdGradient).norm() <= 1e-6 * gradient.norm());
-        CHECK((tangent - fdTangent).norm() <= 1e-6 * tangent.norm());
+        checkAgainstCentralDifferences(target, problem.V, dofs, pattern, 1e-6 * scale);
       }
+    }
+  }
+}
+
+TEST_CASE("the corner-area barrier: smooth, infinite at the bound, absent clear of it", "[energy]")
+{
+  std::mt19937 random(13);
+  for (const Grid& grid : sampleGrids())
+  {
+    for (const double scale : { 1e-2, 1.0, 50.0 })
+    {
+      Problem problem = randomProblem(grid, scale, random);
+      const DofMap dofs = makeDofMap(problem.V.rows(), { 0, 1, 3 });
+      TangentPattern pattern = analyseTangentPattern(grid.cells, dofs);
+      Eigen::VectorXd currentCorners(grid.cells.rows());
+      for (Eigen::Index c = 0; c < grid.cells.rows(); ++c)
+      {
+        currentCorners(c) = minCornerArea(problem.V, grid.cells, c);
+      }
+      INFO("cells " << grid.cells.rows() << ", scale " << scale);
+      // Bounds at half the current smallest corners: every cell's smallest corner, and some
+      // of its others, inside the barrier zone.
+      const Eigen::VectorXd near = 0.5 * currentCorners;
+      const StrainTarget plain{ &problem.geometry, &problem.strain, 1.0 };
+      const StrainTarget barrier{ &problem.geometry, &problem.strain, 1.0, &near, 10.0 };
+      CHECK(evaluateObjective(barrier, problem.V, dofs, nullptr) >
+        evaluateObjective(plain, problem.V, dofs, nullptr));
+      checkAgainstCentralDifferences(barrier, problem.V, dofs, pattern, 1e-6 * scale);
+      // Bounds at the current corners: infinite.
+      const StrainTarget atBound{ &problem.geometry, &problem.strain, 1.0, &currentCorners, 10.0 };
+      CHECK(std::isinf(evaluateObjective(atBound, problem.V, dofs, nullptr)));
+      // Bounds far below: W exactly, with its gradient.
+      const Eigen::VectorXd far = 1e-3 * currentCorners;
+      const StrainTarget clear{ &problem.geometry, &problem.strain, 1.0, &far, 10.0 };
+      Eigen::VectorXd plainGradient, clearGradient;
+      CHECK(evaluateObjective(clear, problem.V, dofs, &clearGradient) ==
+        evaluateObjective(plain, problem.V, dofs, &plainGradient));
+      CHECK(clearGradient == plainGradient);
     }
   }
 }

@@ -493,8 +493,7 @@ TEST_CASE("a solve stopped on a predicted error is within the tolerance and save
       {
         const StrainField strain =
           interpolateStrains(options.interpolation, morph.targetStrain, stepTime(morph, k));
-        const StrainTarget target{ &morph.geometry, &strain, shearWeight(options.interpolation),
-          &morph.minimumCornerArea };
+        const StrainTarget target = frameObjective(morph, strain);
         Points refined = morph.steps[k]->local;
         REQUIRE(solveNewton(target, exact, morph.workspace, refined).status == NewtonStatus::Converged);
         INFO(pair.name << " frame " << k << (predict ? " with" : " without") << " prediction");

@@ -162,9 +162,10 @@ def test_finer_requested_densities_are_reached(data, a, b, fraction):
 
 
 def test_frames_the_source_side_cannot_reach_are_reached_from_the_target(data):
-    """A -> D: continued from the source alone, the frames from t = 0.5 on stop at a cell they may
-    not invert, with W up to 18; reached from the target side too, every frame stays within 0.1
-    of its strain target (W) and the unconverged ones are the better of the two."""
+    """A -> D: every frame stays within 0.1 of its strain target (W). Continued from the source
+    alone against the bare corner-area bound, the frames from t = 0.5 on stopped at a cell they
+    may not invert, with W up to 18; the continuation back from the target (the better of the
+    two kept) and now the corner-area barrier each bring them there."""
     _, _, source_mesh, target_mesh = mesh_pair(data, "A", "D")
     alg = morph(source_mesh, target_mesh, frames=11)
     residuals = []
@@ -189,18 +190,17 @@ def test_subdivided_meshes_morph_without_inverting(data):
         assert (((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0]) > 0).all(), t
 
 
-@pytest.mark.parametrize("a,b,converges", [("O", "D", True), ("P", "O", False), ("C", "S", False),
-                                            ("A", "B", False), ("O", "C", False)])
-def test_letter_meshes_morph_without_inverting(data, a, b, converges):
-    """Every frame keeps every cell valid; on the better-shaped O -> D meshes every frame also
-    converges (on meshes with sliver triangles some frames stop at the best valid shape)."""
+@pytest.mark.parametrize("a,b", [("O", "D"), ("P", "O"), ("C", "S"), ("A", "B"), ("O", "C"),
+                                 ("A", "P"), ("Z", "A")])
+def test_letter_meshes_morph_without_inverting(data, a, b):
+    """Every frame keeps every cell valid and converges. Without the corner-area barrier all but
+    O -> D had frames that ran into a cell they may not fold and stopped unconverged."""
     _, _, source_mesh, target_mesh = mesh_pair(data, a, b)
     alg = morph(source_mesh, target_mesh, frames=11)
     for t in time_steps(alg):
         alg.UpdateTimeStep(t)
         frame = alg.GetOutput()
-        if converges:
-            assert frame.GetFieldData().GetArray("Converged").GetValue(0) == 1
+        assert frame.GetFieldData().GetArray("Converged").GetValue(0) == 1, t
         xy = vtk_to_numpy(frame.GetPoints().GetData())[:, :2]
         tri = triangles_of(source_mesh)
         p, q, r = xy[tri[:, 0]], xy[tri[:, 1]], xy[tri[:, 2]]
