@@ -21,11 +21,12 @@
  *   (quadrature mean over a quadrilateral), in rigid-normalized axes where A -> B lies along +x;
  * - point `Displacement`: frame position minus source position, in world axes;
  * - the source's point and cell arrays, passed through;
- * - field `Time`, `NewtonIterations`, `Residual` (W of Eq. 4), `Converged`,
+ * - field `Time`, `NewtonIterations`, `Factorizations`, `ConjugateGradientIterations`,
+ *   `Residual` (W of Eq. 4, plus the corner-area barrier where active), `Converged`,
  *   `ReferencePointIds` (A, B as used).
  *
- * The Modified interpolation (Eq. 3, the default) depends on the A -> B axis; PrincipalStretch
- * does not.
+ * The Modified interpolation (Eq. 3) depends on the A -> B axis; PrincipalStretch (the
+ * default) does not.
  */
 
 #ifndef vtkStrainInterpolationMorph_h
