@@ -13,8 +13,9 @@ namespace
 constexpr int maximumBisections = 6;
 /// No frame may shrink a cell's corner below this fraction of its smaller endpoint one.
 constexpr double minimumCornerAreaFraction = 1e-4;
-/// Corners below this many times that minimum feel the barrier.
-constexpr double barrierActivation = 100.0;
+/// Corners below this many times that minimum (a tenth of the smaller endpoint corner) feel the
+/// barrier: 100 left 17 of the 1,624 frames of the 56 letter pairs unconverged, 1,000 leaves 3.
+constexpr double barrierActivation = 1000.0;
 
 Status checkOptions(const MorphOptions& options)
 {
