@@ -906,7 +906,7 @@ int raiseSmallestAngles(Points& V, const Points& other, double minimumArea,
   Eigen::Vector2d unit[directions];
   for (int d = 0; d < directions; ++d)
   {
-    unit[d] = Eigen::Vector2d(std::cos(2.0 * M_PI * d / directions), std::sin(2.0 * M_PI * d / directions));
+    unit[d] = Eigen::Vector2d(std::cos(2.0 * pi * d / directions), std::sin(2.0 * pi * d / directions));
   }
   // The star's smallest angle sine with vertex v at p, or -1 when a triangle is too small or
   // changes its area share by more than allowedChange; evaluation stops (returning a value not

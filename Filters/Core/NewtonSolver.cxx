@@ -159,15 +159,17 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     // quadratically converging step does).
     const double slack = 64.0 * std::numeric_limits<double>::epsilon() * std::abs(energy);
     const double slope = gradient.dot(step);
-    // A Newton step below tolerance leaves an error of its square. A full step that would end
-    // the solve needs no gradient at its end, unless the noise-level rule has to look at it;
-    // any other full step brings the tangent along for the next step.
-    const double constant = workspace.convergenceConstant;
-    if (std::isfinite(lastExactStep) && lastExactStep > 0.0)
+    // Two Newton steps in a row measure the quadratic convergence constant.
+    if (std::isfinite(lastExactStep) && lastExactStep > 0.0 && !projected)
     {
       const double ratio = stepNorm / (lastExactStep * lastExactStep);
+      const double constant = workspace.convergenceConstant;
       workspace.convergenceConstant = std::isnan(constant) ? ratio : std::max(constant, ratio);
     }
+    // A Newton step below tolerance leaves an error of its square; so does one whose square,
+    // times that constant, is well below it. A full step that would end the solve needs no
+    // gradient at its end, unless the noise-level rule has to look at it; any other full step
+    // brings the tangent along for the next step.
     const bool predictedConverged = options.predictConvergence && !projected &&
       std::isfinite(workspace.convergenceConstant) &&
       workspace.convergenceConstant * stepNorm * stepNorm + solveError < 0.5 * options.stepTolerance;

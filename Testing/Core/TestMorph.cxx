@@ -172,12 +172,16 @@ TEST_CASE("a strong shear in three frames converges by refining the time step", 
     options.interpolation = mode;
     options.numberOfTimeSteps = 3;
     options.reference = { 0, 6 };
+    // W's zero is checked far below what the default tolerance promises (a stop on the error
+    // predicted after a step leaves W near 1e-16 there): the solver is tightened, not the check.
+    options.tolerance = 1e-9;
     Morph morph = makeMorph({ "shear", grid.points, target, grid.cells }, options);
     const Frame middle = morphFrame(morph, 0.5);
     INFO("mode " << static_cast<int>(mode));
     CHECK(middle.converged);
     CHECK(middle.invalidCells == 0);
     // Every interpolated strain here is uniform, hence compatible: W reaches zero.
+    INFO("W " << middle.residual);
     CHECK(middle.residual < 1e-16);
     const StrainVector expected = interpolateStrain(
       mode, greenLagrangeStrain(shear), 0.5);
