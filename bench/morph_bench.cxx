@@ -129,20 +129,13 @@ void run(int nx, int ny, int frames)
   const double newtonStep = assembly + factorization + solve;
 
   // The true error of the frames (the solver may stop on a predicted one): each solved frame,
-  // or 5 of them on large meshes, solved on to a hundredth of the tolerance without prediction.
-  NewtonOptions exact;
-  exact.stepTolerance = 0.01 * morph.stepTolerance;
-  exact.predictConvergence = false;
+  // or 5 of them on large meshes.
   double largestError = 0.0;
   const int checkEvery = source.rows() <= 20000 ? 1 : std::max(1, (frames - 1) / 4);
   for (int k = 1; k + 1 < frames; k += checkEvery)
   {
-    const StrainField frameStrain =
-      interpolateStrains(options.interpolation, morph.targetStrain, stepTime(morph, k));
-    const StrainTarget frameProblem = frameObjective(morph, frameStrain);
-    Points refined = morph.steps[k]->local;
-    solveNewton(frameProblem, exact, morph.workspace, refined);
-    largestError = std::max(largestError, (refined - morph.steps[k]->local).norm());
+    const double error = stepError(morph, k); // NaN (kept) when the solve fails
+    largestError = std::isnan(error) ? error : std::max(largestError, error);
   }
   // Peak memory of the strain-field morph (before the baseline below adds its own), and per
   // vertex beyond the process at start and the frames it keeps (#V x 2 doubles each). The peak

@@ -399,6 +399,25 @@ StrainTarget frameObjective(const Morph& morph, const StrainField& strain)
     &morph.minimumCornerArea, barrierActivation };
 }
 
+double stepError(Morph& morph, int k)
+{
+  if (k <= 0 || k + 1 >= morph.options.numberOfTimeSteps || !morph.steps[k])
+  {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  const StrainField strain =
+    interpolateStrains(morph.options.interpolation, morph.targetStrain, stepTime(morph, k));
+  NewtonOptions exact;
+  exact.stepTolerance = 0.01 * morph.stepTolerance;
+  exact.maximumIterations = morph.options.maximumIterations;
+  exact.predictConvergence = false;
+  Points refined = morph.steps[k]->local;
+  const NewtonResult result = solveNewton(frameObjective(morph, strain), exact, morph.workspace, refined);
+  morph.lastSolvedTime = std::numeric_limits<double>::quiet_NaN();
+  return result.status == NewtonStatus::Converged ? (refined - morph.steps[k]->local).norm()
+                                                  : std::numeric_limits<double>::quiet_NaN();
+}
+
 double stepTime(const Morph& morph, int step)
 {
   return static_cast<double>(step) / (morph.options.numberOfTimeSteps - 1);

@@ -160,6 +160,12 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
 /// the result): W with the barrier that keeps corner areas off their minimum (Energy.h).
 StrainTarget frameObjective(const Morph& morph, const StrainField& strain);
 
+/// The true error of solved step k (0 < k < numberOfTimeSteps - 1): how far its positions move
+/// when Newton goes on, without predicted stops, to a hundredth of the tolerance (a length, in
+/// the Frobenius norm of the step tolerance); NaN when the step is not solved or that solve
+/// fails. The next frame solved then starts afresh, as after any solve out of order.
+double stepError(Morph& morph, int k);
+
 /// Time of step k, k / (numberOfTimeSteps - 1).
 double stepTime(const Morph& morph, int step);
 

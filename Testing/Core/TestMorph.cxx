@@ -490,18 +490,10 @@ TEST_CASE("a solve stopped on a predicted error is within the tolerance and save
       }
       // Each frame solved on without prediction to a hundredth of the tolerance moves less
       // than the tolerance.
-      NewtonOptions exact;
-      exact.stepTolerance = 0.01 * morph.stepTolerance;
-      exact.predictConvergence = false;
       for (int k = 1; k + 1 < options.numberOfTimeSteps; ++k)
       {
-        const StrainField strain =
-          interpolateStrains(options.interpolation, morph.targetStrain, stepTime(morph, k));
-        const StrainTarget target = frameObjective(morph, strain);
-        Points refined = morph.steps[k]->local;
-        REQUIRE(solveNewton(target, exact, morph.workspace, refined).status == NewtonStatus::Converged);
         INFO(pair.name << " frame " << k << (predict ? " with" : " without") << " prediction");
-        CHECK((refined - morph.steps[k]->local).norm() < morph.stepTolerance);
+        CHECK(stepError(morph, k) < morph.stepTolerance);
       }
     }
     INFO(pair.name << ": " << steps[1] << " Newton steps with prediction, " << steps[0] << " without");
