@@ -177,8 +177,7 @@ FrameSolution advance(Morph& morph, const History& history, double t, int subste
   const double start = history.latest().time;
   if (start != morph.lastSolvedTime)
   {
-    morph.workspace.factorizationValid = false;
-    morph.workspace.convergenceConstant = std::numeric_limits<double>::quiet_NaN();
+    forgetEarlierSolves(morph.workspace);
   }
   // Reserved up front: the history points into it.
   std::vector<FrameSolution> solved;

@@ -73,6 +73,12 @@ NewtonWorkspace makeNewtonWorkspace(
   return workspace;
 }
 
+void forgetEarlierSolves(NewtonWorkspace& workspace)
+{
+  workspace.factorizationValid = false;
+  workspace.convergenceConstant = std::numeric_limits<double>::quiet_NaN();
+}
+
 NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& options,
   NewtonWorkspace& workspace, Points& V)
 {

@@ -93,10 +93,13 @@ struct NewtonWorkspace
   int solvesSinceFactorization = 0;
   int lastStepSolves = 0;
   /// The largest ratio s_k+1 / s_k^2 of consecutive Newton steps after a full exact step s_k
-  /// (NaN before any): the constant of quadratic convergence, kept across solves. Callers that
-  /// drop the factorization for determinism reset it too.
+  /// (NaN before any): the constant of quadratic convergence, kept across solves.
   double convergenceConstant = std::numeric_limits<double>::quiet_NaN();
 };
+
+/// Forgets what earlier solves left in workspace (the kept factorization, the convergence
+/// constant), so that the next solve depends only on its own start.
+void forgetEarlierSolves(NewtonWorkspace& workspace);
 
 /// Prepares a workspace for cells on vertexCount vertices with the dofs fixedDofs held.
 NewtonWorkspace makeNewtonWorkspace(
