@@ -873,6 +873,153 @@ void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& t
   }
 }
 
+/// Moves the vertices not pinned of one mesh V, one at a time and a few sweeps over all, to the
+/// minimum over their star of the sum of q^12, q = (sum of squared edge lengths) / (4 sqrt(3)
+/// area) being a triangle's distortion from an equilateral one (1 for equilateral, infinite at
+/// zero area). Per vertex, q is convex (a convex quadratic over a positive affine function), and
+/// so is q^12: each star has one minimum, found by Newton steps backtracked to keep every
+/// triangle of the star above minimumArea. The high power makes the sum weigh the star's worst
+/// triangle most (on the sample stars and letters, q^12 left the smallest angles larger than q^2,
+/// q^4 or q^8 did). Unlike Laplacian smoothing, which can only average, this shapes each triangle
+/// in the mesh it is in, whatever the other mesh made of its neighbours. A move may not change a
+/// star triangle's share of the total area, against its share in the other mesh, by more than
+/// 10 times or than the star already does.
+void relaxDistortion(Points& V, const Points& other, double minimumArea,
+  const std::vector<Eigen::Vector3i>& triangles, const std::vector<char>& pinned, int sweeps)
+{
+  constexpr double equilateral = 6.928203230275509; // 4 sqrt(3)
+  constexpr double distortionPower = 12.0;            // the energy's q^12 below
+  constexpr double settledDistortion = 1.3;           // stars whose q are all below stay
+  // A move may change a triangle's share of the area by up to 10 times, or as much as it
+  // already did: the morph pays for such changes (without the bound, 761 times on Z -> B).
+  const double allowedShareChange = std::log(10.0);
+  constexpr int newtonSteps = 4;
+  constexpr int halvings = 12;
+  // Each incident triangle as the two other corners, in counter-clockwise order after v, and
+  // its area in the other mesh.
+  struct Corner
+  {
+    int a, b;
+    double otherArea;
+  };
+  std::vector<std::vector<Corner>> star(static_cast<size_t>(V.rows()));
+  double total = 0.0, otherTotal = 0.0;
+  for (const Eigen::Vector3i& tri : triangles)
+  {
+    const double otherArea = triangleArea(other, tri(0), tri(1), tri(2));
+    for (int k = 0; k < 3; ++k)
+    {
+      star[tri(k)].push_back({ tri((k + 1) % 3), tri((k + 2) % 3), otherArea });
+    }
+    total += triangleArea(V, tri(0), tri(1), tri(2));
+    otherTotal += otherArea;
+  }
+  // The other mesh's total area over that of V; interior moves keep both.
+  const double areaRatio = otherTotal / total;
+  // Star energy at p, with gradient, Hessian, largest q and largest |log| change of area share
+  // when asked; infinite once a triangle is too small or changes its share by more than
+  // allowedChange.
+  const auto energy = [&](int v, const Eigen::Vector2d& p, double allowedChange,
+                        Eigen::Vector2d* gradient, Eigen::Matrix2d* hessian, double* worst,
+                        double* shareChange) {
+    double sum = 0.0;
+    if (gradient)
+    {
+      gradient->setZero();
+      hessian->setZero();
+    }
+    for (const auto& [a, b, otherArea] : star[v])
+    {
+      const Eigen::Vector2d qa = V.row(a).transpose(), qb = V.row(b).transpose();
+      const double area = 0.5 * cross(qa - p, qb - p);
+      const double change = std::abs(std::log(area * areaRatio / std::max(otherArea, 1e-300)));
+      if (area <= minimumArea || change > allowedChange)
+      {
+        return std::numeric_limits<double>::infinity();
+      }
+      if (shareChange)
+      {
+        *shareChange = std::max(*shareChange, change);
+      }
+      const double lengths = (qa - p).squaredNorm() + (qb - p).squaredNorm() + (qa - qb).squaredNorm();
+      const double q = lengths / (equilateral * area);
+      if (worst)
+      {
+        *worst = std::max(*worst, q);
+      }
+      const double q5 = q * q * q * q * q;
+      sum += q5 * q5 * q * q;
+      if (gradient)
+      {
+        const Eigen::Vector2d dLengths = 2.0 * (2.0 * p - qa - qb);
+        const Eigen::Vector2d w = qa - qb;
+        const Eigen::Vector2d dArea(0.5 * w(1), -0.5 * w(0));
+        const Eigen::Vector2d dq = (dLengths * area - lengths * dArea) / (equilateral * area * area);
+        const Eigen::Matrix2d ddq =
+          (4.0 * Eigen::Matrix2d::Identity() * area * area -
+            (dLengths * dArea.transpose() + dArea * dLengths.transpose()) * area +
+            2.0 * lengths * dArea * dArea.transpose()) / (equilateral * area * area * area);
+        *gradient += distortionPower * q5 * q5 * q * dq;
+        *hessian += distortionPower * q5 * q5 * ((distortionPower - 1.0) * dq * dq.transpose() + q * ddq);
+      }
+    }
+    return sum;
+  };
+  for (int sweep = 0; sweep < sweeps; ++sweep)
+  {
+    for (int v = 0; v < V.rows(); ++v)
+    {
+      if (pinned[v] || star[v].empty())
+      {
+        continue;
+      }
+      Eigen::Vector2d p = V.row(v).transpose();
+      double worst = 0.0, shareChange = 0.0;
+      const double unbounded = std::numeric_limits<double>::infinity();
+      if (!std::isfinite(energy(v, p, unbounded, nullptr, nullptr, &worst, &shareChange)) ||
+        worst < settledDistortion)
+      {
+        continue;
+      }
+      const double allowedChange = std::max(shareChange, allowedShareChange);
+      for (int step = 0; step < newtonSteps; ++step)
+      {
+        Eigen::Vector2d gradient;
+        Eigen::Matrix2d hessian;
+        const double current = energy(v, p, allowedChange, &gradient, &hessian, nullptr, nullptr);
+        // The Hessian is positive semi-definite (q^2 is convex); solve it as a 2 x 2.
+        const double determinant = hessian(0, 0) * hessian(1, 1) - hessian(0, 1) * hessian(1, 0);
+        if (!(determinant > 0.0))
+        {
+          break;
+        }
+        const Eigen::Vector2d direction =
+          -Eigen::Vector2d(hessian(1, 1) * gradient(0) - hessian(0, 1) * gradient(1),
+            hessian(0, 0) * gradient(1) - hessian(1, 0) * gradient(0)) / determinant;
+        double alpha = 1.0;
+        int halved = 0;
+        double next = current;
+        while (halved < halvings &&
+          !((next = energy(v, p + alpha * direction, allowedChange, nullptr, nullptr, nullptr, nullptr)) < current))
+        {
+          alpha *= 0.5;
+          ++halved;
+        }
+        if (halved == halvings)
+        {
+          break;
+        }
+        p += alpha * direction;
+        if (current - next < 1e-3 * current)
+        {
+          break;
+        }
+      }
+      V.row(v) = p.transpose();
+    }
+  }
+}
+
 /// Moves the vertices not pinned of one mesh V, by a compass search from where they are, to
 /// raise the smallest angle of their star in that mesh, every triangle of the star kept above
 /// minimumArea; vertices whose star's smallest angle has a sine of goal or more stay. Laplacian
@@ -1335,6 +1482,100 @@ void overlayPatchPair(const Disk (&disks)[2], const Points (&embeddings)[2],
 /// there, mapped back, and repaired. New interior vertices are appended to positions (one
 /// array per shape, indexed by final id); triangles (final ids) to triangles. overlaid tells
 /// whether refinement failed and the patch pair was overlaid instead.
+/// Moves each vertex from fixedCount on of one mesh V that is a corner of a triangle at or
+/// below minimumArea to the centroid of its star's kernel (where every triangle of the star is
+/// above minimumArea), when that kernel is not empty; a few sweeps, since one vertex's move can
+/// open its neighbour's kernel. A move never makes a triangle invalid. Returns the vertices moved.
+int untangle(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& triangles, int fixedCount)
+{
+  constexpr int sweeps = 4;
+  std::vector<std::vector<std::pair<int, int>>> star(static_cast<size_t>(V.rows()));
+  for (const Eigen::Vector3i& tri : triangles)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      star[tri(k)].emplace_back(tri((k + 1) % 3), tri((k + 2) % 3));
+    }
+  }
+  int moved = 0;
+  for (int sweep = 0; sweep < sweeps; ++sweep)
+  {
+    int movedInSweep = 0;
+    for (int v = fixedCount; v < V.rows(); ++v)
+    {
+      const bool tangled = std::any_of(star[v].begin(), star[v].end(),
+        [&](const std::pair<int, int>& e) { return triangleArea(V, v, e.first, e.second) <= minimumArea; });
+      if (!tangled)
+      {
+        continue;
+      }
+      // The kernel: a box around the star clipped by each triangle's half-plane, left of its
+      // far edge a -> b by more than 2 minimumArea / |ab|.
+      Eigen::Vector2d low = V.row(v).transpose(), high = low;
+      for (const auto& [a, b] : star[v])
+      {
+        low = low.cwiseMin(V.row(a).transpose());
+        high = high.cwiseMax(V.row(a).transpose());
+      }
+      std::vector<Eigen::Vector2d> kernel = { low, { high(0), low(1) }, high, { low(0), high(1) } };
+      for (const auto& [a, b] : star[v])
+      {
+        const Eigen::Vector2d pa = V.row(a).transpose(), pb = V.row(b).transpose();
+        const Eigen::Vector2d edge = pb - pa;
+        const double margin = 2.0 * minimumArea / std::max(edge.norm(), 1e-300) * edge.norm();
+        const auto side = [&](const Eigen::Vector2d& p) { return cross(edge, p - pa) - margin; };
+        std::vector<Eigen::Vector2d> clipped;
+        for (size_t k = 0; k < kernel.size(); ++k)
+        {
+          const Eigen::Vector2d& p = kernel[k];
+          const Eigen::Vector2d& q = kernel[(k + 1) % kernel.size()];
+          const double sp = side(p), sq = side(q);
+          if (sp > 0.0)
+          {
+            clipped.push_back(p);
+          }
+          if ((sp > 0.0) != (sq > 0.0))
+          {
+            clipped.push_back(p + (q - p) * (sp / (sp - sq)));
+          }
+        }
+        kernel.swap(clipped);
+        if (kernel.size() < 3)
+        {
+          break;
+        }
+      }
+      double area = 0.0;
+      Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+      for (size_t k = 0; k + 2 < kernel.size(); ++k)
+      {
+        const double part = 0.5 * cross(kernel[k + 1] - kernel[0], kernel[k + 2] - kernel[0]);
+        area += part;
+        centroid += part * (kernel[0] + kernel[k + 1] + kernel[k + 2]) / 3.0;
+      }
+      if (kernel.size() < 3 || !(area > 0.0))
+      {
+        continue;
+      }
+      const Eigen::Vector2d old = V.row(v).transpose();
+      V.row(v) = (centroid / area).transpose();
+      if (std::any_of(star[v].begin(), star[v].end(),
+            [&](const std::pair<int, int>& e) { return triangleArea(V, v, e.first, e.second) <= minimumArea; }))
+      {
+        V.row(v) = old.transpose(); // the kernel's rounding
+        continue;
+      }
+      ++movedInSweep;
+    }
+    moved += movedInSweep;
+    if (movedInSweep == 0)
+    {
+      break;
+    }
+  }
+  return moved;
+}
+
 Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& options,
   const double (&areaScale)[2], std::vector<Eigen::Vector2d> (&positions)[2],
   std::vector<Eigen::Vector3i>& triangles, bool& overlaid)
@@ -1503,6 +1744,18 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
       ngonMesh.triangles.emplace_back(triangles.row(t).transpose());
     }
     flipPass(ngonMesh, {}, false);
+    // Interior points may leave their mean-value places: each shape's own stars untangled.
+    const int walkCount = static_cast<int>(walkLength);
+    if (untangle(ngonMesh.source, areaScale[0], ngonMesh.triangles, walkCount) +
+        untangle(ngonMesh.target, areaScale[1], ngonMesh.triangles, walkCount) > 0)
+    {
+      for (size_t k = walkLength; k < points.size(); ++k)
+      {
+        points[k].position[0] = ngonMesh.source.row(static_cast<Eigen::Index>(k)).transpose();
+        points[k].position[1] = ngonMesh.target.row(static_cast<Eigen::Index>(k)).transpose();
+      }
+      flipPass(ngonMesh, {}, false);
+    }
     invalid.clear();
     for (size_t t = 0; t < ngonMesh.triangles.size(); ++t)
     {
@@ -2034,8 +2287,8 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
       for (int pass = 0; pass < 4; ++pass)
       {
         flipPass(result, patchBorders, true);
-        smooth(result.source, areaScale[0], result.triangles, pinned);
-        smooth(result.target, areaScale[1], result.triangles, pinned);
+        relaxDistortion(result.source, result.target, areaScale[0], result.triangles, pinned, 4);
+        relaxDistortion(result.target, result.source, areaScale[1], result.triangles, pinned, 4);
         raiseSmallestAngles(
           result.source, result.target, areaScale[0], result.triangles, pinned, targetMinimumAngleSine);
         raiseSmallestAngles(

@@ -606,9 +606,10 @@ TEST_CASE("optimization raises the smallest angle of star-shaped and comb-shaped
 {
   // Sharper than 15 degrees is common between such different shapes within the point budget;
   // the optimization must never lose angle and must lift nearly all pairs well clear of slivers
-  // (Laplacian smoothing and flips alone left 2 degrees, and 8 degrees in under a third).
+  // (Laplacian smoothing and flips alone left 2 degrees, and 8 degrees in under a third; with a
+  // compass search on the angle too, 4.9 degrees, and 15 degrees in 12 of the 56 pairs).
   const auto shapes = sampleShapes();
-  int pairs = 0, clear = 0;
+  int pairs = 0, clear = 0, reached = 0;
   for (size_t i = 0; i < shapes.size(); ++i)
   {
     for (size_t j = 0; j < shapes.size(); ++j)
@@ -625,10 +626,12 @@ TEST_CASE("optimization raises the smallest angle of star-shaped and comb-shaped
       REQUIRE(buildIsomorphicMeshes(shapes[i].second, shapes[j].second, options, unoptimized).ok);
       const double smallest = std::min(optimized.sourceMinimumAngle, optimized.targetMinimumAngle);
       CHECK(smallest >= std::min(unoptimized.sourceMinimumAngle, unoptimized.targetMinimumAngle));
-      CHECK(smallest >= 5.0);
+      CHECK(smallest >= 6.0);
       ++pairs;
       clear += smallest >= 8.0 ? 1 : 0;
+      reached += smallest >= 15.0 ? 1 : 0;
     }
   }
-  CHECK(4 * clear >= 3 * pairs);
+  CHECK(10 * clear >= 9 * pairs);
+  CHECK(3 * reached >= pairs);
 }

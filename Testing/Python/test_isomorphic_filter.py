@@ -125,6 +125,17 @@ def test_overlaid_pairs_collapse_into_the_point_budget(data, a, b):
     assert source_mesh.GetNumberOfPoints() <= budget
 
 
+@pytest.mark.parametrize("a,b", [("B", "S"), ("D", "B"), ("P", "S"), ("Z", "A")])
+def test_untangled_pairs_stay_within_the_point_budget(data, a, b):
+    """Where the mean-value maps fold a patch's triangles, moving interior points into their
+    stars' kernels repairs most folds; only the rest need new points. Repairing by new points
+    alone took 648, 374, 593 and 51 points for budgets of 506, 318, 408 and 42."""
+    source, target, source_mesh, target_mesh = mesh_pair(data, a, b)
+    check_isomorphic(source, target, source_mesh, target_mesh)
+    budget = 2 * (source.GetNumberOfPoints() + target.GetNumberOfPoints())
+    assert source_mesh.GetNumberOfPoints() <= budget
+
+
 def boundary_loop_areas(mesh):
     """Signed areas of the loops of edges that only one triangle has."""
     xy = vtk_to_numpy(mesh.GetPoints().GetData())[:, :2]
