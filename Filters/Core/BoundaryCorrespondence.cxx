@@ -87,16 +87,28 @@ Points normalized(const Points& loop, const Normalization& n)
 
 /// The normalized arc length on target that best matches point 0 of source, over cyclic shifts,
 /// with the best rotation (or the given one when rotation is fixed). Both loops are normalized.
-double bestShift(const Points& source, const Points& target, bool rotate, double& angle)
+/// Corresponding points sourcePoints and targetPoints (#A by 2 each, normalized alike) weigh in
+/// the rotation as much as the whole loop: inner anchors fix the turn of a nearly round shape.
+double bestShift(const Points& source, const Points& target, bool rotate, double& angle,
+  const Points& sourcePoints = Points(0, 2), const Points& targetPoints = Points(0, 2))
 {
   const Points p = resample(source);
   const Points q = resample(target);
+  double pointDot = 0.0, pointCross = 0.0, pointSquares = 0.0;
+  const double weight = sourcePoints.rows() > 0 ? static_cast<double>(alignmentSamples) / sourcePoints.rows() : 0.0;
+  for (Eigen::Index i = 0; i < sourcePoints.rows(); ++i)
+  {
+    const Eigen::Vector2d a = sourcePoints.row(i), b = targetPoints.row(i);
+    pointDot += weight * a.dot(b);
+    pointCross += weight * (b(0) * a(1) - b(1) * a(0));
+    pointSquares += weight * (a.squaredNorm() + b.squaredNorm());
+  }
   double best = std::numeric_limits<double>::infinity();
   int bestShift = 0;
   double bestAngle = angle;
   for (int shift = 0; shift < alignmentSamples; ++shift)
   {
-    double dot = 0.0, crossSum = 0.0, squares = 0.0;
+    double dot = pointDot, crossSum = pointCross, squares = pointSquares;
     for (int i = 0; i < alignmentSamples; ++i)
     {
       const Eigen::Vector2d a = p.row(i);
@@ -304,9 +316,23 @@ Status correspondBoundaries(const Shape& source, const Shape& target,
   // Similarity alignment of the target to the source from the outer loops.
   const Normalization sourceFrame = normalization(source.loops[0]);
   const Normalization targetFrame = normalization(target.loops[0]);
+  Points innerSource(0, 2), innerTarget(0, 2);
+  for (const auto& [id, location] : sourceAnchors)
+  {
+    // (An anchor inside one shape only is reported below.)
+    if (location.first < 0 && targetAnchors[id].first < 0)
+    {
+      const Eigen::Index row = innerSource.rows();
+      innerSource.conservativeResize(row + 1, 2);
+      innerTarget.conservativeResize(row + 1, 2);
+      innerSource.row(row) = source.innerAnchors.row(location.second);
+      innerTarget.row(row) = target.innerAnchors.row(targetAnchors[id].second);
+    }
+  }
   double angle = 0.0;
   const double outerShift = bestShift(normalized(source.loops[0], sourceFrame),
-    normalized(target.loops[0], targetFrame), true, angle);
+    normalized(target.loops[0], targetFrame), true, angle, normalized(innerSource, sourceFrame),
+    normalized(innerTarget, targetFrame));
 
   // Pair loops: by anchors where a hole has them, else by centroid position after alignment,
   // nearest pairs first.

@@ -1974,7 +1974,7 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     {
       const int begin = initial[0].loopStart[hole];
       const int size = initial[0].loopStart[hole + 1] - begin;
-      int firstHolePoint = -1;
+      int firstHolePoint = -1, firstEnd = -1;
       for (int c = 0; c < cutsPerHole; ++c)
       {
         // The first cut may start anywhere on the hole, the second in the third of the hole
@@ -1995,15 +1995,41 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
         Cut cut;
         std::vector<int> everyPoint(static_cast<size_t>(size));
         std::iota(everyPoint.begin(), everyPoint.end(), begin);
-        const std::vector<char>& ends = size == 1 ? anchorEnds : holeEnds;
-        if (!chooseCut(pair, block, candidates, ends, neighbours, paths, cut.outer, cut.hole,
-              pathIds) &&
-          !chooseCut(pair, block, everyPoint, ends, neighbours, paths, cut.outer, cut.hole, pathIds))
+        // An inner anchor's second cut ends on another loop than its first where it can, else
+        // on the far side of the same loop: two cuts to nearby points would bound a sliver
+        // patch, long where the shapes' boundaries correspond far from the anchor.
+        std::vector<std::vector<char>> endChoices = { size == 1 ? anchorEnds : holeEnds };
+        if (size == 1 && c == 1)
+        {
+          const int loop = static_cast<int>(
+            std::upper_bound(initial[0].loopStart.begin(), initial[0].loopStart.end(), firstEnd) -
+            initial[0].loopStart.begin()) - 1;
+          const int loopBegin = initial[0].loopStart[loop];
+          const int loopSize = initial[0].loopStart[loop + 1] - loopBegin;
+          std::vector<char> otherLoops = anchorEnds, farSide = anchorEnds;
+          for (int k = 0; k < loopSize; ++k)
+          {
+            otherLoops[loopBegin + k] = 0;
+            const int apart = std::abs(k - (firstEnd - loopBegin));
+            farSide[loopBegin + k] = std::min(apart, loopSize - apart) >= loopSize / 4 ? 1 : 0;
+          }
+          endChoices.insert(endChoices.begin(), { otherLoops, farSide });
+        }
+        bool found = false;
+        for (size_t e = 0; e < endChoices.size() && !found; ++e)
+        {
+          found = chooseCut(pair, block, candidates, endChoices[e], neighbours, paths, cut.outer,
+                    cut.hole, pathIds) ||
+            chooseCut(pair, block, everyPoint, endChoices[e], neighbours, paths, cut.outer,
+              cut.hole, pathIds);
+        }
+        if (!found)
         {
           return failureOf("no cut joins hole ", hole,
             " to the outer boundary or an earlier hole in both shapes");
         }
         firstHolePoint = c == 0 ? cut.hole : firstHolePoint;
+        firstEnd = c == 0 ? cut.outer : firstEnd;
         addCut(cut, paths, pathIds);
         if (size == 1)
         {
