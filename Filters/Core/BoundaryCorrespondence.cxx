@@ -11,6 +11,8 @@ namespace strainmorph
 namespace
 {
 constexpr int alignmentSamples = 128;
+/// The weight of inner anchor pairs in the alignment, as a fraction of the outline's.
+constexpr double pointWeight = 0.25;
 
 /// Cumulative arc length at each point of a closed loop, normalized to [0, 1), from point start.
 std::vector<double> arcParameters(const Points& loop, Eigen::Index start)
@@ -88,14 +90,19 @@ Points normalized(const Points& loop, const Normalization& n)
 /// The normalized arc length on target that best matches point 0 of source, over cyclic shifts,
 /// with the best rotation (or the given one when rotation is fixed). Both loops are normalized.
 /// Corresponding points sourcePoints and targetPoints (#A by 2 each, normalized alike) weigh in
-/// the rotation as much as the whole loop: inner anchors fix the turn of a nearly round shape.
+/// the fit together a quarter as much as the loop: enough for inner anchors to fix the turn of a
+/// nearly round outline, too little to override an outline that has a clear best turn (with
+/// them weighing as much as the loop, S -> Z with inner anchors where its own mesh put them took
+/// 5.8 times the point budget, with a quarter 1.2 times).
 double bestShift(const Points& source, const Points& target, bool rotate, double& angle,
   const Points& sourcePoints = Points(0, 2), const Points& targetPoints = Points(0, 2))
 {
   const Points p = resample(source);
   const Points q = resample(target);
   double pointDot = 0.0, pointCross = 0.0, pointSquares = 0.0;
-  const double weight = sourcePoints.rows() > 0 ? static_cast<double>(alignmentSamples) / sourcePoints.rows() : 0.0;
+  const double weight = sourcePoints.rows() > 0
+    ? pointWeight * alignmentSamples / static_cast<double>(sourcePoints.rows())
+    : 0.0;
   for (Eigen::Index i = 0; i < sourcePoints.rows(); ++i)
   {
     const Eigen::Vector2d a = sourcePoints.row(i), b = targetPoints.row(i);
