@@ -932,8 +932,12 @@ void relaxDistortion(Points& V, const Points& other, double minimumArea,
     {
       const Eigen::Vector2d qa = V.row(a).transpose(), qb = V.row(b).transpose();
       const double area = 0.5 * cross(qa - p, qb - p);
+      if (area <= minimumArea)
+      {
+        return std::numeric_limits<double>::infinity();
+      }
       const double change = std::abs(std::log(area * areaRatio / std::max(otherArea, 1e-300)));
-      if (area <= minimumArea || change > allowedChange)
+      if (change > allowedChange)
       {
         return std::numeric_limits<double>::infinity();
       }
@@ -987,7 +991,7 @@ void relaxDistortion(Points& V, const Points& other, double minimumArea,
         Eigen::Vector2d gradient;
         Eigen::Matrix2d hessian;
         const double current = energy(v, p, allowedChange, &gradient, &hessian, nullptr, nullptr);
-        // The Hessian is positive semi-definite (q^2 is convex); solve it as a 2 x 2.
+        // The Hessian is positive semi-definite (q^12 is convex); solve it as a 2 x 2.
         const double determinant = hessian(0, 0) * hessian(1, 1) - hessian(0, 1) * hessian(1, 0);
         if (!(determinant > 0.0))
         {
@@ -1477,11 +1481,6 @@ void overlayPatchPair(const Disk (&disks)[2], const Points (&embeddings)[2],
   flipPass(ngonMesh, {}, false);
 }
 
-/// Meshes one pair of corresponding patches (disks with the same boundary walk of final ids):
-/// both parameterized onto one regular n-gon, their interior points merged and triangulated
-/// there, mapped back, and repaired. New interior vertices are appended to positions (one
-/// array per shape, indexed by final id); triangles (final ids) to triangles. overlaid tells
-/// whether refinement failed and the patch pair was overlaid instead.
 /// Moves each vertex from fixedCount on of one mesh V that is a corner of a triangle at or
 /// below minimumArea to the centroid of its star's kernel (where every triangle of the star is
 /// above minimumArea), when that kernel is not empty; a few sweeps, since one vertex's move can
@@ -1509,8 +1508,8 @@ int untangle(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& 
       {
         continue;
       }
-      // The kernel: a box around the star clipped by each triangle's half-plane, left of its
-      // far edge a -> b by more than 2 minimumArea / |ab|.
+      // The kernel: a box around the star clipped by each triangle's half-plane, where the
+      // triangle (p, a, b) has more than minimumArea: cross(b - a, p - a) > 2 minimumArea.
       Eigen::Vector2d low = V.row(v).transpose(), high = low;
       for (const auto& [a, b] : star[v])
       {
@@ -1522,7 +1521,7 @@ int untangle(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& 
       {
         const Eigen::Vector2d pa = V.row(a).transpose(), pb = V.row(b).transpose();
         const Eigen::Vector2d edge = pb - pa;
-        const double margin = 2.0 * minimumArea / std::max(edge.norm(), 1e-300) * edge.norm();
+        const double margin = 2.0 * minimumArea;
         const auto side = [&](const Eigen::Vector2d& p) { return cross(edge, p - pa) - margin; };
         std::vector<Eigen::Vector2d> clipped;
         for (size_t k = 0; k < kernel.size(); ++k)
@@ -1576,6 +1575,11 @@ int untangle(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& 
   return moved;
 }
 
+/// Meshes one pair of corresponding patches (disks with the same boundary walk of final ids):
+/// both parameterized onto one regular n-gon, their interior points merged and triangulated
+/// there, mapped back, and repaired. New interior vertices are appended to positions (one
+/// array per shape, indexed by final id); triangles (final ids) to triangles. overlaid tells
+/// whether refinement failed and the patch pair was overlaid instead.
 Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& options,
   const double (&areaScale)[2], std::vector<Eigen::Vector2d> (&positions)[2],
   std::vector<Eigen::Vector3i>& triangles, bool& overlaid)
