@@ -4,11 +4,16 @@
 For the sample letter pairs and for random (smooth) star-shaped pairs of 1,000 boundary points:
 boundary points of each shape, Steiner points, triangles, patches, the minimum angle in each
 mesh and the time; "budget" is the target of at most 2 x (source + target boundary points).
+Then a summary over all ordered pairs of the sample letters: the median and the worst of the
+smaller minimum angle of the two meshes, the pairs reaching 15 degrees, the pairs over the
+point budget, and the slowest.
 Run with /usr/bin/python3 and the build's package on PYTHONPATH.
 """
+import itertools
 import math
 import pathlib
 import random
+import statistics
 import time
 
 from vtkmodules.vtkCommonCore import vtkPoints
@@ -36,13 +41,22 @@ def star(n, seed):
     return shape
 
 
-def measure(name, source, target):
+def mesh(source, target):
+    """The meshing filter run on source and target, and its time in seconds."""
     alg = vtkIsomorphicMeshFilter()
     alg.SetInputData(0, source)
     alg.SetInputData(1, target)
     start = time.perf_counter()
     alg.Update()
-    elapsed = time.perf_counter() - start
+    return alg, time.perf_counter() - start
+
+
+def smaller_minimum_angle(alg):
+    return min(alg.GetOutput(k).GetFieldData().GetArray("MinimumAngle").GetValue(0) for k in (0, 1))
+
+
+def measure(name, source, target):
+    alg, elapsed = mesh(source, target)
     mesh_s, mesh_t = alg.GetOutput(0), alg.GetOutput(1)
     ns, nt = source.GetNumberOfPoints(), target.GetNumberOfPoints()
     if mesh_s.GetNumberOfPoints() == 0:
@@ -67,6 +81,29 @@ def main():
         measure(f"{pair[0]} -> {pair[1]}", read_mesh(DATA / f"letter_{pair[0]}.vtp"), read_mesh(DATA / f"letter_{pair[1]}.vtp"))
     for seed in range(3):
         measure(f"star1000 {seed}", star(1000, 2 * seed), star(1000, 2 * seed + 1))
+    summarize_letter_pairs()
+
+
+def summarize_letter_pairs():
+    letters = sorted(path.stem[-1] for path in DATA.glob("letter_?.vtp"))
+    angles, over, failed, times = {}, [], [], {}
+    for a, b in itertools.permutations(letters, 2):
+        source, target = read_mesh(DATA / f"letter_{a}.vtp"), read_mesh(DATA / f"letter_{b}.vtp")
+        alg, times[a + b] = mesh(source, target)
+        points = alg.GetOutput(0).GetNumberOfPoints()
+        if points == 0:
+            failed.append(a + b)
+            continue
+        angles[a + b] = smaller_minimum_angle(alg)
+        budget = 2 * (source.GetNumberOfPoints() + target.GetNumberOfPoints())
+        if points > budget:
+            over.append(f"{a}->{b} {points}/{budget}")
+    worst = min(angles, key=angles.get)
+    slowest = max(times, key=times.get)
+    print(f"\nall {len(times)} ordered letter pairs: smaller minimum angle median {statistics.median(angles.values()):.1f}, "
+          f"worst {angles[worst]:.1f} ({worst[0]} -> {worst[1]}), {sum(x >= 15.0 for x in angles.values())} pairs "
+          f">= 15; over the point budget: {', '.join(over) or 'none'}; failed: {', '.join(failed) or 'none'}; "
+          f"slowest {slowest[0]} -> {slowest[1]} {times[slowest]:.2f} s")
 
 
 if __name__ == "__main__":
