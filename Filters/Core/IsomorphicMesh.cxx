@@ -892,7 +892,7 @@ void relaxDistortion(Points& V, const Points& other, double minimumArea,
   constexpr double settledDistortion = 1.3;           // stars whose q are all below stay
   // A move may change a triangle's share of the area by up to 10 times, or as much as it
   // already did: the morph pays for such changes (without the bound, 761 times on Z -> B).
-  const double allowedShareChange = std::log(10.0);
+  constexpr double allowedShareChange = 10.0;
   constexpr int newtonSteps = 4;
   constexpr int halvings = 12;
   // Each incident triangle as the two other corners, in counter-clockwise order after v, and
@@ -916,9 +916,9 @@ void relaxDistortion(Points& V, const Points& other, double minimumArea,
   }
   // The other mesh's total area over that of V; interior moves keep both.
   const double areaRatio = otherTotal / total;
-  // Star energy at p, with gradient, Hessian, largest q and largest |log| change of area share
-  // when asked; infinite once a triangle is too small or changes its share by more than
-  // allowedChange.
+  // Star energy at p, with gradient, Hessian, largest q and largest factor of change of area
+  // share (at least 1, either way) when asked; infinite once a triangle is too small or changes
+  // its share by a factor above allowedChange.
   const auto energy = [&](int v, const Eigen::Vector2d& p, double allowedChange,
                         Eigen::Vector2d* gradient, Eigen::Matrix2d* hessian, double* worst,
                         double* shareChange) {
@@ -936,7 +936,8 @@ void relaxDistortion(Points& V, const Points& other, double minimumArea,
       {
         return std::numeric_limits<double>::infinity();
       }
-      const double change = std::abs(std::log(area * areaRatio / std::max(otherArea, 1e-300)));
+      const double ratio = area * areaRatio / std::max(otherArea, 1e-300);
+      const double change = std::max(ratio, 1.0 / ratio);
       if (change > allowedChange)
       {
         return std::numeric_limits<double>::infinity();
@@ -1049,10 +1050,12 @@ int raiseSmallestAngles(Points& V, const Points& other, double minimumArea,
     totalArea += triangleArea(V, tri(0), tri(1), tri(2));
     otherTotalArea += triangleArea(other, tri(0), tri(1), tri(2));
   }
-  // |log| of a triangle's area share in V over its share in the other mesh.
+  // The factor (at least 1, either way) between a triangle's area share in V and its share in
+  // the other mesh.
   const auto shareChange = [&](const Eigen::Vector3i& tri, double area) {
-    return std::abs(std::log(area * otherTotalArea /
-      (totalArea * std::max(triangleArea(other, tri(0), tri(1), tri(2)), 1e-300))));
+    const double ratio = area * otherTotalArea /
+      (totalArea * std::max(triangleArea(other, tri(0), tri(1), tri(2)), 1e-300));
+    return std::max(ratio, 1.0 / ratio);
   };
   Eigen::Vector2d unit[directions];
   for (int d = 0; d < directions; ++d)
@@ -1251,13 +1254,15 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
   };
   std::vector<char> removed(mesh.triangles.size(), 0), gone(static_cast<size_t>(vertexCount), 0);
   int collapses = 0;
+  // Per vertex, reused: its star, its link's vertices (sorted, once each), a neighbour's link.
+  std::vector<int> star, neighbours, uLink;
   for (int v = 0; v < vertexCount; ++v)
   {
     if (!spare[v])
     {
       continue;
     }
-    std::vector<int> star;
+    star.clear();
     for (const int t : incident[v])
     {
       if (!removed[t])
@@ -1265,7 +1270,7 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
         star.push_back(t);
       }
     }
-    std::map<int, int> linkCount; // neighbour -> triangles of the star it is in
+    neighbours.clear();
     double before = 1.0;
     for (const int t : star)
     {
@@ -1274,15 +1279,13 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
       {
         if (mesh.triangles[t](k) != v)
         {
-          ++linkCount[mesh.triangles[t](k)];
+          neighbours.push_back(mesh.triangles[t](k));
         }
       }
     }
-    std::vector<int> neighbours;
-    for (const auto& [u, count] : linkCount)
-    {
-      neighbours.push_back(u);
-    }
+    std::sort(neighbours.begin(), neighbours.end());
+    neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
+    const size_t linkSize = neighbours.size();
     std::sort(neighbours.begin(), neighbours.end(),
       [&](int a, int b) { return length(v, a) < length(v, b); });
     for (const int u : neighbours)
@@ -1294,20 +1297,21 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
       }
       // An interior vertex's link is a cycle: u and v may share only the two vertices beside
       // their edge, else the collapse would pinch the mesh.
-      std::set<int> uLink;
+      uLink.clear();
       for (const int t : incident[u])
       {
         for (int k = 0; !removed[t] && k < 3; ++k)
         {
-          uLink.insert(mesh.triangles[t](k));
+          uLink.push_back(mesh.triangles[t](k));
         }
       }
+      std::sort(uLink.begin(), uLink.end());
       int shared = 0;
-      for (const auto& [w, count] : linkCount)
+      for (const int w : neighbours)
       {
-        shared += w != u && uLink.count(w) ? 1 : 0;
+        shared += w != u && std::binary_search(uLink.begin(), uLink.end(), w) ? 1 : 0;
       }
-      if (shared != 2 || linkCount.size() != star.size())
+      if (shared != 2 || linkSize != star.size())
       {
         continue;
       }
