@@ -883,9 +883,14 @@ void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& t
 /// q^4 or q^8 did). Unlike Laplacian smoothing, which can only average, this shapes each triangle
 /// in the mesh it is in, whatever the other mesh made of its neighbours. A move may not change a
 /// star triangle's share of the total area, against its share in the other mesh, by more than
-/// 10 times or than the star already does.
+/// 10 times or than the star already does. Vertices not pinned move freely; the slidable ones
+/// (#V or fewer flags, for boundary points of the other shape) move along the straight boundary
+/// between their boundary neighbours, and by at most 3 times in area share: where a point of
+/// the other shape lands next to one of this shape's own, the triangle between them is a
+/// sliver whatever the interior does.
 void relaxDistortion(Points& V, const Points& other, double minimumArea,
-  const std::vector<Eigen::Vector3i>& triangles, const std::vector<char>& pinned, int sweeps)
+  const std::vector<Eigen::Vector3i>& triangles, const std::vector<char>& pinned,
+  const std::vector<char>& slidable, int sweeps)
 {
   constexpr double equilateral = 6.928203230275509; // 4 sqrt(3)
   constexpr double distortionPower = 12.0;            // the energy's q^12 below
@@ -893,6 +898,9 @@ void relaxDistortion(Points& V, const Points& other, double minimumArea,
   // A move may change a triangle's share of the area by up to 10 times, or as much as it
   // already did: the morph pays for such changes (without the bound, 761 times on Z -> B).
   constexpr double allowedShareChange = 10.0;
+  // A slide moves where the boundaries correspond, which the morph feels most: 3 times only (on
+  // the letter pairs, 10 times left more frames unconverged and 1.5 times gained no angle).
+  constexpr double allowedSlideShareChange = 3.0;
   constexpr int newtonSteps = 4;
   constexpr int halvings = 12;
   // Each incident triangle as the two other corners, in counter-clockwise order after v, and
@@ -914,8 +922,44 @@ void relaxDistortion(Points& V, const Points& other, double minimumArea,
     total += triangleArea(V, tri(0), tri(1), tri(2));
     otherTotal += otherArea;
   }
-  // The other mesh's total area over that of V; interior moves keep both.
+  // The other mesh's total area over that of V; interior moves keep both, and so do slides.
   const double areaRatio = otherTotal / total;
+  // A slidable vertex moves along the straight boundary between its two boundary neighbours
+  // (when it lies on that line): the unit direction of the line, else zero.
+  std::vector<Eigen::Vector2d> slideDirection(static_cast<size_t>(V.rows()), Eigen::Vector2d::Zero());
+  for (int v = 0; v < static_cast<int>(slidable.size()); ++v)
+  {
+    if (!slidable[v])
+    {
+      continue;
+    }
+    // Along the boundary the star's fan opens: its first corner after v that follows no other
+    // corner of the star, and its last corner that no other one follows.
+    int after = -1, before = -1;
+    for (const Corner& c : star[v])
+    {
+      const auto follows = [&](int x) {
+        return std::any_of(star[v].begin(), star[v].end(), [&](const Corner& o) { return o.b == x; });
+      };
+      const auto followed = [&](int x) {
+        return std::any_of(star[v].begin(), star[v].end(), [&](const Corner& o) { return o.a == x; });
+      };
+      after = !follows(c.a) ? c.a : after;
+      before = !followed(c.b) ? c.b : before;
+    }
+    if (after < 0 || before < 0)
+    {
+      continue;
+    }
+    const Eigen::Vector2d a = V.row(before).transpose(), b = V.row(after).transpose();
+    const Eigen::Vector2d p = V.row(v).transpose();
+    const Eigen::Vector2d line = b - a;
+    if (std::abs(cross(line, p - a)) <= 1e-9 * line.squaredNorm() && (p - a).dot(line) > 0.0 &&
+      (b - p).dot(line) > 0.0)
+    {
+      slideDirection[v] = line.normalized();
+    }
+  }
   // Star energy at p, with gradient, Hessian, largest q and largest factor of change of area
   // share (at least 1, either way) when asked; infinite once a triangle is too small or changes
   // its share by a factor above allowedChange.
@@ -974,7 +1018,9 @@ void relaxDistortion(Points& V, const Points& other, double minimumArea,
   {
     for (int v = 0; v < V.rows(); ++v)
     {
-      if (pinned[v] || star[v].empty())
+      const Eigen::Vector2d& slide = slideDirection[v];
+      const bool slides = slide(0) != 0.0 || slide(1) != 0.0;
+      if ((pinned[v] && !slides) || star[v].empty())
       {
         continue;
       }
@@ -986,21 +1032,25 @@ void relaxDistortion(Points& V, const Points& other, double minimumArea,
       {
         continue;
       }
-      const double allowedChange = std::max(shareChange, allowedShareChange);
+      const double allowedChange = std::max(shareChange, slides ? allowedSlideShareChange : allowedShareChange);
       for (int step = 0; step < newtonSteps; ++step)
       {
         Eigen::Vector2d gradient;
         Eigen::Matrix2d hessian;
         const double current = energy(v, p, allowedChange, &gradient, &hessian, nullptr, nullptr);
-        // The Hessian is positive semi-definite (q^12 is convex); solve it as a 2 x 2.
+        // The Hessian is positive semi-definite (q^12 is convex); solve it as a 2 x 2, or
+        // along the boundary line for a sliding vertex.
         const double determinant = hessian(0, 0) * hessian(1, 1) - hessian(0, 1) * hessian(1, 0);
-        if (!(determinant > 0.0))
+        const double curvature = slide.dot(hessian * slide);
+        if (!(slides ? curvature > 0.0 : determinant > 0.0))
         {
           break;
         }
-        const Eigen::Vector2d direction =
-          -Eigen::Vector2d(hessian(1, 1) * gradient(0) - hessian(0, 1) * gradient(1),
-            hessian(0, 0) * gradient(1) - hessian(1, 0) * gradient(0)) / determinant;
+        const Eigen::Vector2d direction = slides
+          ? Eigen::Vector2d(-slide.dot(gradient) / curvature * slide)
+          : Eigen::Vector2d(-Eigen::Vector2d(hessian(1, 1) * gradient(0) - hessian(0, 1) * gradient(1),
+                               hessian(0, 0) * gradient(1) - hessian(1, 0) * gradient(0)) /
+              determinant);
         double alpha = 1.0;
         int halved = 0;
         double next = current;
@@ -2317,12 +2367,30 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
       collapseSpare();
     }
     std::vector<char> pinned = pinnedBoundary();
+    // The points a shape's boundary got from the other shape may slide along it (its input
+    // points may not; nor may the points of a slit, whose two sides must stay together).
+    std::vector<char> slidable[2];
+    for (int s = 0; s < 2; ++s)
+    {
+      slidable[s].assign(static_cast<size_t>(boundaryCount), 0);
+      for (size_t l = 0; l < correspondence.loops.size(); ++l)
+      {
+        const LoopPair& pair = correspondence.loops[l];
+        const bool slit = std::any_of(correspondence.slits.begin(), correspondence.slits.end(),
+          [&](const SlitPairing& p) { return p.loop == l && p.shape == s; });
+        const std::vector<bool>& input = s == 0 ? pair.sourceInput : pair.targetInput;
+        for (size_t k = 0; !slit && pair.source.rows() > 1 && k < input.size(); ++k)
+        {
+          slidable[s][initial[0].loopStart[l] + k] = input[k] ? 0 : 1;
+        }
+      }
+    }
     const auto optimizeTogether = [&]() {
       for (int pass = 0; pass < 4; ++pass)
       {
         flipPass(result, patchBorders, true);
-        relaxDistortion(result.source, result.target, areaScale[0], result.triangles, pinned, 4);
-        relaxDistortion(result.target, result.source, areaScale[1], result.triangles, pinned, 4);
+        relaxDistortion(result.source, result.target, areaScale[0], result.triangles, pinned, slidable[0], 4);
+        relaxDistortion(result.target, result.source, areaScale[1], result.triangles, pinned, slidable[1], 4);
         raiseSmallestAngles(
           result.source, result.target, areaScale[0], result.triangles, pinned, targetMinimumAngleSine);
         raiseSmallestAngles(
