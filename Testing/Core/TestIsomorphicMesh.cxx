@@ -607,7 +607,8 @@ TEST_CASE("optimization raises the smallest angle of star-shaped and comb-shaped
   // Sharper than 15 degrees is common between such different shapes within the point budget;
   // the optimization must never lose angle and must lift nearly all pairs well clear of slivers
   // (Laplacian smoothing and flips alone left 2 degrees, and 8 degrees in under a third; with a
-  // compass search on the angle too, 4.9 degrees, and 15 degrees in 12 of the 56 pairs).
+  // compass search on the angle too, 4.9 degrees, and 15 degrees in 12 of the 56 pairs; with
+  // the boundary points of the other shape fixed where the arc length put them, 6.2 degrees).
   const auto shapes = sampleShapes();
   int pairs = 0, clear = 0, reached = 0;
   for (size_t i = 0; i < shapes.size(); ++i)
@@ -626,7 +627,7 @@ TEST_CASE("optimization raises the smallest angle of star-shaped and comb-shaped
       REQUIRE(buildIsomorphicMeshes(shapes[i].second, shapes[j].second, options, unoptimized).ok);
       const double smallest = std::min(optimized.sourceMinimumAngle, optimized.targetMinimumAngle);
       CHECK(smallest >= std::min(unoptimized.sourceMinimumAngle, unoptimized.targetMinimumAngle));
-      CHECK(smallest >= 6.0);
+      CHECK(smallest >= 6.5);
       ++pairs;
       clear += smallest >= 8.0 ? 1 : 0;
       reached += smallest >= 15.0 ? 1 : 0;
