@@ -7,7 +7,8 @@
  * of both loops are merged by normalized arc length, each shape keeping its own input points
  * exactly. Without anchors, the correspondence is found automatically: the target is aligned to
  * the source by a similarity (centroid, scale, rotation) and the cyclic shift that best matches
- * the loops by arc length is taken; holes are paired by position after that alignment.
+ * the loops by arc length is taken (inner anchor pairs weigh in the rotation and shift, a quarter
+ * as much as the outline); holes are paired by position after that alignment.
  * A hole left without a partner (the shapes have different numbers of holes) is paired with a
  * slit placed in the other shape (Slit.h), from which it opens during the morph.
  */
