@@ -2,6 +2,8 @@
 
 #include "SymmetricEigen.h"
 
+#include <Eigen/Cholesky>
+
 #include <cmath>
 #include <limits>
 
@@ -149,18 +151,50 @@ bool addCornerBarrier(const StrainTarget& target, const Points& V, Eigen::Index 
   return true;
 }
 
+/// An orthonormal basis of the relative motions of an element's N vertices: the 2N - 2
+/// displacements (x and y of each vertex) orthogonal to the two translations, from the Helmert
+/// contrasts (1, ..., 1, -k, 0, ..., 0) / sqrt(k (k + 1)), k = 1 .. N - 1, for each axis.
+template <int N>
+Eigen::Matrix<double, 2 * N, 2 * N - 2> relativeMotionBasis()
+{
+  Eigen::Matrix<double, 2 * N, 2 * N - 2> basis = Eigen::Matrix<double, 2 * N, 2 * N - 2>::Zero();
+  for (int k = 1; k < N; ++k)
+  {
+    const double scale = 1.0 / std::sqrt(static_cast<double>(k * (k + 1)));
+    for (int axis = 0; axis < 2; ++axis)
+    {
+      for (int j = 0; j < k; ++j)
+      {
+        basis(2 * j + axis, 2 * (k - 1) + axis) = scale;
+      }
+      basis(2 * k + axis, 2 * (k - 1) + axis) = -k * scale;
+    }
+  }
+  return basis;
+}
+
+/// Projects an element tangent onto the positive semi-definite cone. Strains and corner areas
+/// do not see translations, so the tangent vanishes on them and its other eigenpairs are those
+/// of its restriction to the relative motions: a 2N - 2 square problem, a third of the work of
+/// the full one for triangles.
 template <int N>
 void projectToPositiveSemidefinite(Eigen::Matrix<double, 2 * N, 2 * N>& matrix)
 {
-  Eigen::Matrix<double, 2 * N, 2 * N> diagonalized = matrix;
-  Eigen::Matrix<double, 2 * N, 2 * N> vectors;
+  const Eigen::Matrix<double, 2 * N, 2 * N - 2> basis = relativeMotionBasis<N>();
+  Eigen::Matrix<double, 2 * N - 2, 2 * N - 2> diagonalized = basis.transpose() * matrix * basis;
+  if (Eigen::LLT<Eigen::Matrix<double, 2 * N - 2, 2 * N - 2>>(diagonalized).info() == Eigen::Success)
+  {
+    return; // positive definite already
+  }
+  Eigen::Matrix<double, 2 * N - 2, 2 * N - 2> vectors;
   jacobiEigenDecomposition(diagonalized, vectors);
-  const Eigen::Matrix<double, 2 * N, 1> values = diagonalized.diagonal();
+  const Eigen::Matrix<double, 2 * N - 2, 1> values = diagonalized.diagonal();
   if (values.minCoeff() >= 0.0)
   {
     return;
   }
-  matrix = vectors * values.cwiseMax(0.0).asDiagonal() * vectors.transpose();
+  const Eigen::Matrix<double, 2 * N, 2 * N - 2> lifted = basis * vectors;
+  matrix = lifted * values.cwiseMax(0.0).asDiagonal() * lifted.transpose();
 }
 
 /// W of cell c alone: what line searches need, without the strain matrix.

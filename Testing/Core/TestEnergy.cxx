@@ -161,6 +161,46 @@ TEST_CASE("W is zero exactly at a configuration with the target strain", "[energ
   }
 }
 
+TEST_CASE("each cell's projected tangent is the positive semi-definite one nearest its exact one",
+  "[energy]")
+{
+  // The projection works on the relative motions of a cell's vertices (its tangent vanishes on
+  // translations); here the whole space of the mesh's dofs is diagonalized instead.
+  std::mt19937 random(11);
+  for (const Grid& grid : sampleGrids())
+  {
+    if (grid.points.rows() > 20)
+    {
+      continue; // a dense diagonalization per cell: the small grids suffice
+    }
+    Problem problem = randomProblem(grid, 1.0, random);
+    const StrainField stretched = problem.strain.array() + 1.0;
+    const DofMap dofs = makeDofMap(problem.V.rows(), {});
+    for (Eigen::Index c = 0; c < grid.cells.rows(); ++c)
+    {
+      const Cells cell = grid.cells.row(c);
+      const ReferenceGeometry geometry = buildReferenceGeometry(grid.points, cell);
+      const int first = problem.geometry.firstPoint[c];
+      const StrainField strain =
+        stretched.middleRows(first, problem.geometry.firstPoint[c + 1] - first);
+      // Every corner in the barrier's zone, so that its terms are projected too.
+      const Eigen::VectorXd minimumCornerArea =
+        Eigen::VectorXd::Constant(1, 0.2 * minCornerArea(problem.V, cell, 0));
+      const StrainTarget target{ &geometry, &strain, 1.0, &minimumCornerArea, 10.0 };
+      TangentPattern pattern = analyseTangentPattern(cell, dofs);
+      evaluateObjective(target, problem.V, dofs, nullptr, TangentKind::Exact, &pattern);
+      Eigen::MatrixXd diagonalized = denseTangent(pattern);
+      const double scale = diagonalized.norm();
+      Eigen::MatrixXd vectors;
+      jacobiEigenDecomposition(diagonalized, vectors);
+      const Eigen::MatrixXd nearest =
+        vectors * diagonalized.diagonal().cwiseMax(0.0).asDiagonal() * vectors.transpose();
+      evaluateObjective(target, problem.V, dofs, nullptr, TangentKind::Projected, &pattern);
+      CHECK((denseTangent(pattern) - nearest).norm() <= 1e-10 * scale);
+    }
+  }
+}
+
 TEST_CASE("projected tangent is positive semi-definite and equals the exact one where that is",
   "[energy]")
 {
