@@ -103,7 +103,8 @@ public:
   ///@}
 
   ///@{
-  /// Newton steps allowed per solve before the time step is halved (default 50).
+  /// Newton steps allowed per solve before the time step is halved (default 50; 4 times as
+  /// many after the sixth halving, the last).
   vtkSetMacro(MaximumNumberOfIterations, int);
   vtkGetMacro(MaximumNumberOfIterations, int);
   ///@}

@@ -117,7 +117,7 @@
       <IntVectorProperty name="MaximumNumberOfIterations" command="SetMaximumNumberOfIterations"
         number_of_elements="1" default_values="50">
         <IntRangeDomain name="range" min="1"/>
-        <Documentation>Newton steps per solve before the time step is halved.</Documentation>
+        <Documentation>Newton steps per solve before the time step is halved (4 times as many after the sixth halving, the last).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="ContinuationSteps" command="SetContinuationSteps"
         number_of_elements="1" default_values="1">

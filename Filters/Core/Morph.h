@@ -46,7 +46,8 @@ struct MorphOptions
   /// Newton stops when its step (or, see predictConvergence, the error it predicts a step
   /// leaves) is below tolerance times the source bounding-box diagonal.
   double tolerance = 1e-6;
-  /// Newton steps allowed per solve before it is refined in time.
+  /// Newton steps allowed per solve before it is refined in time (4 times as many once it has
+  /// been halved 6 times: no further halving is tried).
   int maximumIterations = 50;
   /// Newton may also stop on a predicted error below half the tolerance (see
   /// NewtonOptions::predictConvergence); false waits for a step below the tolerance.
