@@ -43,7 +43,8 @@ struct NewtonOptions
   /// Conjugate gradient iterations an iterative step may take before a refactorization.
   int maximumIterativeSteps = 8;
   /// The cost of a factorization in solves with it (7-9 measured with Eigen's simplicial LDL^T
-  /// from 100 to 20k unknowns), for the choice of when to refactorize.
+  /// from 100 to 20k unknowns; the benchmark prints both times), for the choice of when to
+  /// refactorize.
   double factorizationCost = 8.0;
   /// Also stop after a full step on the exact tangent whose predicted remaining error is below
   /// half the step tolerance: the quadratic convergence constant seen (workspace) times the

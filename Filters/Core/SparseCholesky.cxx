@@ -32,7 +32,7 @@ public:
 struct SparseCholesky::Implementation
 {
   bool analysed = false;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> simplicial;
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower> simplicial;
 #ifdef STRAINMORPH_HAVE_CHOLMOD
   std::unique_ptr<Supernodal> supernodal;
 #endif
@@ -71,13 +71,14 @@ bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& lower)
     self.simplicial.analyzePattern(lower);
     self.analysed = true;
   }
+  // LL^T stops at the first non-positive pivot: an indefinite tangent costs less to reject.
   self.simplicial.factorize(lower);
   if (self.simplicial.info() != Eigen::Success)
   {
     return false;
   }
-  const Eigen::VectorXd& D = self.simplicial.vectorD();
-  return D.size() == 0 || D.minCoeff() > smallestPivotRatio * D.cwiseAbs().maxCoeff();
+  const Eigen::VectorXd pivots = self.simplicial.matrixL().nestedExpression().diagonal().cwiseAbs2();
+  return pivots.size() == 0 || pivots.minCoeff() > smallestPivotRatio * pivots.maxCoeff();
 }
 
 Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& rhs) const

@@ -2,7 +2,7 @@
  * @file SparseCholesky.h
  * @brief Cholesky factorization of a sparse symmetric matrix, its pattern analysed once.
  *
- * Small systems use Eigen's simplicial LDL^T; systems of at least supernodalThreshold unknowns
+ * Small systems use Eigen's simplicial LL^T; systems of at least supernodalThreshold unknowns
  * use CHOLMOD's supernodal LL^T when StrainMorph is built with SuiteSparse (about 3 times
  * faster at 200k unknowns with OpenBLAS; slower than the simplicial one below some 50k).
  */
