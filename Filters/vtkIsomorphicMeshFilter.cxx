@@ -135,6 +135,19 @@ int vtkIsomorphicMeshFilter::RequestData(
     vtkErrorMacro(<< status.message);
     return 0;
   }
+  // The automatic density aims at no more points than twice the boundary points; shapes that
+  // differ strongly (a hole against a slit, a coarse outline against a detailed one) can need
+  // more, and their morphs are slower: the user hears of it.
+  const Eigen::Index budget = 2 * (meshes.sourceBoundaryPoints + meshes.targetBoundaryPoints);
+  if (this->TargetEdgeLength == 0.0 && meshes.source.rows() > budget)
+  {
+    vtkWarningMacro(<< "the meshes have " << meshes.source.rows()
+                    << " points, more than the automatic density's target of " << budget
+                    << " (twice the boundary points of both shapes): the shapes differ so much "
+                       "that the map between them is strongly anisotropic (smallest angles "
+                    << meshes.sourceMinimumAngle << " and " << meshes.targetMinimumAngle
+                    << " degrees); morphs of these meshes take longer");
+  }
   vtkPolyData::GetData(outputVector, 0)->ShallowCopy(makeMesh(meshes.source, meshes, z[0],
     meshes.sourceBoundaryPoints, meshes.sourceMinimumAngle));
   vtkPolyData::GetData(outputVector, 1)->ShallowCopy(makeMesh(meshes.target, meshes, z[1],

@@ -19,7 +19,9 @@
  * same points (by count and order) and identical connectivity. Every input boundary point is a
  * vertex at its exact position; every triangle is counter-clockwise and non-degenerate in both.
  * Point array `AnchorId`, cell array `PatchId`, and field data `InputBoundaryPoints`,
- * `SteinerPoints`, `Triangles`, `Patches`, `MinimumAngle` (degrees) describe each mesh.
+ * `SteinerPoints`, `Triangles`, `Patches`, `MinimumAngle` (degrees) describe each mesh. At the
+ * automatic density the meshes aim at no more points than twice the boundary points of both
+ * shapes; meshes above that come with a warning (very different shapes, slower morphs).
  *
  * Inner anchors are vertex cells whose points carry an `AnchorId` >= 0: each lands on one vertex
  * of both meshes, at its exact position in each (two cuts from it to the outer boundary make it a

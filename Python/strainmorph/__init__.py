@@ -10,7 +10,7 @@ import vtkmodules.vtkCommonExecutionModel  # noqa: F401  (the filters' base clas
 
 from .StrainMorphFilters import vtkIsomorphicMeshFilter, vtkStrainInterpolationMorph
 from .curves import plot_strain_curves, strain_curves
-from .outlines import OutlineError, outline_polydata, read_csv_outline, read_svg_outline
+from .outlines import OutlineError, glyph_polydata, outline_polydata, read_csv_outline, read_svg_outline
 from .render import render_frames
 from .series import (
     INTERPOLATIONS,
@@ -29,6 +29,7 @@ __all__ = [
     "METHODS",
     "MorphError",
     "OutlineError",
+    "glyph_polydata",
     "is_isomorphic_pair",
     "isomorphic_meshes",
     "morph",

@@ -69,6 +69,33 @@ def outline_polydata(
     return shape
 
 
+def glyph_polydata(text: str, family: str = "DejaVu Sans", size: float = 10.0,
+                   samples_per_curve: int = 6) -> vtkPolyData:
+    """The outline of ``text`` set in a font ``family`` (matplotlib's TextPath), ``size`` units
+    tall: one polygon per closed contour, Bezier pieces sampled at ``samples_per_curve`` points
+    each, straight pieces kept as their ends. Raises OutlineError when the text has no contour.
+    """
+    from matplotlib.font_manager import FontProperties
+    from matplotlib.path import Path
+    from matplotlib.textpath import TextPath
+
+    path = TextPath((0.0, 0.0), text, size=size, prop=FontProperties(family=family))
+    contours: List[List[np.ndarray]] = []
+    for segment, code in path.iter_bezier():
+        if code == Path.MOVETO:
+            contours.append([segment.control_points[0]])
+        elif code == Path.LINETO:
+            contours[-1].append(segment.control_points[-1])
+        elif code != Path.CLOSEPOLY:
+            samples = np.linspace(0.0, 1.0, samples_per_curve + 1)[1:]
+            contours[-1].extend(segment.point_at_t(t) for t in samples)
+    loops = [_without_repeats(np.array(c)) for c in contours]
+    loops = [loop for loop in loops if len(set(loop)) >= 3]
+    if not loops:
+        raise OutlineError(f"the text {text!r} has no closed contour in {family}")
+    return outline_polydata(loops)
+
+
 def read_csv_outline(path: os.PathLike | str) -> vtkPolyData:
     """Reads loops from a CSV file: one point per row, a blank row between loops.
 

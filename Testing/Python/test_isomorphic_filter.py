@@ -395,3 +395,31 @@ def test_meshing_reports_progress_and_can_be_aborted(data, messages):
     alg.Update()
     assert alg.GetOutput(0).GetNumberOfPoints() == 0 and alg.GetOutput(1).GetNumberOfPoints() == 0
     assert captured.errors == [] and any("meshing was aborted" in w for w in captured.warnings)
+
+
+def test_meshes_over_the_point_budget_are_reported(data, messages):
+    """At the automatic density, meshes above the point budget (twice the boundary points of both
+    shapes) come with a warning that names their size and smallest angles; meshes within it
+    come without. Serif a -> Sans M and Serif g -> Sans 8 exceed it today (636 points for 288,
+    1,160 for 690): their holes meet slits in strokes much thinner than the holes."""
+    from strainmorph import glyph_polydata
+
+    pairs = [(glyph_polydata("a", "DejaVu Serif"), glyph_polydata("M")),
+             (glyph_polydata("g", "DejaVu Serif"), glyph_polydata("8")),
+             (read_mesh(data / "letter_C.vtp"), read_mesh(data / "letter_S.vtp"))]
+    over = 0
+    for source, target in pairs:
+        alg = vtkIsomorphicMeshFilter()
+        alg.SetInputData(0, source)
+        alg.SetInputData(1, target)
+        captured = messages(alg)
+        alg.Update()
+        points = alg.GetOutput(0).GetNumberOfPoints()
+        budget = 2 * (source.GetNumberOfPoints() + target.GetNumberOfPoints())
+        warned = [w for w in captured.warnings if "more than the automatic density's target" in w]
+        assert points > 0 and captured.errors == []
+        assert len(warned) == (1 if points > budget else 0)
+        if warned:
+            over += 1
+            assert f"have {points} points" in warned[0] and f"target of {budget}" in warned[0]
+    assert over >= 1  # else pick pairs that still exceed the budget

@@ -6,7 +6,8 @@ import pytest
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
 from strainmorph import MorphError, isomorphic_meshes, morph, read_mesh, write_series
-from strainmorph.outlines import OutlineError, outline_polydata, read_csv_outline, read_svg_outline
+from strainmorph.outlines import (OutlineError, glyph_polydata, outline_polydata, read_csv_outline,
+                                  read_svg_outline)
 
 
 def loops_of(shape):
@@ -156,3 +157,26 @@ def test_csv_inner_rows_are_inner_anchors(tmp_path):
     bad.write_text("x,y,anchor,loop\n0,0,-1,a\n4,0,-1,a\n4,4,-1,a\n1,1,-1,inner\n")
     with pytest.raises(OutlineError, match="bad.csv:5: an inner anchor needs its own anchor id"):
         read_csv_outline(bad)
+
+
+@pytest.mark.parametrize("letter", "ABCDOPSZ")
+def test_glyph_outlines_are_the_sample_letters(data, letter):
+    """glyph_polydata in DejaVu Sans gives back each committed sample letter point for point
+    (Data/make_letters.py made them the same way), loops in the same order."""
+    def polygons(shape):
+        xy = vtk_to_numpy(shape.GetPoints().GetData())[:, :2]
+        cells = range(shape.GetNumberOfCells())
+        return [xy[[shape.GetCell(c).GetPointId(k) for k in range(shape.GetCell(c).GetNumberOfPoints())]]
+                for c in cells]
+
+    made = polygons(glyph_polydata(letter))
+    sample = polygons(read_mesh(data / f"letter_{letter}.vtp"))
+    assert len(made) == len(sample)
+    for ours, theirs in zip(made, sample):
+        assert ours.shape == theirs.shape
+        assert np.abs(ours - theirs).max() < 1e-12
+
+
+def test_glyph_without_contour_is_an_error():
+    with pytest.raises(OutlineError, match="no closed contour"):
+        glyph_polydata(" ")
