@@ -219,19 +219,23 @@ Status normalizeShape(Shape& shape, const char* name)
   }
   std::swap(shape.loops[0], shape.loops[outer]);
   std::swap(shape.anchors[0], shape.anchors[outer]);
+  // Messages name loops as the input numbers them (the swap moved two of them).
+  const auto inputLoop = [outer](size_t l) { return l == 0 ? outer : l == outer ? 0 : l; };
   for (size_t h = 1; h < shape.loops.size(); ++h)
   {
     const Eigen::Vector2d p = shape.loops[h].row(0);
     if (!insidePolygon(shape.loops[0], p))
     {
-      message << "has a hole outside its outer loop (loop " << h << ")";
+      message << "has a hole outside its outer loop (loop " << inputLoop(h) << ")";
       return Status::failure(message.str());
     }
     for (size_t other = 1; other < shape.loops.size(); ++other)
     {
       if (other != h && insidePolygon(shape.loops[other], p))
       {
-        message << "has a hole inside another hole (loop " << h << " in loop " << other << ")";
+        message << "has loop " << inputLoop(h) << " inside loop " << inputLoop(other)
+                << ", a hole: a piece inside a hole makes the shape more than one region "
+                   "(mesh each region on its own)";
         return Status::failure(message.str());
       }
     }

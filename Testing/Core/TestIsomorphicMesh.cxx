@@ -457,6 +457,10 @@ TEST_CASE("bad shapes are refused with a message naming the problem", "[isomorph
     Contains("target shape has loops that touch or cross"));
   CHECK_THAT(errorOf(shapeOf(circle(12, 1.0), { circle(6, 0.2, Eigen::Vector2d(5.0, 0.0)) }), good),
     Contains("hole outside its outer loop"));
+  // An island in a hole, given first: the loops are named as the input numbers them.
+  Shape island = shapeOf(circle(6, 0.2), { circle(12, 1.0), circle(12, 2.0) });
+  CHECK_THAT(errorOf(island, good),
+    Contains("source shape has loop 0 inside loop 1, a hole: a piece inside a hole"));
   Points two(2, 2);
   two << 0, 0, 1, 0;
   CHECK_THAT(errorOf(good, shapeOf(two)), Contains("fewer than 3 distinct points"));
