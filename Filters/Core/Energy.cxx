@@ -181,12 +181,13 @@ template <int N>
 void projectToPositiveSemidefinite(Eigen::Matrix<double, 2 * N, 2 * N>& matrix)
 {
   const Eigen::Matrix<double, 2 * N, 2 * N - 2> basis = relativeMotionBasis<N>();
-  Eigen::Matrix<double, 2 * N - 2, 2 * N - 2> diagonalized = basis.transpose() * matrix * basis;
-  if (Eigen::LLT<Eigen::Matrix<double, 2 * N - 2, 2 * N - 2>>(diagonalized).info() == Eigen::Success)
+  using Reduced = Eigen::Matrix<double, 2 * N - 2, 2 * N - 2>;
+  Reduced diagonalized = basis.transpose() * matrix * basis;
+  if (Eigen::LLT<Reduced>(diagonalized).info() == Eigen::Success)
   {
     return; // positive definite already
   }
-  Eigen::Matrix<double, 2 * N - 2, 2 * N - 2> vectors;
+  Reduced vectors;
   jacobiEigenDecomposition(diagonalized, vectors);
   const Eigen::Matrix<double, 2 * N - 2, 1> values = diagonalized.diagonal();
   if (values.minCoeff() >= 0.0)

@@ -77,7 +77,8 @@ bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& lower)
   {
     return false;
   }
-  const Eigen::VectorXd pivots = self.simplicial.matrixL().nestedExpression().diagonal().cwiseAbs2();
+  const Eigen::VectorXd pivots =
+    self.simplicial.matrixL().nestedExpression().diagonal().cwiseAbs2();
   return pivots.size() == 0 || pivots.minCoeff() > smallestPivotRatio * pivots.maxCoeff();
 }
 
