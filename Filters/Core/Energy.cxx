@@ -180,7 +180,8 @@ Eigen::Matrix<double, 2 * N, 2 * N - 2> relativeMotionBasis()
 template <int N>
 void projectToPositiveSemidefinite(Eigen::Matrix<double, 2 * N, 2 * N>& matrix)
 {
-  const Eigen::Matrix<double, 2 * N, 2 * N - 2> basis = relativeMotionBasis<N>();
+  // A constant table, built once (thread-safe) rather than for every element.
+  static const Eigen::Matrix<double, 2 * N, 2 * N - 2> basis = relativeMotionBasis<N>();
   using Reduced = Eigen::Matrix<double, 2 * N - 2, 2 * N - 2>;
   Reduced diagonalized = basis.transpose() * matrix * basis;
   if (Eigen::LLT<Reduced>(diagonalized).info() == Eigen::Success)
