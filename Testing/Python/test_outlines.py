@@ -161,8 +161,9 @@ def test_csv_inner_rows_are_inner_anchors(tmp_path):
 
 @pytest.mark.parametrize("letter", "ABCDOPSZ")
 def test_glyph_outlines_are_the_sample_letters(data, letter):
-    """glyph_polydata in DejaVu Sans gives back each committed sample letter point for point
-    (Data/make_letters.py made them the same way), loops in the same order."""
+    """glyph_polydata in DejaVu Sans gives back each committed sample letter, the same points
+    in the same loops (Data/make_letters.py made them the same way; the Bezier evaluation
+    differs from its own in the last bit, hence the tolerance)."""
     def polygons(shape):
         xy = vtk_to_numpy(shape.GetPoints().GetData())[:, :2]
         cells = range(shape.GetNumberOfCells())
