@@ -135,14 +135,13 @@ int vtkIsomorphicMeshFilter::RequestData(
     vtkErrorMacro(<< status.message);
     return 0;
   }
-  // The automatic density aims at no more points than twice the boundary points; shapes that
-  // differ strongly (a hole against a slit, a coarse outline against a detailed one) can need
-  // more, and their morphs are slower: the user hears of it.
-  const Eigen::Index budget = 2 * (meshes.sourceBoundaryPoints + meshes.targetBoundaryPoints);
-  if (this->TargetEdgeLength == 0.0 && meshes.source.rows() > budget)
+  // Shapes that differ strongly (a hole against a slit, a coarse outline against a detailed
+  // one) can need more points than the budget, and their morphs are slower: the user hears of it.
+  if (meshes.pointBudget > 0 && meshes.source.rows() > meshes.pointBudget)
   {
     vtkWarningMacro(<< "the meshes have " << meshes.source.rows()
-                    << " points, more than the automatic density's target of " << budget
+                    << " points, more than the automatic density's target of "
+                    << meshes.pointBudget
                     << " (twice the boundary points of both shapes): the shapes differ so much "
                        "that the map between them is strongly anisotropic (smallest angles "
                     << meshes.sourceMinimumAngle << " and " << meshes.targetMinimumAngle

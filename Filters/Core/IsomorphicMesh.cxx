@@ -2714,9 +2714,11 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       }
       meshes.sourceMinimumAngle = minimumAngle(meshes.source, meshes.triangles);
       meshes.targetMinimumAngle = minimumAngle(meshes.target, meshes.triangles);
+      meshes.pointBudget = 0;
     }
     return status;
   }
+  meshes.pointBudget = automatic ? budget : 0;
   if (progress && !progress(1.0))
   {
     return Status::failure(meshingAborted);

@@ -59,6 +59,9 @@ struct IsomorphicMeshes
   /// Smallest triangle angle in each mesh, in degrees.
   double sourceMinimumAngle = 0.0;
   double targetMinimumAngle = 0.0;
+  /// At the automatic density, the most points the meshes aim at: twice the boundary points of
+  /// both shapes (very different shapes can need more); 0 when a density was requested.
+  Eigen::Index pointBudget = 0;
 };
 
 /// Builds isomorphic meshes of source and target (loops in any orientation). Every input

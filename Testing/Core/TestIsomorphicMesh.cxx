@@ -93,6 +93,7 @@ IsomorphicMeshes mesh(const Shape& source, const Shape& target)
   const Status status = buildIsomorphicMeshes(source, target, {}, meshes);
   INFO(status.message);
   REQUIRE(status.ok);
+  CHECK(meshes.pointBudget == 2 * (pointCount(source) + pointCount(target)));
   return meshes;
 }
 
@@ -639,4 +640,16 @@ TEST_CASE("optimization raises the smallest angle of star-shaped and comb-shaped
   }
   CHECK(10 * clear >= 9 * pairs);
   CHECK(3 * reached >= pairs);
+}
+
+TEST_CASE("a requested density has no point budget", "[isomorphic]")
+{
+  // The budget is the automatic density's aim; finer meshes asked for exceed it by design.
+  const Shape source = shapeOf(circle(24, 1.0)), target = shapeOf(circle(24, 1.5));
+  IsomorphicMeshOptions fine;
+  fine.targetEdgeLength = 0.05;
+  IsomorphicMeshes meshes;
+  REQUIRE(buildIsomorphicMeshes(source, target, fine, meshes).ok);
+  CHECK(meshes.source.rows() > 2 * (24 + 24));
+  CHECK(meshes.pointBudget == 0);
 }
