@@ -83,13 +83,17 @@ def main(argv: Optional[List[str]] = None) -> int:
             args.input == "auto" and both_polydata and not is_isomorphic_pair(source, target))
         if as_outlines:
             mesh_bar = ProgressBar(100, "mesh ") if not args.quiet else None
+            mesh_warnings: List[str] = []  # printed once the bar is done
             try:
                 source, target = isomorphic_meshes(
                     source, target, edge_length=args.edge_length,
-                    progress=(lambda f: mesh_bar.update(round(100 * f), "")) if mesh_bar else None)
+                    progress=(lambda f: mesh_bar.update(round(100 * f), "")) if mesh_bar else None,
+                    warn=mesh_warnings.append)
             finally:
                 if mesh_bar is not None:
                     mesh_bar.close()
+            for text in mesh_warnings:
+                print(f"strainmorph: warning: {text}", file=sys.stderr)
             if not args.quiet:
                 print(f"meshed both outlines: {source.GetNumberOfPoints()} points, "
                       f"{source.GetNumberOfCells()} triangles", flush=True)

@@ -23,7 +23,7 @@ from vtkmodules.vtkCommonCore import vtkIntArray
 from vtkmodules.vtkCommonExecutionModel import vtkAlgorithm
 from vtkmodules.vtkParallelCore import vtkCommunicator, vtkMultiProcessController
 
-from .series import MorphError, _collect_errors, frame_path, time_steps, write_frame, write_pvd
+from .series import MorphError, _collect_messages, frame_path, time_steps, write_frame, write_pvd
 
 
 def frame_blocks(count: int, parts: int) -> List[range]:
@@ -59,7 +59,7 @@ def write_series_parallel(
     rank = controller.GetLocalProcessId() if controller else 0
     size = controller.GetNumberOfProcesses() if controller else 1
     path = pathlib.Path(path)
-    errors = _collect_errors(alg)
+    errors = _collect_messages(alg)
     times = time_steps(alg)
     block = frame_blocks(len(times), size)[rank] if times else range(0)
     written: List[pathlib.Path] = []

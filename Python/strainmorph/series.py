@@ -59,7 +59,7 @@ def read_mesh(path: os.PathLike | str) -> vtkPointSet:
         raise MorphError(f"cannot read {path}: unknown format {path.suffix!r} "
                          "(use .vtu, .vtp, .vtk, .csv or .svg)")
     reader = reader_type()
-    errors = _collect_errors(reader)
+    errors = _collect_messages(reader)
     reader.SetFileName(str(path))
     reader.Update()
     data = reader.GetOutputDataObject(0)
@@ -94,20 +94,23 @@ def isomorphic_meshes(
     merge_threshold: float = 0.5,
     optimize: bool = True,
     progress: Optional[Callable[[float], None]] = None,
+    warn: Optional[Callable[[str], None]] = None,
 ) -> Tuple[vtkPolyData, vtkPolyData]:
     """Meshes two outlines (polydata loops) with identical connectivity.
 
     ``edge_length``, ``merge_threshold`` and ``optimize`` are the filter's options (0 = automatic
-    density); ``progress(fraction)`` is called as the meshing advances. Returns the (source mesh,
-    target mesh) pair of vtkPolyData; raises MorphError with the filter's message when the shapes
-    cannot be meshed.
+    density); ``progress(fraction)`` is called as the meshing advances, and ``warn(text)`` once
+    for each warning of the filter when it is done (such as meshes over the point budget; without
+    ``warn`` they go to VTK's output window). Returns the (source mesh, target mesh) pair of
+    vtkPolyData; raises MorphError with the filter's message when the shapes cannot be meshed.
     """
     for name, shape in (("source", source), ("target", target)):
         if not shape.IsA("vtkPolyData"):
             raise MorphError(f"the {name} outline must be polydata (polygons or closed polylines), "
                              f"not a {shape.GetClassName()}")
     alg = vtkIsomorphicMeshFilter()
-    errors = _collect_errors(alg)
+    errors = _collect_messages(alg)
+    warnings = _collect_messages(alg, vtkCommand.WarningEvent) if warn else []
     alg.SetInputData(0, source)
     alg.SetInputData(1, target)
     alg.SetTargetEdgeLength(edge_length)
@@ -118,6 +121,8 @@ def isomorphic_meshes(
     alg.Update()
     if errors or alg.GetOutput(0).GetNumberOfPoints() == 0:
         raise MorphError(errors[0] if errors else "the shapes could not be meshed")
+    for text in warnings:
+        warn(text)
     meshes = []
     for port in (0, 1):
         mesh = alg.GetOutput(port).NewInstance()
@@ -181,7 +186,7 @@ def write_series(
     """
     path = pathlib.Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    errors = _collect_errors(alg)
+    errors = _collect_messages(alg)
     times = time_steps(alg)
     if errors:
         raise MorphError(errors[0])
@@ -208,7 +213,7 @@ def write_frame(alg: vtkAlgorithm, path: os.PathLike | str, step: int, t: float,
     ``errors`` is a list collecting alg's error messages (see write_series). Returns the frame;
     raises MorphError when the update or the write fails.
     """
-    errors = errors if errors is not None else _collect_errors(alg)
+    errors = errors if errors is not None else _collect_messages(alg)
     if not alg.UpdateTimeStep(t) or errors:
         raise MorphError(errors[0] if errors else f"the morph failed at t = {t}")
     frame = alg.GetOutputDataObject(0)
@@ -230,16 +235,17 @@ def write_pvd(path: os.PathLike | str, times: Sequence[float]) -> None:
     path.write_text("\n".join(lines))
 
 
-def _collect_errors(obj) -> List[str]:
-    """Starts collecting the VTK error messages of obj; returns the (live) list."""
-    errors: List[str] = []
+def _collect_messages(obj, event: int = vtkCommand.ErrorEvent) -> List[str]:
+    """Starts collecting the messages obj reports with event (its errors by default); returns
+    the (live) list."""
+    messages: List[str] = []
 
-    def on_error(_caller, _event, message=None):
-        errors.append(vtk_message_text(str(message)))
+    def on_message(_caller, _event, message=None):
+        messages.append(vtk_message_text(str(message)))
 
-    on_error.CallDataType = 13  # VTK_STRING: deliver the message text
-    obj.AddObserver(vtkCommand.ErrorEvent, on_error)
-    return errors
+    on_message.CallDataType = 13  # VTK_STRING: deliver the message text
+    obj.AddObserver(event, on_message)
+    return messages
 
 
 def vtk_message_text(message: str) -> str:

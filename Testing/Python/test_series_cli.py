@@ -202,3 +202,21 @@ def test_cli_draws_progress_bars_on_a_terminal(data, tmp_path):
     assert "] 5/5" in last_morph_line and "#" * 30 in last_morph_line
     assert any(line.startswith("mesh  [") for line in text.split("\r"))
     assert "Newton iterations" not in text  # the per-frame lines are for pipes and logs
+
+
+def test_cli_passes_on_the_meshing_warning_over_the_point_budget(tmp_path):
+    """The command line silences VTK's output window, so the meshing's warnings come through
+    isomorphic_meshes: Serif a -> Sans M needs more points than its budget (636 for 288)."""
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+
+    paths = []
+    for name, (text, family) in (("a", ("a", "DejaVu Serif")), ("m", ("M", "DejaVu Sans"))):
+        writer = vtkXMLPolyDataWriter()
+        writer.SetFileName(str(tmp_path / f"{name}.vtp"))
+        writer.SetInputData(strainmorph.glyph_polydata(text, family))
+        writer.Write()
+        paths.append(tmp_path / f"{name}.vtp")
+    result = run_cli(*paths, "-o", tmp_path / "am.pvd", "--frames", "2")
+    assert result.returncode == 0, result.stderr
+    assert "strainmorph: warning: the meshes have" in result.stderr
+    assert "more than the automatic density's target of 288" in result.stderr
