@@ -46,9 +46,8 @@ def main():
             print(f"{name:34} {loops:>5} {boundary:>8} refused: {error}")
             continue
         mesh_time = time.perf_counter() - start
-        fields = source_mesh.GetFieldData()
-        angle = min(fields.GetArray("MinimumAngle").GetTuple1(0),
-                    target_mesh.GetFieldData().GetArray("MinimumAngle").GetTuple1(0))
+        angle = min(mesh.GetFieldData().GetArray("MinimumAngle").GetTuple1(0)
+                    for mesh in (source_mesh, target_mesh))
         points = source_mesh.GetNumberOfPoints()
         budget = 2 * (source.GetNumberOfPoints() + target.GetNumberOfPoints())
         alg = morph(source_mesh, target_mesh, frames=FRAMES)
