@@ -150,6 +150,7 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
       workspace.solvesSinceFactorization = 1;
       workspace.lastStepSolves = 1;
       step = -workspace.factorization->solve(gradient);
+      solveError = 0.0; // exact: a conjugate gradient attempt given up before does not count
     }
     refactorize = !options.reuseFactorization;
     ++result.iterations;

@@ -147,3 +147,46 @@ TEST_CASE("reusing a factorization across the steps of a solve reaches the same 
     CHECK(factorizations < 0.75 * iterations);
   }
 }
+
+TEST_CASE("a step on a fresh factorization stops a solve as plain Newton's does", "[newton]")
+{
+  // Conjugate gradients that may take no iteration and must be exact never converge: every
+  // step tries the kept factorization, gives up and factorizes, and is then the plain Newton
+  // step. The abandoned attempt's error estimate must not hold back the predicted stop.
+  for (const CellKind kind : { CellKind::Triangles, CellKind::Quads, CellKind::Mixed })
+  {
+    const MeshPair pair = bentBar(24, 3, kind);
+    const BarProblem problem = barProblem(pair, 24);
+    NewtonWorkspace plainWorkspace =
+      makeNewtonWorkspace(pair.cells, pair.source.rows(), problem.fixedDofs);
+    NewtonWorkspace abandoningWorkspace =
+      makeNewtonWorkspace(pair.cells, pair.source.rows(), problem.fixedDofs);
+    NewtonOptions plain;
+    plain.stepTolerance = 1e-6;
+    plain.reuseFactorization = false;
+    NewtonOptions abandoning = plain;
+    abandoning.reuseFactorization = true;
+    abandoning.iterativeTolerance = 0.0;
+    abandoning.maximumIterativeSteps = 0;
+    Points plainV = problem.source;
+    Points abandoningV = problem.source;
+    int predictedStops = 0;
+    for (int k = 1; k <= 20; ++k)
+    {
+      const StrainField strain =
+        interpolateStrains(Interpolation::Modified, problem.targetStrain, k / 20.0);
+      const StrainTarget target{ &problem.geometry, &strain, 1.0 };
+      const NewtonResult a = solveNewton(target, plain, plainWorkspace, plainV);
+      const NewtonResult b = solveNewton(target, abandoning, abandoningWorkspace, abandoningV);
+      INFO(pair.name << ", solve " << k);
+      REQUIRE(a.status == NewtonStatus::Converged);
+      REQUIRE(b.status == NewtonStatus::Converged);
+      CHECK(b.factorizations == b.iterations);
+      CHECK(b.iterations == a.iterations);
+      CHECK((plainV - abandoningV).cwiseAbs().maxCoeff() < 1e-12);
+      predictedStops += a.stepNorms.back() >= plain.stepTolerance ? 1 : 0;
+    }
+    // The case at issue occurs: solves that end on a step above the tolerance.
+    CHECK(predictedStops > 0);
+  }
+}
