@@ -77,6 +77,7 @@ void forgetEarlierSolves(NewtonWorkspace& workspace)
 {
   workspace.factorizationValid = false;
   workspace.convergenceConstant = std::numeric_limits<double>::quiet_NaN();
+  workspace.convergenceScale = std::numeric_limits<double>::infinity();
 }
 
 NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& options,
@@ -86,6 +87,10 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
   constexpr int maximumHalvings = 40;
   constexpr double shortStep = 1.0 / 64.0;
   constexpr int maximumShortSteps = 5;
+  // The convergence constant predicts the error of steps down to this many times shorter than
+  // the shortest it was measured on (on the bent bar at 10k vertices, a constant measured on a
+  // step of 5.8 alone, 150 times too small, let a step of 0.005 stop 2 times above tolerance).
+  constexpr double trustedScaleRatio = 100.0;
   int shortSteps = 0;
   const Cells& cells = target.geometry->cells;
   const DofMap& dofs = workspace.dofs;
@@ -107,7 +112,7 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     : evaluateObjective(target, V, dofs, nullptr);
   bool tangentAtV = true;
   bool refactorize = !options.reuseFactorization;
-  // Norm of the last step when it was a full step on the exact tangent, else NaN.
+  // Norm of the last step when it was a full step on the factorized exact tangent, else NaN.
   double lastExactStep = std::numeric_limits<double>::quiet_NaN();
   while (result.iterations < options.maximumIterations)
   {
@@ -172,13 +177,15 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
       const double ratio = stepNorm / (lastExactStep * lastExactStep);
       const double constant = workspace.convergenceConstant;
       workspace.convergenceConstant = std::isnan(constant) ? ratio : std::max(constant, ratio);
+      workspace.convergenceScale = std::min(workspace.convergenceScale, lastExactStep);
     }
     // A Newton step below tolerance leaves an error of its square; so does one whose square,
-    // times that constant, is well below it. A full step that would end the solve needs no
-    // gradient at its end, unless the noise-level rule has to look at it; any other full step
-    // brings the tangent along for the next step.
+    // times that constant, is well below it, if the constant was seen on a step not much longer
+    // (ratios seen on long steps only, before convergence is quadratic, can be much smaller).
+    // A full step that would end the solve needs no gradient at its end, unless the noise-level
+    // rule has to look at it; any other full step brings the tangent along for the next step.
     const bool predictedConverged = options.predictConvergence && !projected &&
-      std::isfinite(workspace.convergenceConstant) &&
+      std::isfinite(workspace.convergenceConstant) && workspace.convergenceScale <= trustedScaleRatio * stepNorm &&
       workspace.convergenceConstant * stepNorm * stepNorm + solveError < 0.5 * options.stepTolerance;
     const bool wouldConverge = stepNorm < options.stepTolerance || predictedConverged;
     double alpha = 1.0;
@@ -229,7 +236,11 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     }
     V.swap(trial);
     energy = trialEnergy;
-    lastExactStep = halving == 0 && !projected ? stepNorm : std::numeric_limits<double>::quiet_NaN();
+    // Only a factorized step measures Newton's convergence: after an iterative one, the next
+    // step also holds that solve's error.
+    lastExactStep = halving == 0 && !projected && !iterativeStep
+      ? stepNorm
+      : std::numeric_limits<double>::quiet_NaN();
     // A shortened step leaves more than the predicted error: only a small one ends the solve.
     if (stepNorm < options.stepTolerance || (wouldConverge && halving == 0))
     {

@@ -93,9 +93,13 @@ struct NewtonWorkspace
   int stepsSinceFactorization = 0;
   int solvesSinceFactorization = 0;
   int lastStepSolves = 0;
-  /// The largest ratio s_k+1 / s_k^2 of consecutive Newton steps after a full exact step s_k
-  /// (NaN before any): the constant of quadratic convergence, kept across solves.
+  /// The largest ratio s_k+1 / s_k^2 of consecutive Newton steps after a full step s_k on the
+  /// factorized exact tangent (NaN before any): the constant of quadratic convergence, kept
+  /// across solves.
   double convergenceConstant = std::numeric_limits<double>::quiet_NaN();
+  /// The shortest step s_k that ratio was measured on (infinite before any): the predicted
+  /// stop is trusted for steps at least a hundredth of this long.
+  double convergenceScale = std::numeric_limits<double>::infinity();
 };
 
 /// Forgets what earlier solves left in workspace (the kept factorization, the convergence

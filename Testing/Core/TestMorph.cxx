@@ -472,10 +472,13 @@ TEST_CASE("close frames start near their solution and share factorizations", "[m
 TEST_CASE("a solve stopped on a predicted error is within the tolerance and saves steps", "[morph][bar]")
 {
   // With 31 frames the warm start is a little above the tolerance: one Newton step gets there,
-  // and the quadratic convergence seen so far tells so without the confirming step.
-  for (const CellKind kind : { CellKind::Triangles, CellKind::Quads, CellKind::Mixed })
+  // and the quadratic convergence seen so far tells so without the confirming step. On the
+  // larger bar, early frames end on longer steps than later ones, where a convergence constant
+  // from the first frame alone is too small (2 times above tolerance in frame 2 before that
+  // was guarded against).
+  for (const MeshPair& pair : { bentBar(48, 6, CellKind::Triangles), bentBar(48, 6, CellKind::Quads),
+         bentBar(48, 6, CellKind::Mixed), bentBar(200, 20, CellKind::Triangles) })
   {
-    const MeshPair pair = bentBar(48, 6, kind);
     MorphOptions options;
     options.numberOfTimeSteps = 31;
     int steps[2] = { 0, 0 };

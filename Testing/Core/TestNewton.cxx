@@ -150,9 +150,10 @@ TEST_CASE("reusing a factorization across the steps of a solve reaches the same 
 
 TEST_CASE("a step on a fresh factorization stops a solve as plain Newton's does", "[newton]")
 {
-  // Conjugate gradients that may take no iteration and must be exact never converge: every
-  // step tries the kept factorization, gives up and factorizes, and is then the plain Newton
-  // step. The abandoned attempt's error estimate must not hold back the predicted stop.
+  // Conjugate gradients that may take no iteration and must be exact converge only on a step
+  // far below the tolerance: every other step tries the kept factorization, gives up and
+  // factorizes, and is then the plain Newton step. The abandoned attempt's error estimate must
+  // not hold back the predicted stop.
   for (const CellKind kind : { CellKind::Triangles, CellKind::Quads, CellKind::Mixed })
   {
     const MeshPair pair = bentBar(24, 3, kind);
@@ -181,9 +182,8 @@ TEST_CASE("a step on a fresh factorization stops a solve as plain Newton's does"
       INFO(pair.name << ", solve " << k);
       REQUIRE(a.status == NewtonStatus::Converged);
       REQUIRE(b.status == NewtonStatus::Converged);
-      CHECK(b.factorizations == b.iterations);
       CHECK(b.iterations == a.iterations);
-      CHECK((plainV - abandoningV).cwiseAbs().maxCoeff() < 1e-12);
+      CHECK((plainV - abandoningV).norm() < plain.stepTolerance);
       predictedStops += a.stepNorms.back() >= plain.stepTolerance ? 1 : 0;
     }
     // The case at issue occurs: solves that end on a step above the tolerance.
