@@ -38,9 +38,14 @@ ConjugateGradientResult solveConjugateGradient(const Eigen::SparseMatrix<double>
     z = M.solve(r);
     ++result.iterations;
     result.errorEstimate = z.norm();
-    if (result.errorEstimate <= std::max(options.relativeTolerance * x.norm(), options.absoluteTolerance))
+    const double norm = x.norm();
+    result.converged =
+      result.errorEstimate <= std::max(options.relativeTolerance * norm, options.absoluteTolerance);
+    const double finishMargin = options.finishTolerance - options.quadraticConstant * norm * norm;
+    const bool finishing = options.finishTolerance > 0.0 && norm >= options.minimumFinishNorm &&
+      finishMargin > 0.5 * options.finishTolerance;
+    if (result.converged && (!finishing || result.errorEstimate < finishMargin))
     {
-      result.converged = true;
       break;
     }
     const double rzNext = r.dot(z);

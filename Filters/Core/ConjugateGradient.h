@@ -25,6 +25,14 @@ struct ConjugateGradientOptions
   double absoluteTolerance = 0.0;
   /// Give up after this many iterations (each one preconditioner solve and one product).
   int maximumIterations = 8;
+  /// A caller's stop that the solution's norm predicts (off at 0): while an iterate x is at
+  /// least minimumFinishNorm long and quadraticConstant |x|^2 is below half of finishTolerance,
+  /// the solve goes on past the tolerances above, within its budget, until quadraticConstant
+  /// |x|^2 plus the error estimate is below finishTolerance too (a Newton step whose predicted
+  /// error then ends the Newton solve).
+  double finishTolerance = 0.0;
+  double quadraticConstant = 0.0;
+  double minimumFinishNorm = 0.0;
 };
 
 /// Outcome of one solve.

@@ -132,6 +132,14 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
       {
         budget.maximumIterations = 0;
       }
+      // A step whose predicted error would end the solve is worth the few more iterations
+      // that get its error estimate there: they cost less than the confirming step.
+      if (options.predictConvergence && std::isfinite(workspace.convergenceConstant))
+      {
+        budget.finishTolerance = 0.5 * options.stepTolerance;
+        budget.quadraticConstant = workspace.convergenceConstant;
+        budget.minimumFinishNorm = workspace.convergenceScale / trustedScaleRatio;
+      }
       const ConjugateGradientResult solve =
         solveConjugateGradient(pattern.matrix, *workspace.factorization, -gradient, budget, step);
       result.conjugateGradientIterations += solve.iterations;

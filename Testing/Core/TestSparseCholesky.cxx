@@ -134,6 +134,43 @@ TEST_CASE("conjugate gradients preconditioned by a nearby factorization", "[chol
       CHECK((x - nearby.solve(small)).norm() == 0.0);
     }
   }
+  // A stop the caller predicts: iterations go on past the usual tolerance until the estimate
+  // plus C |x|^2 is below the finish tolerance, unless C |x|^2 alone takes half of it or x is
+  // shorter than the minimum finish norm.
+  {
+    const Eigen::SparseMatrix<double> lower = gridLaplacian(20, 0.01);
+    SparseCholesky nearby;
+    REQUIRE(nearby.factorize(gridLaplacian(20, 0.013)));
+    Eigen::VectorXd b(400);
+    for (int i = 0; i < b.size(); ++i)
+    {
+      b(i) = std::sin(1.0 + 0.37 * i);
+    }
+    ConjugateGradientOptions usual;
+    usual.relativeTolerance = 1e-2;
+    usual.maximumIterations = 50;
+    Eigen::VectorXd x;
+    const ConjugateGradientResult plain = solveConjugateGradient(lower, nearby, b, usual, x);
+    REQUIRE(plain.converged);
+    const double norm = x.norm();
+    ConjugateGradientOptions finishing = usual;
+    finishing.finishTolerance = 0.1 * plain.errorEstimate;
+    finishing.quadraticConstant = 0.2 * finishing.finishTolerance / (norm * norm);
+    ConjugateGradientResult result = solveConjugateGradient(lower, nearby, b, finishing, x);
+    CHECK(result.converged);
+    CHECK(result.iterations > plain.iterations);
+    CHECK(result.errorEstimate + finishing.quadraticConstant * x.squaredNorm() <
+      finishing.finishTolerance);
+    for (const double constant : { 0.6 * finishing.finishTolerance / (norm * norm), 0.0 })
+    {
+      ConjugateGradientOptions out = finishing;
+      out.quadraticConstant = constant;
+      out.minimumFinishNorm = constant > 0.0 ? 0.0 : 2.0 * norm;
+      result = solveConjugateGradient(lower, nearby, b, out, x);
+      CHECK(result.converged);
+      CHECK(result.iterations == plain.iterations);
+    }
+  }
   // Negative curvature: the Laplacian shifted below zero is indefinite.
   const Eigen::SparseMatrix<double> indefinite = gridLaplacian(8, -4.0);
   SparseCholesky positive;
