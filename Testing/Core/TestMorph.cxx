@@ -473,14 +473,22 @@ TEST_CASE("a solve stopped on a predicted error is within the tolerance and save
 {
   // With 31 frames the warm start is a little above the tolerance: one Newton step gets there,
   // and the quadratic convergence seen so far tells so without the confirming step. On the
-  // larger bar, early frames end on longer steps than later ones, where a convergence constant
-  // from the first frame alone is too small (2 times above tolerance in frame 2 before that
-  // was guarded against).
-  for (const MeshPair& pair : { bentBar(48, 6, CellKind::Triangles), bentBar(48, 6, CellKind::Quads),
-         bentBar(48, 6, CellKind::Mixed), bentBar(200, 20, CellKind::Triangles) })
+  // larger bar with a tighter tolerance, early frames end on longer steps than later ones,
+  // where a convergence constant from the first frame alone is too small (1.9 times above
+  // the tolerance in frame 2 before that was guarded against).
+  struct Case
   {
+    MeshPair pair;
+    double tolerance;
+  };
+  for (const Case& test : { Case{ bentBar(48, 6, CellKind::Triangles), 1e-6 },
+         Case{ bentBar(48, 6, CellKind::Quads), 1e-6 }, Case{ bentBar(48, 6, CellKind::Mixed), 1e-6 },
+         Case{ bentBar(100, 9, CellKind::Triangles), 3e-7 } })
+  {
+    const MeshPair& pair = test.pair;
     MorphOptions options;
     options.numberOfTimeSteps = 31;
+    options.tolerance = test.tolerance;
     int steps[2] = { 0, 0 };
     for (const bool predict : { false, true })
     {
