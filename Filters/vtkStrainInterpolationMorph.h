@@ -103,7 +103,7 @@ public:
   ///@}
 
   ///@{
-  /// Newton steps allowed per solve before the time step is halved (default 50; 4 times as
+  /// Newton steps allowed per solve before the time step is halved (default 500; 4 times as
   /// many after the sixth halving, the last).
   vtkSetMacro(MaximumNumberOfIterations, int);
   vtkGetMacro(MaximumNumberOfIterations, int);
@@ -145,7 +145,7 @@ protected:
   int Method = STRAIN_FIELD;
   vtkIdType ReferencePointIds[2] = { -1, -1 };
   double Tolerance = 1e-6;
-  int MaximumNumberOfIterations = 50;
+  int MaximumNumberOfIterations = 500;
   int ContinuationSteps = 1;
   int BlockStartStep = 0;
 

@@ -115,7 +115,7 @@
         <Documentation>Newton stops when its step, or the error it predicts a step leaves (from the quadratic convergence seen so far), is below this times the source bounding-box diagonal.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="MaximumNumberOfIterations" command="SetMaximumNumberOfIterations"
-        number_of_elements="1" default_values="50">
+        number_of_elements="1" default_values="500">
         <IntRangeDomain name="range" min="1"/>
         <Documentation>Newton steps per solve before the time step is halved (4 times as many after the sixth halving, the last).</Documentation>
       </IntVectorProperty>

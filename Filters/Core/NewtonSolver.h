@@ -34,7 +34,7 @@ struct NewtonOptions
   /// Stop when the Frobenius norm of the Newton step is below this (a length).
   double stepTolerance = 1e-9;
   /// Give up after this many Newton steps.
-  int maximumIterations = 50;
+  int maximumIterations = 500;
   /// Solve with conjugate gradients preconditioned by a kept factorization while they converge
   /// within budget; false factorizes the current tangent at every step (plain Newton).
   bool reuseFactorization = true;

@@ -121,7 +121,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             iterations = fields.GetArray("NewtonIterations").GetValue(0)
             residual = fields.GetArray("Residual").GetValue(0)
             if bar.enabled:
-                bar.update(k + 1, f"t = {t:.3f}  Newton {iterations:2d}  W = {residual:.1e}")
+                bar.update(k + 1, f"t = {t:.3f}  Newton {iterations:3d}  W = {residual:.1e}")
                 return
             note = "" if fields.GetArray("Converged").GetValue(0) else "  NOT CONVERGED"
             print(f"frame {k + 1:4d}/{count}  t = {t:.4f}  Newton iterations {iterations:3d}  "

@@ -140,7 +140,7 @@ def morph(
     method: str = "strain-field",
     reference: Sequence[int] = (-1, -1),
     tolerance: float = 1e-6,
-    max_iterations: int = 50,
+    max_iterations: int = 500,
     continuation_steps: int = 1,
 ) -> vtkStrainInterpolationMorph:
     """Returns a vtkStrainInterpolationMorph of source into target, set up but not yet run.
