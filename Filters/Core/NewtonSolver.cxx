@@ -68,8 +68,16 @@ NewtonWorkspace makeNewtonWorkspace(
 {
   NewtonWorkspace workspace;
   workspace.dofs = makeDofMap(vertexCount, fixedDofs);
+  // The free dofs are numbered in a fill-reducing order once, which every factorization then
+  // keeps (no permuted copy of each tangent, no permutation in each solve).
+  const std::vector<int> order =
+    fillReducingOrder(analyseTangentPattern(cells, workspace.dofs).matrix);
+  for (int& dof : workspace.dofs.reduced)
+  {
+    dof = dof < 0 ? dof : order[dof];
+  }
   workspace.pattern = analyseTangentPattern(cells, workspace.dofs);
-  workspace.factorization = std::make_unique<SparseCholesky>();
+  workspace.factorization = std::make_unique<SparseCholesky>(true);
   return workspace;
 }
 

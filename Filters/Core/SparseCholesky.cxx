@@ -1,5 +1,6 @@
 #include "SparseCholesky.h"
 
+#include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
 #ifdef STRAINMORPH_HAVE_CHOLMOD
 #include <Eigen/CholmodSupport>
@@ -27,20 +28,56 @@ public:
   double pivotRatio() { return cholmod_rcond(m_cholmodFactor, &cholmod()); }
 };
 #endif
+
+/// Factorizes lower with a simplicial LL^T, its pattern analysed on the first call.
+template <class Simplicial>
+bool factorizeSimplicial(
+  Simplicial& simplicial, bool& analysed, const Eigen::SparseMatrix<double>& lower)
+{
+  if (!analysed)
+  {
+    simplicial.analyzePattern(lower);
+    analysed = true;
+  }
+  // LL^T stops at the first non-positive pivot: an indefinite tangent costs less to reject.
+  simplicial.factorize(lower);
+  if (simplicial.info() != Eigen::Success)
+  {
+    return false;
+  }
+  const Eigen::VectorXd pivots = simplicial.matrixL().nestedExpression().diagonal().cwiseAbs2();
+  return pivots.size() == 0 || pivots.minCoeff() > smallestPivotRatio * pivots.maxCoeff();
+}
 } // namespace
+
+std::vector<int> fillReducingOrder(const Eigen::SparseMatrix<double>& lower)
+{
+  const Eigen::SparseMatrix<double> symmetric = lower.selfadjointView<Eigen::Lower>();
+  // AMD gives, for each position, the unknown put there; the order is its inverse.
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> unknownAt;
+  Eigen::AMDOrdering<int>()(symmetric, unknownAt);
+  const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> positionOf =
+    unknownAt.inverse();
+  const int* positions = positionOf.indices().data();
+  return std::vector<int>(positions, positions + positionOf.size());
+}
 
 struct SparseCholesky::Implementation
 {
+  bool ordered = false;
   bool analysed = false;
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower> simplicial;
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
+    orderedSimplicial;
 #ifdef STRAINMORPH_HAVE_CHOLMOD
   std::unique_ptr<Supernodal> supernodal;
 #endif
 };
 
-SparseCholesky::SparseCholesky()
+SparseCholesky::SparseCholesky(bool ordered)
   : implementation(std::make_unique<Implementation>())
 {
+  implementation->ordered = ordered;
 }
 
 SparseCholesky::~SparseCholesky() = default;
@@ -66,20 +103,8 @@ bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& lower)
       self.supernodal->pivotRatio() > smallestPivotRatio;
   }
 #endif
-  if (!self.analysed)
-  {
-    self.simplicial.analyzePattern(lower);
-    self.analysed = true;
-  }
-  // LL^T stops at the first non-positive pivot: an indefinite tangent costs less to reject.
-  self.simplicial.factorize(lower);
-  if (self.simplicial.info() != Eigen::Success)
-  {
-    return false;
-  }
-  const Eigen::VectorXd pivots =
-    self.simplicial.matrixL().nestedExpression().diagonal().cwiseAbs2();
-  return pivots.size() == 0 || pivots.minCoeff() > smallestPivotRatio * pivots.maxCoeff();
+  return self.ordered ? factorizeSimplicial(self.orderedSimplicial, self.analysed, lower)
+                      : factorizeSimplicial(self.simplicial, self.analysed, lower);
 }
 
 Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& rhs) const
@@ -90,6 +115,10 @@ Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& rhs) const
     return implementation->supernodal->solve(rhs);
   }
 #endif
+  if (implementation->ordered)
+  {
+    return implementation->orderedSimplicial.solve(rhs);
+  }
   return implementation->simplicial.solve(rhs);
 }
 

@@ -13,16 +13,26 @@
 #include <Eigen/SparseCore>
 
 #include <memory>
+#include <vector>
 
 namespace strainmorph
 {
+/// A fill-reducing order (approximate minimum degree) of the unknowns of the symmetric matrix
+/// whose lower triangle is lower (n by n): entry i is the position of unknown i (a permutation
+/// of 0 .. n - 1).
+std::vector<int> fillReducingOrder(const Eigen::SparseMatrix<double>& lower);
+
 class SparseCholesky
 {
 public:
   /// Unknowns from which the supernodal factorization is used (when available).
   static constexpr Eigen::Index supernodalThreshold = 50000;
 
-  SparseCholesky();
+  /// ordered: the unknowns are in a fill-reducing order already (fillReducingOrder), which the
+  /// simplicial factorization then keeps, with no permuted copy of the matrix and no
+  /// permutation in solves; else it orders them itself (approximate minimum degree). The
+  /// supernodal one always orders them itself.
+  explicit SparseCholesky(bool ordered = false);
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;

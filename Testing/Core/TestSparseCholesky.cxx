@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -79,6 +81,51 @@ TEST_CASE("sparse Cholesky solves and refuses what is not positive definite", "[
     // And good again afterwards.
     REQUIRE(cholesky.factorize(A));
     CHECK(relativeResidual(A, cholesky.solve(b), b) < 1e-10);
+  }
+}
+
+TEST_CASE("unknowns renumbered in a fill-reducing order solve the same system", "[cholesky]")
+{
+  for (const int n : { 1, 7, 30 })
+  {
+    INFO("grid " << n);
+    const Eigen::SparseMatrix<double> lower = gridLaplacian(n, 0.5);
+    const std::vector<int> order = fillReducingOrder(lower);
+    std::vector<int> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    for (int i = 0; i < n * n; ++i)
+    {
+      REQUIRE(sorted[i] == i); // a permutation
+    }
+    // The matrix with unknown i renumbered order[i], lower triangle kept.
+    std::vector<Eigen::Triplet<double>> entries;
+    for (int col = 0; col < lower.outerSize(); ++col)
+    {
+      for (Eigen::SparseMatrix<double>::InnerIterator it(lower, col); it; ++it)
+      {
+        const int a = order[it.row()], b = order[it.col()];
+        entries.emplace_back(std::max(a, b), std::min(a, b), it.value());
+      }
+    }
+    Eigen::SparseMatrix<double> renumbered(n * n, n * n);
+    renumbered.setFromTriplets(entries.begin(), entries.end());
+    Eigen::VectorXd b(n * n), renumberedB(n * n);
+    for (int i = 0; i < n * n; ++i)
+    {
+      b(i) = std::cos(0.3 + 1.7 * i);
+      renumberedB(order[i]) = b(i);
+    }
+    SparseCholesky ordering;
+    SparseCholesky ordered(true);
+    REQUIRE(ordering.factorize(lower));
+    REQUIRE(ordered.factorize(renumbered));
+    const Eigen::VectorXd x = ordering.solve(b);
+    const Eigen::VectorXd renumberedX = ordered.solve(renumberedB);
+    for (int i = 0; i < n * n; ++i)
+    {
+      CHECK(std::abs(renumberedX(order[i]) - x(i)) <= 1e-12 * x.cwiseAbs().maxCoeff());
+    }
+    CHECK(relativeResidual(renumbered, renumberedX, renumberedB) < 1e-12);
   }
 }
 
