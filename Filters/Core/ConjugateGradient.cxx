@@ -41,9 +41,8 @@ ConjugateGradientResult solveConjugateGradient(const Eigen::SparseMatrix<double>
     const double norm = x.norm();
     result.converged =
       result.errorEstimate <= std::max(options.relativeTolerance * norm, options.absoluteTolerance);
-    const double finishMargin = options.finishTolerance - options.quadraticConstant * norm * norm;
-    const bool finishing = options.finishTolerance > 0.0 && norm >= options.minimumFinishNorm &&
-      finishMargin > 0.5 * options.finishTolerance;
+    const double finishMargin = options.finishTolerance - options.finishModel.errorAfter(norm);
+    const bool finishing = options.finishTolerance > 0.0 && finishMargin > 0.5 * options.finishTolerance;
     if (result.converged && (!finishing || result.errorEstimate < finishMargin))
     {
       break;

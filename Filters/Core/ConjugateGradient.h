@@ -14,8 +14,43 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 namespace strainmorph
 {
+/// What consecutive Newton steps s_k, s_k+1 have shown of their convergence, and the error a
+/// step is predicted to leave.
+struct ConvergenceModel
+{
+  /// The largest ratio s_k+1 / s_k^2 seen (NaN before any): the constant of quadratic
+  /// convergence.
+  double constant = std::numeric_limits<double>::quiet_NaN();
+  /// The shortest s_k it was seen on (infinite before any).
+  double scale = std::numeric_limits<double>::infinity();
+
+  bool known() const { return std::isfinite(constant); }
+  /// Takes in a step s_k followed by s_k+1.
+  void record(double step, double next)
+  {
+    const double ratio = next / (step * step);
+    constant = known() ? std::max(constant, ratio) : ratio;
+    scale = std::min(scale, step);
+  }
+  /// The error left by a step of norm s: constant s^2 for steps down to a hundredth of the
+  /// scale, and below that constant s scale, the contraction seen at the scale. (A constant seen
+  /// on long steps only, before convergence is quadratic, can be much too small for far
+  /// shorter ones: on the bent bar at 10k vertices, 0.0035 from a step of 5.8 against 0.54 at a
+  /// step of 0.005; closer in, Newton only contracts faster.) Infinite before any ratio.
+  double errorAfter(double s) const
+  {
+    constexpr double quadraticRange = 100.0;
+    return known() ? constant * s * (quadraticRange * s >= scale ? s : scale)
+                   : std::numeric_limits<double>::infinity();
+  }
+};
+
 /// When to stop.
 struct ConjugateGradientOptions
 {
@@ -25,14 +60,13 @@ struct ConjugateGradientOptions
   double absoluteTolerance = 0.0;
   /// Give up after this many iterations (each one preconditioner solve and one product).
   int maximumIterations = 8;
-  /// A caller's stop that the solution's norm predicts (off at 0): while an iterate x is at
-  /// least minimumFinishNorm long and quadraticConstant |x|^2 is below half of finishTolerance,
-  /// the solve goes on past the tolerances above, within its budget, until quadraticConstant
-  /// |x|^2 plus the error estimate is below finishTolerance too (a Newton step whose predicted
-  /// error then ends the Newton solve).
+  /// A caller's stop that the solution's norm predicts (off at 0): while the error that
+  /// finishModel predicts an iterate x to leave, as a Newton step, is below half of
+  /// finishTolerance, the solve goes on past the tolerances above, within its budget, until
+  /// that error plus the error estimate is below finishTolerance too (a Newton step whose
+  /// predicted error then ends the Newton solve).
   double finishTolerance = 0.0;
-  double quadraticConstant = 0.0;
-  double minimumFinishNorm = 0.0;
+  ConvergenceModel finishModel;
 };
 
 /// Outcome of one solve.

@@ -84,8 +84,7 @@ NewtonWorkspace makeNewtonWorkspace(
 void forgetEarlierSolves(NewtonWorkspace& workspace)
 {
   workspace.factorizationValid = false;
-  workspace.convergenceConstant = std::numeric_limits<double>::quiet_NaN();
-  workspace.convergenceScale = std::numeric_limits<double>::infinity();
+  workspace.convergence = ConvergenceModel();
 }
 
 NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& options,
@@ -95,10 +94,6 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
   constexpr int maximumHalvings = 40;
   constexpr double shortStep = 1.0 / 64.0;
   constexpr int maximumShortSteps = 5;
-  // The convergence constant predicts the error of steps down to this many times shorter than
-  // the shortest it was measured on (on the bent bar at 10k vertices, a constant measured on a
-  // step of 5.8 alone, 150 times too small, let a step of 0.005 stop 2 times above tolerance).
-  constexpr double trustedScaleRatio = 100.0;
   int shortSteps = 0;
   const Cells& cells = target.geometry->cells;
   const DofMap& dofs = workspace.dofs;
@@ -142,11 +137,10 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
       }
       // A step whose predicted error would end the solve is worth the few more iterations
       // that get its error estimate there: they cost less than the confirming step.
-      if (options.predictConvergence && std::isfinite(workspace.convergenceConstant))
+      if (options.predictConvergence)
       {
         budget.finishTolerance = 0.5 * options.stepTolerance;
-        budget.quadraticConstant = workspace.convergenceConstant;
-        budget.minimumFinishNorm = workspace.convergenceScale / trustedScaleRatio;
+        budget.finishModel = workspace.convergence;
       }
       const ConjugateGradientResult solve =
         solveConjugateGradient(pattern.matrix, *workspace.factorization, -gradient, budget, step);
@@ -190,19 +184,14 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     // Two Newton steps in a row measure the quadratic convergence constant.
     if (std::isfinite(lastExactStep) && lastExactStep > 0.0 && !projected)
     {
-      const double ratio = stepNorm / (lastExactStep * lastExactStep);
-      const double constant = workspace.convergenceConstant;
-      workspace.convergenceConstant = std::isnan(constant) ? ratio : std::max(constant, ratio);
-      workspace.convergenceScale = std::min(workspace.convergenceScale, lastExactStep);
+      workspace.convergence.record(lastExactStep, stepNorm);
     }
-    // A Newton step below tolerance leaves an error of its square; so does one whose square,
-    // times that constant, is well below it, if the constant was seen on a step not much longer
-    // (ratios seen on long steps only, before convergence is quadratic, can be much smaller).
-    // A full step that would end the solve needs no gradient at its end, unless the noise-level
-    // rule has to look at it; any other full step brings the tangent along for the next step.
+    // A Newton step below tolerance leaves an error of its square; so does one whose predicted
+    // error (ConvergenceModel) is well below it. A full step that would end the solve needs no
+    // gradient at its end, unless the noise-level rule has to look at it; any other full step
+    // brings the tangent along for the next step.
     const bool predictedConverged = options.predictConvergence && !projected &&
-      std::isfinite(workspace.convergenceConstant) && workspace.convergenceScale <= trustedScaleRatio * stepNorm &&
-      workspace.convergenceConstant * stepNorm * stepNorm + solveError < 0.5 * options.stepTolerance;
+      workspace.convergence.errorAfter(stepNorm) + solveError < 0.5 * options.stepTolerance;
     const bool wouldConverge = stepNorm < options.stepTolerance || predictedConverged;
     double alpha = 1.0;
     double trialEnergy = energy;

@@ -18,6 +18,7 @@
 #ifndef strainmorph_NewtonSolver_h
 #define strainmorph_NewtonSolver_h
 
+#include "ConjugateGradient.h"
 #include "Energy.h"
 #include "SparseCholesky.h"
 
@@ -93,13 +94,9 @@ struct NewtonWorkspace
   int stepsSinceFactorization = 0;
   int solvesSinceFactorization = 0;
   int lastStepSolves = 0;
-  /// The largest ratio s_k+1 / s_k^2 of consecutive Newton steps after a full step s_k on the
-  /// factorized exact tangent (NaN before any): the constant of quadratic convergence, kept
-  /// across solves.
-  double convergenceConstant = std::numeric_limits<double>::quiet_NaN();
-  /// The shortest step s_k that ratio was measured on (infinite before any): the predicted
-  /// stop is trusted for steps at least a hundredth of this long.
-  double convergenceScale = std::numeric_limits<double>::infinity();
+  /// The convergence seen in consecutive Newton steps after a full step s_k on the factorized
+  /// exact tangent, kept across solves.
+  ConvergenceModel convergence;
 };
 
 /// Forgets what earlier solves left in workspace (the kept factorization, the convergence

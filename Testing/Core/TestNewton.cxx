@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <limits>
+
 using namespace strainmorph;
 using namespace strainmorph::test;
 
@@ -188,5 +190,26 @@ TEST_CASE("a step on a fresh factorization stops a solve as plain Newton's does"
     }
     // The case at issue occurs: solves that end on a step above the tolerance.
     CHECK(predictedStops > 0);
+  }
+}
+
+TEST_CASE("the convergence model predicts quadratic errors near its scale, and the contraction "
+          "seen there far below it", "[newton]")
+{
+  ConvergenceModel model;
+  CHECK_FALSE(model.known());
+  CHECK(model.errorAfter(1e-3) == std::numeric_limits<double>::infinity());
+  model.record(1.0, 0.01); // constant 0.01 at scale 1
+  model.record(0.5, 0.0005); // constant 0.002: the largest stays
+  REQUIRE(model.known());
+  CHECK(model.constant == Approx(0.01));
+  CHECK(model.scale == 0.5);
+  for (const double s : { 2.0, 0.5, 0.1, 0.005 })
+  {
+    CHECK(model.errorAfter(s) == Approx(0.01 * s * s));
+  }
+  for (const double s : { 0.004, 1e-6 })
+  {
+    CHECK(model.errorAfter(s) == Approx(0.01 * s * 0.5));
   }
 }

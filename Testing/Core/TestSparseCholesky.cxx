@@ -182,8 +182,8 @@ TEST_CASE("conjugate gradients preconditioned by a nearby factorization", "[chol
     }
   }
   // A stop the caller predicts: iterations go on past the usual tolerance until the estimate
-  // plus C |x|^2 is below the finish tolerance, unless C |x|^2 alone takes half of it or x is
-  // shorter than the minimum finish norm.
+  // plus the predicted error of the step is below the finish tolerance, unless that predicted
+  // error alone takes half of it (or nothing is known of the convergence).
   {
     const Eigen::SparseMatrix<double> lower = gridLaplacian(20, 0.01);
     SparseCholesky nearby;
@@ -202,17 +202,20 @@ TEST_CASE("conjugate gradients preconditioned by a nearby factorization", "[chol
     const double norm = x.norm();
     ConjugateGradientOptions finishing = usual;
     finishing.finishTolerance = 0.1 * plain.errorEstimate;
-    finishing.quadraticConstant = 0.2 * finishing.finishTolerance / (norm * norm);
+    // Seen on a step 10 times as long: the predicted error is constant |x|^2.
+    finishing.finishModel.record(10.0 * norm, 2.0 * finishing.finishTolerance);
+    REQUIRE(finishing.finishModel.errorAfter(norm) ==
+      Approx(0.02 * finishing.finishTolerance).epsilon(1e-12));
     ConjugateGradientResult result = solveConjugateGradient(lower, nearby, b, finishing, x);
     CHECK(result.converged);
     CHECK(result.iterations > plain.iterations);
-    CHECK(result.errorEstimate + finishing.quadraticConstant * x.squaredNorm() <
+    CHECK(result.errorEstimate + finishing.finishModel.errorAfter(x.norm()) <
       finishing.finishTolerance);
-    for (const double constant : { 0.6 * finishing.finishTolerance / (norm * norm), 0.0 })
+    ConjugateGradientOptions hopeless = usual;
+    hopeless.finishTolerance = finishing.finishTolerance;
+    hopeless.finishModel.record(norm, 0.6 * finishing.finishTolerance);
+    for (const ConjugateGradientOptions& out : { hopeless, usual })
     {
-      ConjugateGradientOptions out = finishing;
-      out.quadraticConstant = constant;
-      out.minimumFinishNorm = constant > 0.0 ? 0.0 : 2.0 * norm;
       result = solveConjugateGradient(lower, nearby, b, out, x);
       CHECK(result.converged);
       CHECK(result.iterations == plain.iterations);
