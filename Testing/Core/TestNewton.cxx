@@ -107,8 +107,13 @@ TEST_CASE("Newton falls back to a projected tangent and never inverts a cell", "
   }
 }
 
-TEST_CASE("reusing a factorization across the steps of a solve reaches the same minimizers",
-  "[newton]")
+namespace
+{
+/// Runs 20 nearby solves on the 24 x 3 bar of each cell kind (as the frames of a morph, each
+/// from the last solution) with plain and with other options side by side; check(pair, plain
+/// result, other result, plain positions, other positions) after each. Both must converge.
+template <class Check>
+void solveBesidePlain(const NewtonOptions& plain, const NewtonOptions& other, Check check)
 {
   for (const CellKind kind : { CellKind::Triangles, CellKind::Quads, CellKind::Mixed })
   {
@@ -116,38 +121,48 @@ TEST_CASE("reusing a factorization across the steps of a solve reaches the same 
     const BarProblem problem = barProblem(pair, 24);
     NewtonWorkspace plainWorkspace =
       makeNewtonWorkspace(pair.cells, pair.source.rows(), problem.fixedDofs);
-    NewtonWorkspace reusingWorkspace =
+    NewtonWorkspace otherWorkspace =
       makeNewtonWorkspace(pair.cells, pair.source.rows(), problem.fixedDofs);
-    NewtonOptions plain;
-    plain.stepTolerance = 1e-10;
-    plain.reuseFactorization = false;
-    NewtonOptions reusing = plain;
-    reusing.reuseFactorization = true;
     Points plainV = problem.source;
-    Points reusingV = problem.source;
-    int iterations = 0;
-    int factorizations = 0;
-    // A sequence of nearby solves, as the frames of a morph, each from the last solution.
+    Points otherV = problem.source;
     for (int k = 1; k <= 20; ++k)
     {
       const StrainField strain =
         interpolateStrains(Interpolation::Modified, problem.targetStrain, k / 20.0);
       const StrainTarget target{ &problem.geometry, &strain, 1.0 };
       const NewtonResult a = solveNewton(target, plain, plainWorkspace, plainV);
-      const NewtonResult b = solveNewton(target, reusing, reusingWorkspace, reusingV);
+      const NewtonResult b = solveNewton(target, other, otherWorkspace, otherV);
       INFO(pair.name << ", solve " << k);
       REQUIRE(a.status == NewtonStatus::Converged);
       REQUIRE(b.status == NewtonStatus::Converged);
+      check(pair, a, b, plainV, otherV);
+    }
+  }
+}
+} // namespace
+
+TEST_CASE("reusing a factorization across the steps of a solve reaches the same minimizers",
+  "[newton]")
+{
+  NewtonOptions plain;
+  plain.stepTolerance = 1e-10;
+  plain.reuseFactorization = false;
+  NewtonOptions reusing = plain;
+  reusing.reuseFactorization = true;
+  int iterations = 0;
+  int factorizations = 0;
+  solveBesidePlain(plain, reusing,
+    [&](const MeshPair& pair, const NewtonResult& a, const NewtonResult& b, const Points& plainV,
+      const Points& reusingV) {
       CHECK(a.factorizations == a.iterations);
       CHECK(b.factorizations <= b.iterations);
       CHECK((plainV - reusingV).cwiseAbs().maxCoeff() < 1e-8);
       CHECK(countInvalidCells(reusingV, pair.cells) == 0);
       iterations += b.iterations;
       factorizations += b.factorizations;
-    }
-    // Many steps reuse a factorization.
-    CHECK(factorizations < 0.75 * iterations);
-  }
+    });
+  // Many steps reuse a factorization.
+  CHECK(factorizations < 0.75 * iterations);
 }
 
 TEST_CASE("a step on a fresh factorization stops a solve as plain Newton's does", "[newton]")
@@ -156,41 +171,23 @@ TEST_CASE("a step on a fresh factorization stops a solve as plain Newton's does"
   // far below the tolerance: every other step tries the kept factorization, gives up and
   // factorizes, and is then the plain Newton step. The abandoned attempt's error estimate must
   // not hold back the predicted stop.
-  for (const CellKind kind : { CellKind::Triangles, CellKind::Quads, CellKind::Mixed })
-  {
-    const MeshPair pair = bentBar(24, 3, kind);
-    const BarProblem problem = barProblem(pair, 24);
-    NewtonWorkspace plainWorkspace =
-      makeNewtonWorkspace(pair.cells, pair.source.rows(), problem.fixedDofs);
-    NewtonWorkspace abandoningWorkspace =
-      makeNewtonWorkspace(pair.cells, pair.source.rows(), problem.fixedDofs);
-    NewtonOptions plain;
-    plain.stepTolerance = 1e-6;
-    plain.reuseFactorization = false;
-    NewtonOptions abandoning = plain;
-    abandoning.reuseFactorization = true;
-    abandoning.iterativeTolerance = 0.0;
-    abandoning.maximumIterativeSteps = 0;
-    Points plainV = problem.source;
-    Points abandoningV = problem.source;
-    int predictedStops = 0;
-    for (int k = 1; k <= 20; ++k)
-    {
-      const StrainField strain =
-        interpolateStrains(Interpolation::Modified, problem.targetStrain, k / 20.0);
-      const StrainTarget target{ &problem.geometry, &strain, 1.0 };
-      const NewtonResult a = solveNewton(target, plain, plainWorkspace, plainV);
-      const NewtonResult b = solveNewton(target, abandoning, abandoningWorkspace, abandoningV);
-      INFO(pair.name << ", solve " << k);
-      REQUIRE(a.status == NewtonStatus::Converged);
-      REQUIRE(b.status == NewtonStatus::Converged);
+  NewtonOptions plain;
+  plain.stepTolerance = 1e-6;
+  plain.reuseFactorization = false;
+  NewtonOptions abandoning = plain;
+  abandoning.reuseFactorization = true;
+  abandoning.iterativeTolerance = 0.0;
+  abandoning.maximumIterativeSteps = 0;
+  int predictedStops = 0;
+  solveBesidePlain(plain, abandoning,
+    [&](const MeshPair&, const NewtonResult& a, const NewtonResult& b, const Points& plainV,
+      const Points& abandoningV) {
       CHECK(b.iterations == a.iterations);
       CHECK((plainV - abandoningV).norm() < plain.stepTolerance);
       predictedStops += a.stepNorms.back() >= plain.stepTolerance ? 1 : 0;
-    }
-    // The case at issue occurs: solves that end on a step above the tolerance.
-    CHECK(predictedStops > 0);
-  }
+    });
+  // The case at issue occurs: solves that end on a step above the tolerance.
+  CHECK(predictedStops > 0);
 }
 
 TEST_CASE("the convergence model predicts quadratic errors near its scale, and the contraction "
