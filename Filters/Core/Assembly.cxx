@@ -39,7 +39,7 @@ TangentPattern analyseTangentPattern(const Cells& cells, const DofMap& dofs)
     {
       const size_t n = static_cast<size_t>(cellSize(cells, c));
       lowerCount += n * (2 * n + 1);
-      slotCount += 4 * n * n;
+      slotCount += n * (2 * n + 1);
     }
     triplets.reserve(lowerCount);
     int dofIds[8];
@@ -75,11 +75,11 @@ TangentPattern analyseTangentPattern(const Cells& cells, const DofMap& dofs)
     elementDofs(c, n, dofIds);
     for (int a = 0; a < 2 * n; ++a)
     {
-      for (int b = 0; b < 2 * n; ++b)
+      for (int b = 0; b <= a; ++b)
       {
-        const int row = dofIds[a];
-        const int col = dofIds[b];
-        if (row < 0 || col < 0 || row < col)
+        const int row = std::max(dofIds[a], dofIds[b]);
+        const int col = std::min(dofIds[a], dofIds[b]);
+        if (col < 0)
         {
           pattern.slots.push_back(-1);
           continue;

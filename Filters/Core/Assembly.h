@@ -36,8 +36,9 @@ struct TangentPattern
   Eigen::SparseMatrix<double> matrix;
   /// Offsets into slots: cell c owns slots[firstSlot[c] .. firstSlot[c + 1]). Size #C + 1.
   std::vector<int> firstSlot;
-  /// For each cell with n vertices, (2n)^2 entries in row-major element order: the index into
-  /// matrix.valuePtr(), or -1 for a fixed dof or an entry above the diagonal.
+  /// For each cell with n vertices, the n (2n + 1) element matrix entries (a, b) with b <= a,
+  /// row by row: the index into matrix.valuePtr() of the lower-triangle entry they add to (the
+  /// tangent is symmetric, so (a, b) and (b, a) go to one entry), or -1 for a fixed dof.
   std::vector<int> slots;
 };
 

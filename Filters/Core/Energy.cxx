@@ -266,7 +266,7 @@ double accumulateCell(const StrainTarget& target, const Points& V, const DofMap&
   const int* slot = pattern->slots.data() + pattern->firstSlot[c];
   for (int a = 0; a < 2 * N; ++a)
   {
-    for (int b = 0; b < 2 * N; ++b, ++slot)
+    for (int b = 0; b <= a; ++b, ++slot)
     {
       if (*slot >= 0)
       {
