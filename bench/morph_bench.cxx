@@ -2,6 +2,8 @@
 // test). Usage: strainmorph_morph_bench [largest vertex count for 31 frames, default 20000]
 //                                       [largest vertex count for 301 frames, default 20000]
 // The sizes: the paper's (115 vertices, 180 frames), then about 100, 1k, 10k, 100k and 1M.
+// Cases shorter than 0.2 s are run again for about that long (at most 10 runs) and the fastest
+// run is printed, as for the single Newton step and the LinearVertex baseline.
 #include "Morph.h"
 
 #include <chrono>
@@ -9,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <string>
 
 using namespace strainmorph;
@@ -75,57 +78,81 @@ void run(int nx, int ny, int frames)
   bentBar(nx, ny, source, target, cells);
   MorphOptions options;
   options.numberOfTimeSteps = frames;
+  // Small cases take milliseconds, where the machine's noise is as large: they are run again
+  // for about 0.2 s (at most 10 times) and the fastest run counts, as for the Newton step and
+  // the baseline below.
+  constexpr double repeatFor = 0.2;
+  constexpr int maximumRuns = 10;
   Morph morph;
-  if (!createMorph(source, target, cells, options, morph).ok)
-  {
-    std::printf("setup failed\n");
-    return;
-  }
-  const auto start = Clock::now();
+  double total = std::numeric_limits<double>::infinity();
   int iterations = 0;
   int factorizations = 0;
   int projected = 0;
   int conjugateGradient = 0;
   double residual = 0.0;
   double lastStep = 0.0;
-  for (int k = 0; k < frames; ++k)
+  const auto benchStart = Clock::now();
+  for (int run = 0; run < maximumRuns && (run == 0 || seconds(benchStart) < repeatFor); ++run)
   {
-    const Frame frame = morphFrame(morph, stepTime(morph, k));
-    iterations += frame.work.iterations;
-    factorizations += frame.work.factorizations;
-    projected += frame.work.projectedFactorizations;
-    conjugateGradient += frame.work.conjugateGradientIterations;
-    residual = std::max(residual, frame.residual);
-    lastStep = std::max(lastStep, frame.lastStep);
+    morph = Morph();
+    if (!createMorph(source, target, cells, options, morph).ok)
+    {
+      std::printf("setup failed\n");
+      return;
+    }
+    iterations = factorizations = projected = conjugateGradient = 0;
+    residual = lastStep = 0.0;
+    const auto start = Clock::now();
+    for (int k = 0; k < frames; ++k)
+    {
+      const Frame frame = morphFrame(morph, stepTime(morph, k));
+      iterations += frame.work.iterations;
+      factorizations += frame.work.factorizations;
+      projected += frame.work.projectedFactorizations;
+      conjugateGradient += frame.work.conjugateGradientIterations;
+      residual = std::max(residual, frame.residual);
+      lastStep = std::max(lastStep, frame.lastStep);
+    }
+    total = std::min(total, seconds(start));
   }
-  const double total = seconds(start);
 
-  // One full Newton step on the same mesh: assembly, factorization, solve.
+  // One full Newton step on the same mesh: assembly, factorization, solve (fastest of as many
+  // runs as the morph had, at most).
   const StrainField strain = interpolateStrains(options.interpolation, morph.targetStrain, 0.5);
   const StrainTarget problem = frameObjective(morph, strain);
   const Points& middle = morph.steps[frames / 2]->local; // solved above
   Eigen::VectorXd gradient;
-  const auto stepStart = Clock::now();
-  evaluateObjective(problem, middle, morph.workspace.dofs, &gradient, TangentKind::Exact,
-    &morph.workspace.pattern);
-  double assembly = seconds(stepStart);
-  auto factorStart = Clock::now();
-  double factorization = 0.0;
-  if (!morph.workspace.factorization->factorize(morph.workspace.pattern.matrix))
+  Eigen::VectorXd step;
+  double assembly = std::numeric_limits<double>::infinity();
+  double factorization = assembly;
+  double solve = assembly;
+  const auto stepsStart = Clock::now();
+  for (int run = 0; run < maximumRuns && (run == 0 || seconds(stepsStart) < repeatFor); ++run)
   {
-    // As the solver does: the exact tangent is not positive definite, so the projected one.
-    factorization = seconds(factorStart);
-    const auto projectedStart = Clock::now();
-    evaluateObjective(problem, middle, morph.workspace.dofs, &gradient, TangentKind::Projected,
+    const auto stepStart = Clock::now();
+    evaluateObjective(problem, middle, morph.workspace.dofs, &gradient, TangentKind::Exact,
       &morph.workspace.pattern);
-    assembly += seconds(projectedStart);
-    factorStart = Clock::now();
-    morph.workspace.factorization->factorize(morph.workspace.pattern.matrix);
+    double assemblyRun = seconds(stepStart);
+    auto factorStart = Clock::now();
+    double factorizationRun = 0.0;
+    if (!morph.workspace.factorization->factorize(morph.workspace.pattern.matrix))
+    {
+      // As the solver does: the exact tangent is not positive definite, so the projected one.
+      factorizationRun = seconds(factorStart);
+      const auto projectedStart = Clock::now();
+      evaluateObjective(problem, middle, morph.workspace.dofs, &gradient, TangentKind::Projected,
+        &morph.workspace.pattern);
+      assemblyRun += seconds(projectedStart);
+      factorStart = Clock::now();
+      morph.workspace.factorization->factorize(morph.workspace.pattern.matrix);
+    }
+    factorizationRun += seconds(factorStart);
+    const auto solveStart = Clock::now();
+    step = morph.workspace.factorization->solve(gradient);
+    solve = std::min(solve, seconds(solveStart));
+    assembly = std::min(assembly, assemblyRun);
+    factorization = std::min(factorization, factorizationRun);
   }
-  factorization += seconds(factorStart);
-  const auto solveStart = Clock::now();
-  const Eigen::VectorXd step = morph.workspace.factorization->solve(gradient);
-  const double solve = seconds(solveStart);
   const double newtonStep = assembly + factorization + solve;
 
   // The true error of the frames (the solver may stop on a predicted one): each solved frame,
@@ -146,14 +173,19 @@ void run(int nx, int ny, int frames)
     (peak - baselineMegabytes - keptMegabytes) * 1024.0 / static_cast<double>(source.rows());
 
   options.method = MorphMethod::LinearVertex;
-  Morph linear;
-  createMorph(source, target, cells, options, linear);
-  const auto linearStart = Clock::now();
-  for (int k = 0; k < frames; ++k)
+  double linearTotal = std::numeric_limits<double>::infinity();
+  const auto linearsStart = Clock::now();
+  for (int run = 0; run < maximumRuns && (run == 0 || seconds(linearsStart) < repeatFor); ++run)
   {
-    morphFrame(linear, stepTime(linear, k));
+    Morph linear;
+    createMorph(source, target, cells, options, linear);
+    const auto linearStart = Clock::now();
+    for (int k = 0; k < frames; ++k)
+    {
+      morphFrame(linear, stepTime(linear, k));
+    }
+    linearTotal = std::min(linearTotal, seconds(linearStart));
   }
-  const double linearTotal = seconds(linearStart);
 
   const double perFrame = total / (frames - 2);
   std::printf("%9ld %6d %9.4f %11.6f %12.3g %7.2f %7.2f %10.3g %9.3g %9.3g %9.3g %8.2f %8.1f %9.3g\n",
