@@ -42,7 +42,8 @@ ConjugateGradientResult solveConjugateGradient(const Eigen::SparseMatrix<double>
     result.converged =
       result.errorEstimate <= std::max(options.relativeTolerance * norm, options.absoluteTolerance);
     const double finishMargin = options.finishTolerance - options.finishModel.errorAfter(norm);
-    const bool finishing = options.finishTolerance > 0.0 && finishMargin > 0.5 * options.finishTolerance;
+    const bool finishing =
+      options.finishTolerance > 0.0 && finishMargin > 0.5 * options.finishTolerance;
     if (result.converged && (!finishing || result.errorEstimate < finishMargin))
     {
       break;

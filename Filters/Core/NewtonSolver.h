@@ -48,9 +48,11 @@ struct NewtonOptions
   /// refactorize.
   double factorizationCost = 8.0;
   /// Also stop after a full step on the exact tangent whose predicted remaining error is below
-  /// half the step tolerance: the quadratic convergence constant seen (workspace) times the
-  /// step's square, plus the iterative solve's error estimate. This saves the confirming step
-  /// (an assembly and a solve) that a step just above the tolerance otherwise needs.
+  /// half the step tolerance: the error the convergence seen so far predicts for the step
+  /// (NewtonWorkspace::convergence, a ConvergenceModel), plus the iterative solve's error
+  /// estimate; conjugate gradients go on to reach that when it is near. This saves the
+  /// confirming step (an assembly and a solve) that a step just above the tolerance otherwise
+  /// needs.
   bool predictConvergence = true;
 };
 
