@@ -103,8 +103,8 @@ public:
   ///@}
 
   ///@{
-  /// Newton steps allowed per solve before the time step is halved (default 500; 4 times as
-  /// many after the sixth halving, the last).
+  /// Newton steps allowed per solve before the time step is halved (default 500; up to 6
+  /// halvings).
   vtkSetMacro(MaximumNumberOfIterations, int);
   vtkGetMacro(MaximumNumberOfIterations, int);
   ///@}

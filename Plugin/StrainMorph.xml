@@ -117,7 +117,7 @@
       <IntVectorProperty name="MaximumNumberOfIterations" command="SetMaximumNumberOfIterations"
         number_of_elements="1" default_values="500">
         <IntRangeDomain name="range" min="1"/>
-        <Documentation>Newton steps per solve before the time step is halved (4 times as many after the sixth halving, the last).</Documentation>
+        <Documentation>Newton steps per solve before the time step is halved (up to 6 halvings).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="ContinuationSteps" command="SetContinuationSteps"
         number_of_elements="1" default_values="1">

@@ -11,10 +11,6 @@ namespace strainmorph
 namespace
 {
 constexpr int maximumBisections = 6;
-/// A solve at the last halving level, which no further halving can help, may take this many
-/// times the maximum iterations. The frames the 56 letter pairs left unconverged (3 of 1,624)
-/// all stopped there on the iteration limit, still converging; with 4 times the limit all converge.
-constexpr int lastHalvingIterationFactor = 4;
 /// No frame may shrink a cell's corner below this fraction of its smaller endpoint one.
 constexpr double minimumCornerAreaFraction = 1e-4;
 /// Corners below this many times that minimum (a tenth of the smaller endpoint corner) feel the
@@ -138,7 +134,7 @@ Points warmStart(const Morph& morph, const History& history, double t)
   return history.latest().local;
 }
 
-FrameSolution solveAt(Morph& morph, const History& history, double t, int maximumIterations)
+FrameSolution solveAt(Morph& morph, const History& history, double t)
 {
   FrameSolution solution;
   solution.time = t;
@@ -147,7 +143,7 @@ FrameSolution solveAt(Morph& morph, const History& history, double t, int maximu
   const StrainTarget target = frameObjective(morph, strain);
   NewtonOptions newton;
   newton.stepTolerance = morph.stepTolerance;
-  newton.maximumIterations = maximumIterations;
+  newton.maximumIterations = morph.options.maximumIterations;
   newton.predictConvergence = morph.options.predictConvergence;
   const NewtonResult result = solveNewton(target, newton, morph.workspace, solution.local);
   solution.work = { result.iterations, result.factorizations, result.projectedIterations,
@@ -159,12 +155,10 @@ FrameSolution solveAt(Morph& morph, const History& history, double t, int maximu
 }
 
 /// Solves time t from history; a solve that fails is replaced by two half steps, down to the
-/// last halving level, where the solve has a larger iteration budget instead.
+/// last halving level.
 FrameSolution solveTowards(Morph& morph, const History& history, double t, int depth)
 {
-  const int budget = morph.options.maximumIterations *
-    (depth == maximumBisections ? lastHalvingIterationFactor : 1);
-  FrameSolution attempt = solveAt(morph, history, t, budget);
+  FrameSolution attempt = solveAt(morph, history, t);
   if (attempt.converged || depth == maximumBisections)
   {
     return attempt;

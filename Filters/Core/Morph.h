@@ -46,10 +46,9 @@ struct MorphOptions
   /// Newton stops when its step (or, see predictConvergence, the error it predicts a step
   /// leaves) is below tolerance times the source bounding-box diagonal.
   double tolerance = 1e-6;
-  /// Newton steps allowed per solve before it is refined in time (4 times as many once it has
-  /// been halved 6 times: no further halving is tried). Hard pairs, whose steps are mostly
-  /// projected and barrier-limited, need up to a few hundred; a halving throws away a failed
-  /// solve's progress, so a small budget costs more than it saves.
+  /// Newton steps allowed per solve before it is refined in time (halved, up to 6 times). Hard
+  /// pairs, whose steps are mostly projected and barrier-limited, need up to a few hundred; a
+  /// halving throws away a failed solve's progress, so a small budget costs more than it saves.
   int maximumIterations = 500;
   /// Newton may also stop on a predicted error below half the tolerance (see
   /// NewtonOptions::predictConvergence); false waits for a step below the tolerance.
