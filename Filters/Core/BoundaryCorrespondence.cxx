@@ -13,6 +13,12 @@ namespace
 constexpr int alignmentSamples = 128;
 /// The weight of inner anchor pairs in the alignment, as a fraction of the outline's.
 constexpr double pointWeight = 0.25;
+/// A loop turning by more than this at a point (radians, 50 degrees) has a corner there.
+constexpr double cornerTurn = 0.8726646259971648;
+/// Corners farther apart than this fraction of the perimeter, or differing in turn by more than
+/// cornerTurnReach radians, are not matched.
+constexpr double cornerReach = 0.08;
+constexpr double cornerTurnReach = 1.0;
 
 /// Cumulative arc length at each point of a closed loop, normalized to [0, 1), from point start.
 std::vector<double> arcParameters(const Points& loop, Eigen::Index start)
@@ -169,6 +175,80 @@ struct AnchorPair
   int id;
 };
 
+/// A loop's corner: a point where it turns by more than cornerTurn, with its normalized arc
+/// length from the loop's start and its signed turning angle (positive to the left).
+struct Corner
+{
+  Eigen::Index point;
+  double parameter;
+  double turn;
+};
+
+/// The corners of loop, in order from point start.
+std::vector<Corner> cornersOf(const Points& loop, Eigen::Index start)
+{
+  const Eigen::Index n = loop.rows();
+  const std::vector<double> s = arcParameters(loop, start);
+  std::vector<Corner> corners;
+  for (Eigen::Index k = 0; k < n; ++k)
+  {
+    const Eigen::Index i = (start + k) % n;
+    const Eigen::Vector2d in = (loop.row(i) - loop.row((i + n - 1) % n)).transpose();
+    const Eigen::Vector2d out = (loop.row((i + 1) % n) - loop.row(i)).transpose();
+    const double turn = std::atan2(in(0) * out(1) - in(1) * out(0), in.dot(out));
+    if (std::abs(turn) > cornerTurn)
+    {
+      corners.push_back({ i, s[k], turn });
+    }
+  }
+  return corners;
+}
+
+/// Corresponding corners of two loops whose points source 0 and target start correspond: the
+/// sequence alignment (Needleman-Wunsch, unmatched corners free) that maximizes the sum over
+/// matched pairs of 1 - (arc length apart / cornerReach)^2 - (turns apart / cornerTurnReach)^2,
+/// pairs scoring below 0 never matched. As anchors, they map a letter's stroke ends and
+/// corners onto the other's where plain arc length would slide them along the outline (and
+/// twist the map between the meshes).
+std::vector<AnchorPair> matchCorners(const Points& source, const Points& target, Eigen::Index start)
+{
+  const std::vector<Corner> a = cornersOf(source, 0), b = cornersOf(target, start);
+  const size_t m = a.size(), n = b.size();
+  const auto score = [&](size_t i, size_t j) {
+    const double apart = std::abs(a[i].parameter - b[j].parameter) / cornerReach;
+    const double turns = (a[i].turn - b[j].turn) / cornerTurnReach;
+    return 1.0 - apart * apart - turns * turns;
+  };
+  std::vector<std::vector<double>> best(m + 1, std::vector<double>(n + 1, 0.0));
+  for (size_t i = 1; i <= m; ++i)
+  {
+    for (size_t j = 1; j <= n; ++j)
+    {
+      best[i][j] = std::max({ best[i - 1][j], best[i][j - 1],
+        best[i - 1][j - 1] + std::max(0.0, score(i - 1, j - 1)) });
+    }
+  }
+  std::vector<AnchorPair> matched;
+  for (size_t i = m, j = n; i > 0 && j > 0;)
+  {
+    if (best[i][j] == best[i - 1][j])
+    {
+      --i;
+    }
+    else if (best[i][j] == best[i][j - 1])
+    {
+      --j;
+    }
+    else
+    {
+      matched.push_back({ a[i - 1].point, b[j - 1].point, -1 });
+      --i;
+      --j;
+    }
+  }
+  return matched;
+}
+
 /// The points of loop from point start over count edges, as an open polyline.
 Points segmentOf(const Points& loop, Eigen::Index start, Eigen::Index count)
 {
@@ -278,7 +358,7 @@ void appendMergedPolyline(const Points& source, const Points& target, LoopPair& 
 }
 
 Status correspondBoundaries(const Shape& source, const Shape& target,
-  BoundaryCorrespondence& correspondence, SlitPlacement placement)
+  BoundaryCorrespondence& correspondence, SlitPlacement placement, bool withCorners)
 {
   // Anchor id -> (loop, point) on each shape.
   using Location = std::pair<int, Eigen::Index>;
@@ -406,6 +486,7 @@ Status correspondBoundaries(const Shape& source, const Shape& target,
   }
 
   correspondence.loops.clear();
+  correspondence.cornerAnchors = 0;
   for (size_t l = 0; l < sourceLoops; ++l)
   {
     if (partner[l] < 0)
@@ -430,7 +511,16 @@ Status correspondBoundaries(const Shape& source, const Shape& target,
                                   : bestShift(normalized(sourceLoop, sourceFrame),
                                       rotated(normalized(targetLoop, targetFrame), angle), false,
                                       noTurn);
-      anchors.push_back({ 0, nearestPointAt(targetLoop, shift), -1 });
+      const Eigen::Index start = nearestPointAt(targetLoop, shift);
+      if (withCorners)
+      {
+        anchors = matchCorners(sourceLoop, targetLoop, start);
+        correspondence.cornerAnchors += static_cast<int>(anchors.size());
+      }
+      if (anchors.empty())
+      {
+        anchors = { { 0, start, -1 } };
+      }
     }
     // Anchors must follow each other in the same cyclic order along both loops.
     std::sort(anchors.begin(), anchors.end(),

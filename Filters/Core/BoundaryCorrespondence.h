@@ -8,7 +8,8 @@
  * exactly. Without anchors, the correspondence is found automatically: the target is aligned to
  * the source by a similarity (centroid, scale, rotation) and the cyclic shift that best matches
  * the loops by arc length is taken (inner anchor pairs weigh in the rotation and shift, a quarter
- * as much as the outline); holes are paired by position after that alignment.
+ * as much as the outline), optionally with the loops' corners matched as anchors; holes are
+ * paired by position after that alignment.
  * A hole left without a partner (the shapes have different numbers of holes) is paired with a
  * slit placed in the other shape (Slit.h), from which it opens during the morph.
  */
@@ -51,6 +52,8 @@ struct BoundaryCorrespondence
 {
   std::vector<LoopPair> loops;
   std::vector<SlitPairing> slits;
+  /// Corners matched as anchors (see correspondBoundaries' withCorners).
+  int cornerAnchors = 0;
 };
 
 /// Appends to pair the points strictly between the ends of two corresponding open polylines
@@ -62,9 +65,14 @@ void appendMergedPolyline(const Points& source, const Points& target, LoopPair& 
 /// Fails, naming the problem, when an anchor id is on one shape only or twice on one, inside one
 /// shape but on the boundary of the other, anchors of one loop are on different loops of the
 /// other, or anchors follow each other in a different order along the two boundaries. Holes of
-/// one shape only get slits placed as placement says.
+/// one shape only get slits placed as placement says. With withCorners, a loop pair without
+/// anchors also gets its corners matched as anchors: points where the loops turn by more than
+/// 50 degrees, paired (in order, each at most once) when they lie within 8 % of the perimeter of
+/// each other along the aligned loops and turn alike, so that a stroke end meets a stroke end
+/// where plain arc length would slide it along the outline.
 Status correspondBoundaries(const Shape& source, const Shape& target,
-  BoundaryCorrespondence& correspondence, SlitPlacement placement = SlitPlacement::NearestRoomy);
+  BoundaryCorrespondence& correspondence, SlitPlacement placement = SlitPlacement::NearestRoomy,
+  bool withCorners = false);
 } // namespace strainmorph
 
 #endif

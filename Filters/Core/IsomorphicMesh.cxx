@@ -2569,9 +2569,10 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       return status;
     }
   }
-  // Slits go near where their holes land, and again at the roomiest point; the better pair of
-  // meshes is kept: within the point budget first, then the less distorted (the second
-  // placement reports no further progress, only checks for an abort).
+  // Slits go near where their holes land, and again at the roomiest point; the loops are paired
+  // by arc length, and again with their corners matched (correspondBoundaries). The best pair of
+  // meshes is kept: within the point budget first, then the less distorted (the attempts after
+  // the first report no further progress, only check for an abort).
   Status status = Status::failure("no meshing attempt was made");
   bool found = false;
   const bool automatic = options.targetEdgeLength == 0.0;
@@ -2591,23 +2592,44 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   const auto smallerAngle = [](const IsomorphicMeshes& m) {
     return std::min(m.sourceMinimumAngle, m.targetMinimumAngle);
   };
+  // Of two meshings: the less distorted, unless the other's smallest angle is clearly larger
+  // and its distortion not clearly larger.
+  const auto betterMeshes = [&](const IsomorphicMeshes& a, const IsomorphicMeshes& b) {
+    const double distortion[2] = { areaDistortion(a), areaDistortion(b) };
+    const double angle[2] = { smallerAngle(a), smallerAngle(b) };
+    if (angle[0] > clearAngleGain * angle[1] && distortion[0] < clearAngleGain * distortion[1])
+    {
+      return true;
+    }
+    if (angle[1] > clearAngleGain * angle[0] && distortion[1] < clearAngleGain * distortion[0])
+    {
+      return false;
+    }
+    return distortion[0] < distortion[1];
+  };
   bool slitsPlaced = false;
   // Coarser first (fewer points); finer only if no coarser attempt succeeds.
   const double scales[] = { 1.0, 1.4, 2.0, 2.8, 4.0, 0.7, 0.5 };
   const int attempts = static_cast<int>(std::size(scales));
-  for (const SlitPlacement placement : { SlitPlacement::NearestRoomy, SlitPlacement::Roomiest })
+  for (const auto& [placement, withCorners] :
+    { std::pair{ SlitPlacement::NearestRoomy, false }, std::pair{ SlitPlacement::Roomiest, false },
+      std::pair{ SlitPlacement::NearestRoomy, true }, std::pair{ SlitPlacement::Roomiest, true } })
   {
-    const bool retry = placement != SlitPlacement::NearestRoomy;
-    if (retry && !slitsPlaced)
+    const bool retry = placement != SlitPlacement::NearestRoomy || withCorners;
+    if (placement != SlitPlacement::NearestRoomy && !slitsPlaced)
     {
-      break; // no slit: the placement changes nothing
+      continue; // no slit: the placement changes nothing
     }
     BoundaryCorrespondence correspondence;
     if (const Status corresponded =
-          correspondBoundaries(shapes[0], shapes[1], correspondence, placement);
+          correspondBoundaries(shapes[0], shapes[1], correspondence, placement, withCorners);
         !corresponded.ok)
     {
       return corresponded;
+    }
+    if (withCorners && correspondence.cornerAnchors == 0)
+    {
+      break; // no corner matched: the same correspondence again
     }
     slitsPlaced = !correspondence.slits.empty();
     // Slits are meshed around as thin holes of their shape, inner anchors kept clear of the
@@ -2682,8 +2704,7 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     }
     if (placedFound &&
       (!found || (withinBudget(placed) && !withinBudget(meshes)) ||
-        (withinBudget(placed) == withinBudget(meshes) &&
-          areaDistortion(placed) < areaDistortion(meshes))))
+        (withinBudget(placed) == withinBudget(meshes) && betterMeshes(placed, meshes))))
     {
       meshes = std::move(placed);
       found = true;

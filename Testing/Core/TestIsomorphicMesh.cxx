@@ -1,10 +1,13 @@
 // Isomorphic meshes of two shapes: validity in both, exact boundaries, anchors, sizes, errors.
+#include "BoundaryCorrespondence.h"
 #include "IsomorphicMesh.h"
 #include "Morph.h"
 #include "Slit.h"
 #include "TestShapes.h"
 
 #include <catch2/catch.hpp>
+
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -204,6 +207,62 @@ std::vector<double> boundaryLoopAreas(const Points& V, const Triangles& T)
   }
   std::sort(areas.begin(), areas.end());
   return areas;
+}
+
+TEST_CASE("matched corners pair a square's corners with a rectangle's", "[isomorphic]")
+{
+  // A w x 1 rectangle, 6 points per side, counter-clockwise from (0, 0): its corners are at
+  // normalized arc lengths 0, w / (2w + 2), 1/2, ... A square's are at 0, 1/4, 1/2, 3/4; plain
+  // arc length puts a square corner on a long side of a 1.5 x 1 rectangle.
+  const auto rectangle = [](double w) {
+    Points P(24, 2);
+    const Eigen::Vector2d corners[4] = { { 0, 0 }, { w, 0 }, { w, 1 }, { 0, 1 } };
+    for (int side = 0; side < 4; ++side)
+    {
+      for (int k = 0; k < 6; ++k)
+      {
+        P.row(6 * side + k) = (corners[side] + k / 6.0 * (corners[(side + 1) % 4] - corners[side])).transpose();
+      }
+    }
+    return P;
+  };
+  const auto isCorner = [](const Eigen::RowVector2d& p, const Points& loop) {
+    for (Eigen::Index i = 0; i < loop.rows(); ++i)
+    {
+      if (i % 6 == 0 && (p - loop.row(i)).norm() < 1e-12 * (1.0 + loop.row(i).norm()))
+      {
+        return true;
+      }
+    }
+    return false;
+  };
+  for (const double scale : { 1e-3, 1.0, 1e3 })
+  {
+    for (const double turn : { 0.0, 0.7, 2.0 })
+    {
+      INFO("scale " << scale << ", turn " << turn);
+      Shape square = shapeOf(rectangle(1.0));
+      Shape oblong = shapeOf(scale * (rectangle(1.5) * Eigen::Rotation2Dd(turn).toRotationMatrix().transpose()));
+      REQUIRE(normalizeShape(square, "square").ok);
+      REQUIRE(normalizeShape(oblong, "rectangle").ok);
+      for (const bool withCorners : { false, true })
+      {
+        BoundaryCorrespondence correspondence;
+        REQUIRE(correspondBoundaries(square, oblong, correspondence, SlitPlacement::NearestRoomy, withCorners).ok);
+        const LoopPair& pair = correspondence.loops[0];
+        int cornersOnCorners = 0;
+        for (Eigen::Index k = 0; k < pair.source.rows(); ++k)
+        {
+          if (isCorner(pair.source.row(k), square.loops[0]))
+          {
+            cornersOnCorners += isCorner(pair.target.row(k), oblong.loops[0]) ? 1 : 0;
+          }
+        }
+        CHECK(correspondence.cornerAnchors == (withCorners ? 4 : 0));
+        CHECK((cornersOnCorners == 4) == withCorners);
+      }
+    }
+  }
 }
 
 TEST_CASE("a slit whose hole lands outside the shape goes to the roomy point nearest it",
