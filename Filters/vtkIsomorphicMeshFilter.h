@@ -13,7 +13,9 @@
  * marks corresponding boundary points (equal ids >= 0 on both shapes; -1 = none). Without
  * anchors the correspondence is found automatically: the target is aligned to the source by a
  * similarity and each loop pair is matched by the best cyclic arc-length shift; holes are paired
- * by position.
+ * by position. The shapes are meshed again with the loops' corners (turns over 50 degrees) that
+ * lie close along the aligned loops and turn alike paired as anchors, and the better meshes are
+ * kept.
  *
  * Output port 0 is the source mesh, port 1 the target mesh: vtkPolyData of triangles with the
  * same points (by count and order) and identical connectivity. Every input boundary point is a
