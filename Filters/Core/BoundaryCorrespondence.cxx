@@ -207,7 +207,8 @@ std::vector<Corner> cornersOf(const Points& loop, Eigen::Index start)
 /// Corresponding corners of two loops whose points source 0 and target start correspond: the
 /// sequence alignment (Needleman-Wunsch, unmatched corners free) that maximizes the sum over
 /// matched pairs of 1 - (arc length apart / cornerReach)^2 - (turns apart / cornerTurnReach)^2,
-/// pairs scoring below 0 never matched. As anchors, they map a letter's stroke ends and
+/// pairs scoring below 0 never matched. Arc lengths run from those start points, so two corners
+/// on either side of them are not paired. As anchors, they map a letter's stroke ends and
 /// corners onto the other's where plain arc length would slide them along the outline (and
 /// twist the map between the meshes).
 std::vector<AnchorPair> matchCorners(const Points& source, const Points& target, Eigen::Index start)
