@@ -221,7 +221,8 @@ TEST_CASE("matched corners pair a square's corners with a rectangle's", "[isomor
     {
       for (int k = 0; k < 6; ++k)
       {
-        P.row(6 * side + k) = (corners[side] + k / 6.0 * (corners[(side + 1) % 4] - corners[side])).transpose();
+        const Eigen::Vector2d edge = corners[(side + 1) % 4] - corners[side];
+        P.row(6 * side + k) = (corners[side] + k / 6.0 * edge).transpose();
       }
     }
     return P;
@@ -242,13 +243,15 @@ TEST_CASE("matched corners pair a square's corners with a rectangle's", "[isomor
     {
       INFO("scale " << scale << ", turn " << turn);
       Shape square = shapeOf(rectangle(1.0));
-      Shape oblong = shapeOf(scale * (rectangle(1.5) * Eigen::Rotation2Dd(turn).toRotationMatrix().transpose()));
+      const Eigen::Matrix2d rotation = Eigen::Rotation2Dd(turn).toRotationMatrix();
+      Shape oblong = shapeOf(scale * (rectangle(1.5) * rotation.transpose()));
       REQUIRE(normalizeShape(square, "square").ok);
       REQUIRE(normalizeShape(oblong, "rectangle").ok);
       for (const bool withCorners : { false, true })
       {
         BoundaryCorrespondence correspondence;
-        REQUIRE(correspondBoundaries(square, oblong, correspondence, SlitPlacement::NearestRoomy, withCorners).ok);
+        REQUIRE(correspondBoundaries(
+          square, oblong, correspondence, SlitPlacement::NearestRoomy, withCorners).ok);
         const LoopPair& pair = correspondence.loops[0];
         int cornersOnCorners = 0;
         for (Eigen::Index k = 0; k < pair.source.rows(); ++k)
