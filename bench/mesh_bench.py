@@ -6,7 +6,9 @@ boundary points of each shape, Steiner points, triangles, patches, the minimum a
 mesh and the time; "budget" is the target of at most 2 x (source + target boundary points).
 Then a summary over all ordered pairs of the sample letters: the median and the worst of the
 smaller minimum angle of the two meshes, the pairs reaching 15 degrees, the pairs over the
-point budget, and the slowest.
+point budget, and the slowest. With --inner-anchors, only that summary, each pair given two
+inner anchors: two interior vertices (chosen at random, seeded by the pair) of its own meshes
+without them, at their places in each mesh, so that the anchors correspond as a map does.
 Run with /usr/bin/python3 and the build's package on PYTHONPATH.
 """
 import itertools
@@ -14,9 +16,11 @@ import math
 import pathlib
 import random
 import statistics
+import sys
 import time
 
-from vtkmodules.vtkCommonCore import vtkPoints
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkIntArray, vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 
 from strainmorph import read_mesh, vtkIsomorphicMeshFilter
@@ -84,27 +88,66 @@ def main():
     summarize_letter_pairs()
 
 
-def summarize_letter_pairs():
+def with_inner_anchors(shape, points):
+    """A copy of shape with vertex cells at points, anchored with ids 100, 101, ..."""
+    copy = vtkPolyData()
+    copy.DeepCopy(shape)
+    anchors = vtkIntArray()
+    anchors.SetName("AnchorId")
+    for _ in range(copy.GetNumberOfPoints()):
+        anchors.InsertNextValue(-1)
+    verts = vtkCellArray()
+    for k, (x, y) in enumerate(points):
+        verts.InsertNextCell(1, [copy.GetPoints().InsertNextPoint(x, y, 0.0)])
+        anchors.InsertNextValue(100 + k)
+    copy.SetVerts(verts)
+    copy.GetPointData().AddArray(anchors)
+    return copy
+
+
+def anchored_by_own_map(source, target, seed):
+    """source and target with two inner anchors at two interior vertices of their own meshes."""
+    alg, _ = mesh(source, target)
+    meshes = [alg.GetOutput(k) for k in (0, 1)]
+    triangles = vtk_to_numpy(meshes[0].GetPolys().GetConnectivityArray()).reshape(-1, 3)
+    edges = {}
+    for tri in triangles:
+        for p, q in ((tri[0], tri[1]), (tri[1], tri[2]), (tri[2], tri[0])):
+            key = (min(p, q), max(p, q))
+            edges[key] = edges.get(key, 0) + 1
+    boundary = {v for key, count in edges.items() if count == 1 for v in key}
+    interior = [v for v in range(meshes[0].GetNumberOfPoints()) if v not in boundary]
+    chosen = random.Random(seed).sample(interior, 2)
+    places = [vtk_to_numpy(m.GetPoints().GetData())[chosen, :2] for m in meshes]
+    return with_inner_anchors(source, places[0]), with_inner_anchors(target, places[1])
+
+
+def summarize_letter_pairs(inner_anchors=False):
     letters = sorted(path.stem[-1] for path in DATA.glob("letter_?.vtp"))
     angles, over, failed, times = {}, [], [], {}
     for a, b in itertools.permutations(letters, 2):
         source, target = read_mesh(DATA / f"letter_{a}.vtp"), read_mesh(DATA / f"letter_{b}.vtp")
+        budget = 2 * (source.GetNumberOfPoints() + target.GetNumberOfPoints())
+        if inner_anchors:
+            source, target = anchored_by_own_map(source, target, a + b)
         alg, times[a + b] = mesh(source, target)
         points = alg.GetOutput(0).GetNumberOfPoints()
         if points == 0:
             failed.append(a + b)
             continue
         angles[a + b] = smaller_minimum_angle(alg)
-        budget = 2 * (source.GetNumberOfPoints() + target.GetNumberOfPoints())
         if points > budget:
             over.append(f"{a}->{b} {points}/{budget}")
     worst = min(angles, key=angles.get)
     slowest = max(times, key=times.get)
-    print(f"\nall {len(times)} ordered letter pairs: smaller minimum angle median {statistics.median(angles.values()):.1f}, "
+    print(f"\nall {len(times)} ordered letter pairs{' with two inner anchors' if inner_anchors else ''}: smaller minimum angle median {statistics.median(angles.values()):.1f}, "
           f"worst {angles[worst]:.1f} ({worst[0]} -> {worst[1]}), {sum(x >= 15.0 for x in angles.values())} pairs "
           f">= 15; over the point budget: {', '.join(over) or 'none'}; failed: {', '.join(failed) or 'none'}; "
           f"slowest {slowest[0]} -> {slowest[1]} {times[slowest]:.2f} s")
 
 
 if __name__ == "__main__":
-    main()
+    if "--inner-anchors" in sys.argv[1:]:
+        summarize_letter_pairs(inner_anchors=True)
+    else:
+        main()

@@ -2014,15 +2014,30 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
   };
   // Two cuts per hole, from about opposite points of it, so that every patch is a disk; two per
   // inner anchor, which makes it a point of a chord. The loops are cut in the given order.
-  const auto cutHoles = [&](const std::vector<size_t>& order) -> Status {
+  const auto clearCuts = [&]() {
     cuts.clear();
     for (int s = 0; s < 2; ++s)
     {
       cutPoints[s].clear();
       blocked[s].assign(static_cast<size_t>(initial[s].vertices.rows()), 0);
     }
+  };
+  constexpr int candidateCount = 16;
+  // Up to candidateCount of the points from .. to - 1 (modulo size) of the loop at begin, evenly
+  // spread, then all of them (Dijkstra runs from each candidate; the spread ones mostly do).
+  const auto loopCandidates = [&](int begin, int size, int from, int to, bool all) {
+    std::vector<int> candidates;
+    const int span = std::max(1, to - from);
+    const int count = all ? span : std::min(span, candidateCount);
+    for (int k = 0; k < count; ++k)
+    {
+      candidates.push_back(begin + (from + (k * span) / count) % size);
+    }
+    return candidates;
+  };
+  const auto cutHoles = [&](const std::vector<size_t>& order) -> Status {
+    clearCuts();
     constexpr int cutsPerHole = 2;
-    constexpr int candidateCount = 16;
     // Holes are cut to the outer loop or to holes cut before them (each patch stays a disk);
     // inner anchors to any loop (not to each other).
     std::vector<char> holeEnds(static_cast<size_t>(boundaryCount), 0), anchorEnds = holeEnds;
@@ -2037,15 +2052,9 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
       {
         // The first cut may start anywhere on the hole, the second in the third of the hole
         // opposite the first.
-        std::vector<int> candidates;
-        const int from = c == 0 ? 0 : size / 3, to = c == 0 ? size : (2 * size) / 3 + 1;
-        const int span = std::max(1, to - from);
-        for (int k = 0; k < std::min(span, candidateCount); ++k)
-        {
-          const int offset = from + (k * span) / std::min(span, candidateCount);
-          candidates.push_back(c == 0 ? begin + offset
-                                      : begin + (firstHolePoint - begin + offset) % size);
-        }
+        const int from = c == 0 ? 0 : firstHolePoint - begin + size / 3;
+        const int to = c == 0 ? size : firstHolePoint - begin + (2 * size) / 3 + 1;
+        const std::vector<int> candidates = loopCandidates(begin, size, from, to, false);
         const ShapeMesh* pair[2] = { &initial[0], &initial[1] };
         const std::vector<char>* block[2] = { &blocked[0], &blocked[1] };
         Points paths[2];
@@ -2102,6 +2111,111 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     }
     return Status::success();
   };
+  // The fallback when no order of those cuts works: one chain of cuts from the outer loop
+  // through every hole and inner anchor, each next the nearest one to the loop before (in both
+  // shapes), and back to the outer loop; it leaves a hole from the third opposite where it came
+  // in, and the outer loop a quarter of it or more from where it started. Nothing lies beside
+  // the chain for the shapes to disagree about (it is one path from the outer loop to itself),
+  // so it is found wherever paths are; its two sides are the patches, before the chords.
+  const auto cutChain = [&](std::vector<size_t> loops) -> Status {
+    clearCuts();
+    const std::vector<int>& loopStart = initial[0].loopStart;
+    const auto loopDistance = [&](size_t a, size_t b) {
+      double total = 0.0;
+      for (int s = 0; s < 2; ++s)
+      {
+        const Points& V = initial[s].vertices;
+        double nearest = std::numeric_limits<double>::infinity();
+        for (int i = loopStart[a]; i < loopStart[a + 1]; ++i)
+        {
+          for (int j = loopStart[b]; j < loopStart[b + 1]; ++j)
+          {
+            nearest = std::min(nearest, (V.row(i) - V.row(j)).squaredNorm());
+          }
+        }
+        total += std::sqrt(nearest) / boundingBoxDiagonal(V);
+      }
+      return total;
+    };
+    if (loops.empty())
+    {
+      return Status::success();
+    }
+    // The points the next link may end at, on loop previous; the chain's start on the outer loop.
+    std::vector<char> ends(static_cast<size_t>(boundaryCount), 0);
+    std::fill(ends.begin(), ends.begin() + loopStart[1], 1);
+    size_t previous = 0;
+    int start = -1;
+    for (;;)
+    {
+      const bool back = loops.empty();
+      std::vector<int> sources[2];
+      std::vector<std::vector<char>> endChoices = { ends };
+      if (back)
+      {
+        for (int v = 0; v < boundaryCount; ++v)
+        {
+          if (ends[v])
+          {
+            sources[0].push_back(v);
+          }
+        }
+        const int outerSize = loopStart[1];
+        std::vector<char> outer(static_cast<size_t>(boundaryCount), 0), farSide = outer;
+        for (int v = 0; v < outerSize; ++v)
+        {
+          const int apart = std::abs(v - start);
+          outer[v] = 1;
+          farSide[v] = std::min(apart, outerSize - apart) >= outerSize / 4 ? 1 : 0;
+        }
+        endChoices = { farSide, outer };
+      }
+      else
+      {
+        const auto next = std::min_element(loops.begin(), loops.end(),
+          [&](size_t a, size_t b) { return loopDistance(previous, a) < loopDistance(previous, b); });
+        previous = *next;
+        loops.erase(next);
+        const int begin = loopStart[previous], size = loopStart[previous + 1] - begin;
+        sources[0] = loopCandidates(begin, size, 0, size, false);
+        sources[1] = loopCandidates(begin, size, 0, size, true);
+      }
+      const ShapeMesh* pair[2] = { &initial[0], &initial[1] };
+      const std::vector<char>* block[2] = { &blocked[0], &blocked[1] };
+      Points paths[2];
+      std::vector<int> pathIds[2];
+      Cut cut;
+      bool found = false;
+      for (size_t e = 0; e < endChoices.size() && !found; ++e)
+      {
+        found = chooseCut(pair, block, sources[0], endChoices[e], neighbours, paths, cut.outer,
+                  cut.hole, pathIds) ||
+          chooseCut(pair, block, sources[1], endChoices[e], neighbours, paths, cut.outer, cut.hole,
+            pathIds);
+      }
+      if (!found)
+      {
+        return failureOf("no chain of cuts joins the holes and inner anchors to the outer "
+                         "boundary in both shapes");
+      }
+      addCut(cut, paths, pathIds);
+      start = start < 0 ? cut.outer : start;
+      if (back)
+      {
+        break;
+      }
+      // The next link leaves this loop: an inner anchor from itself, a hole opposite.
+      const int begin = loopStart[previous], size = loopStart[previous + 1] - begin;
+      std::fill(ends.begin(), ends.end(), 0);
+      for (const int v : loopCandidates(
+             begin, size, cut.hole - begin + size / 3, cut.hole - begin + (2 * size) / 3 + 1, true))
+      {
+        ends[v] = 1;
+      }
+      blocked[0][cut.hole] = blocked[1][cut.hole] = size > 1 ? 1 : 0;
+    }
+    return Status::success();
+  };
   // Where the lattice is too sparse for paths (strokes thinner than its spacing), the
   // triangles' centroids are added, in both shapes, until the cuts are found.
   // A hole (or an inner anchor) must lie on the same side of the earlier cuts in both shapes:
@@ -2144,6 +2258,12 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     for (size_t o = 0; o < orders.size() && !status.ok; ++o)
     {
       status = cutHoles(orders[o]);
+    }
+    if (!status.ok)
+    {
+      std::vector<size_t> loops = holes;
+      loops.insert(loops.end(), anchors.begin(), anchors.end());
+      status = cutChain(loops);
     }
     if (status.ok)
     {

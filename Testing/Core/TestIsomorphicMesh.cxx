@@ -131,6 +131,24 @@ std::vector<std::pair<std::string, Shape>> sampleShapes()
   }
   return shapes;
 }
+/// A counter-clockwise length x width rectangle from the origin, its sides cut into pieces of
+/// about spacing.
+Points rectangle(double length, double width, double spacing)
+{
+  const Eigen::Vector2d corners[4] = { { 0.0, 0.0 }, { length, 0.0 }, { length, width }, { 0.0, width } };
+  Points loop(0, 2);
+  for (int side = 0; side < 4; ++side)
+  {
+    const Eigen::Vector2d a = corners[side], b = corners[(side + 1) % 4];
+    const int pieces = std::max(1, static_cast<int>(std::round((b - a).norm() / spacing)));
+    for (int k = 0; k < pieces; ++k)
+    {
+      loop.conservativeResize(loop.rows() + 1, 2);
+      loop.bottomRows<1>() = (a + (b - a) * k / pieces).transpose();
+    }
+  }
+  return loop;
+}
 } // namespace
 
 TEST_CASE("isomorphic meshes of star-shaped and comb-shaped pairs are valid", "[isomorphic]")
@@ -500,6 +518,56 @@ TEST_CASE("inner anchors land on one vertex at their exact positions in both mes
       if (count == 2)
       {
         checkMorph(meshes);
+      }
+    }
+  }
+}
+
+TEST_CASE("inner anchors along a strip are reached in any order", "[isomorphic]")
+{
+  // Anchors along a strip, in another order in the target: a chord through one anchor crosses
+  // the strip, and the others lie on different sides of it in the two shapes, so no order of
+  // one chord per anchor is consistent; one chain of cuts through all of them is. The strip
+  // with a hole makes that chain pass through the hole too.
+  const Points places = (Points(3, 2) << 1.5, 0.5, 5.0, 0.5, 8.5, 0.5).finished();
+  const Shape strip = shapeOf(rectangle(10.0, 1.0, 0.25));
+  const Shape holed = shapeOf(rectangle(10.0, 1.0, 0.25), { circle(8, 0.2, Eigen::Vector2d(3.2, 0.5)) });
+  for (const auto& [shape, name] : { std::pair{ strip, "strip" }, std::pair{ holed, "strip with a hole" } })
+  {
+    for (const std::vector<int>& order : { std::vector<int>{ 2, 1, 0 }, std::vector<int>{ 1, 2, 0 } })
+    {
+      for (const double scale : { 0.01, 1.0, 100.0 })
+      {
+        INFO(name << ", target anchors " << order[0] << order[1] << order[2] << ", scale " << scale);
+        Shape source = shape, target = shape;
+        for (Shape* s : { &source, &target })
+        {
+          for (Points& loop : s->loops)
+          {
+            loop *= scale;
+          }
+          s->innerAnchors.resize(3, 2);
+          s->innerAnchorIds = { 100, 101, 102 };
+        }
+        for (int k = 0; k < 3; ++k)
+        {
+          source.innerAnchors.row(k) = scale * places.row(k);
+          target.innerAnchors.row(k) = scale * places.row(order[k]);
+        }
+        const IsomorphicMeshes meshes = mesh(source, target);
+        checkMeshes(source, target, meshes, false);
+        for (int k = 0; k < 3; ++k)
+        {
+          const auto found = std::find(meshes.anchorIds.begin(), meshes.anchorIds.end(), 100 + k);
+          REQUIRE(found != meshes.anchorIds.end());
+          const Eigen::Index v = found - meshes.anchorIds.begin();
+          CHECK(meshes.source.row(v) == source.innerAnchors.row(k));
+          CHECK(meshes.target.row(v) == target.innerAnchors.row(k));
+        }
+        if (scale == 1.0)
+        {
+          checkMorph(meshes);
+        }
       }
     }
   }
