@@ -94,6 +94,7 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
   constexpr int maximumHalvings = 40;
   constexpr double shortStep = 1.0 / 64.0;
   constexpr int maximumShortSteps = 5;
+  constexpr double maximumExpansion = 1024.0;
   int shortSteps = 0;
   const Cells& cells = target.geometry->cells;
   const DofMap& dofs = workspace.dofs;
@@ -109,6 +110,7 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
   Eigen::VectorXd trialGradient;
   Eigen::VectorXd step;
   Points trial;
+  Points expanded;
   // pattern.matrix holds the exact tangent at V when tangentAtV.
   double energy = options.maximumIterations > 0
     ? evaluateObjective(target, V, dofs, &gradient, TangentKind::Exact, &pattern)
@@ -238,6 +240,29 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
       result.status =
         stepNorm < options.stepTolerance ? NewtonStatus::Converged : NewtonStatus::LineSearchFailed;
       break;
+    }
+    // Near a saddle, a full step on the projected tangent moves little: the projection drops
+    // the negative curvature that leads away from it, and such steps escape by a few percent
+    // each. Longer steps along it (doubled while they lower W) save some of them: 7 % of the
+    // Newton steps of the letter morphs, 30 % on a spiral glyph's.
+    if (projected && halving == 0 && !wouldConverge)
+    {
+      for (double longer = 2.0; longer <= maximumExpansion; longer *= 2.0)
+      {
+        applyStep(V, step, longer, dofs, expanded);
+        if (countInvalidCells(expanded, cells, target.minimumCornerArea) > 0)
+        {
+          break;
+        }
+        const double expandedEnergy = evaluateObjective(target, expanded, dofs, nullptr);
+        if (!(expandedEnergy < trialEnergy))
+        {
+          break;
+        }
+        trial.swap(expanded);
+        trialEnergy = expandedEnergy;
+        trialTangentKnown = false; // known at the unit step only
+      }
     }
     V.swap(trial);
     energy = trialEnergy;
