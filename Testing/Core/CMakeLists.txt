@@ -15,16 +15,18 @@ set(strainmorph_core_test_sources
   TestStrain.cxx
   TestValidation.cxx)
 
-function(strainmorph_add_core_tests name core)
+# cases: the Catch2 test spec to run; the rest are compile options.
+function(strainmorph_add_core_tests name core cases)
   add_executable(${name} ${strainmorph_core_test_sources} $<TARGET_OBJECTS:strainmorph_catch_main>)
   target_link_libraries(${name} PRIVATE ${core} Catch2::Catch2)
   target_compile_options(${name} PRIVATE ${ARGN})
-  add_test(NAME ${name} COMMAND ${name} --order rand --rng-seed 1)
+  add_test(NAME ${name} COMMAND ${name} --order rand --rng-seed 1 ${cases})
 endfunction()
 
-strainmorph_add_core_tests(strainmorph_core_tests strainmorph_core)
+strainmorph_add_core_tests(strainmorph_core_tests strainmorph_core "*")
 if(STRAINMORPH_SANITIZED_CORE_TESTS)
-  strainmorph_add_core_tests(strainmorph_core_tests_sanitized strainmorph_core_sanitized
+  # Cases tagged [slow] (minutes under the sanitizers, a second without) run in the plain build only.
+  strainmorph_add_core_tests(strainmorph_core_tests_sanitized strainmorph_core_sanitized "~[slow]"
     -O1 -g ${strainmorph_sanitizer_flags})
   set_tests_properties(strainmorph_core_tests_sanitized PROPERTIES
     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1")
