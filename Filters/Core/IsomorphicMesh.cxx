@@ -2012,8 +2012,6 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     }
     cuts.push_back(cut);
   };
-  // Two cuts per hole, from about opposite points of it, so that every patch is a disk; two per
-  // inner anchor, which makes it a point of a chord. The loops are cut in the given order.
   const auto clearCuts = [&]() {
     cuts.clear();
     for (int s = 0; s < 2; ++s)
@@ -2023,8 +2021,8 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     }
   };
   constexpr int candidateCount = 16;
-  // Up to candidateCount of the points from .. to - 1 (modulo size) of the loop at begin, evenly
-  // spread, then all of them (Dijkstra runs from each candidate; the spread ones mostly do).
+  // The points from .. to - 1 (modulo size) of the loop at begin: up to candidateCount of them,
+  // evenly spread, or all when all is set (a cut's Dijkstra runs from each candidate).
   const auto loopCandidates = [&](int begin, int size, int from, int to, bool all) {
     std::vector<int> candidates;
     const int span = std::max(1, to - from);
@@ -2035,6 +2033,8 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     }
     return candidates;
   };
+  // Two cuts per hole, from about opposite points of it, so that every patch is a disk; two per
+  // inner anchor, which makes it a point of a chord. The loops are cut in the given order.
   const auto cutHoles = [&](const std::vector<size_t>& order) -> Status {
     clearCuts();
     constexpr int cutsPerHole = 2;
