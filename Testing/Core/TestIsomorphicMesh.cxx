@@ -462,7 +462,7 @@ TEST_CASE("inner anchors land on one vertex at their exact positions in both mes
 {
   std::mt19937 random(17);
   std::uniform_real_distribution<double> jitter(-0.15, 0.15);
-  const Shape ring = shapeOf(circle(40, 2.0), { circle(16, 0.5, Eigen::Vector2d(3.2, 0.5)) });
+  const Shape ring = shapeOf(circle(40, 2.0), { circle(16, 0.5, Eigen::Vector2d(0.6, 0.5)) });
   const Shape star = shapeOf(randomStar(50, 1.5, 2.2, random));
   const Shape comb = shapeOf(2.0 * randomComb(4, random));
   for (const auto& [a, b, name] :
