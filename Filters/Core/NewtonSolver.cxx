@@ -244,7 +244,7 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     // Near a saddle, a full step on the projected tangent moves little: the projection drops
     // the negative curvature that leads away from it, and such steps escape by a few percent
     // each. Longer steps along it (doubled while they lower W) save some of them: 7 % of the
-    // Newton steps of the letter morphs, 30 % on a spiral glyph's.
+    // Newton steps of the letter morphs, 41 % on a spiral glyph's.
     if (projected && halving == 0 && !wouldConverge)
     {
       for (double longer = 2.0; longer <= maximumExpansion; longer *= 2.0)
