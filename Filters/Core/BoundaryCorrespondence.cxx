@@ -1,7 +1,12 @@
 #include "BoundaryCorrespondence.h"
 
+#include "ConstrainedTriangulation.h"
+
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <tuple>
@@ -19,6 +24,15 @@ constexpr double cornerTurn = 0.8726646259971648;
 /// cornerTurnReach radians, are not matched.
 constexpr double cornerReach = 0.08;
 constexpr double cornerTurnReach = 1.0;
+/// The shifts of the outer loops tried for the least distorted boundary map.
+constexpr int distortionShifts = 2 * alignmentSamples;
+/// They are tried every this many first, then one by one around the best of those.
+constexpr int coarseShiftStep = 4;
+/// A loop of more points is resampled to this many (when that keeps it simple) for the
+/// distortion measure, which then costs a few milliseconds.
+constexpr int distortionPoints = 2 * alignmentSamples;
+/// The distortion (symmetric Dirichlet energy density) an inverted triangle counts as.
+constexpr double invertedDistortion = 1e4;
 
 /// Cumulative arc length at each point of a closed loop, normalized to [0, 1), from point start.
 std::vector<double> arcParameters(const Points& loop, Eigen::Index start)
@@ -51,14 +65,14 @@ Eigen::Vector2d pointAtParameter(
     w * loop.row((start + k + 1) % n).transpose();
 }
 
-/// alignmentSamples points at equal arc length along loop from point 0.
-Points resample(const Points& loop)
+/// count points at equal arc length along loop from point 0.
+Points resample(const Points& loop, int count = alignmentSamples)
 {
   const std::vector<double> s = arcParameters(loop, 0);
-  Points samples(alignmentSamples, 2);
-  for (int i = 0; i < alignmentSamples; ++i)
+  Points samples(count, 2);
+  for (int i = 0; i < count; ++i)
   {
-    samples.row(i) = pointAtParameter(loop, 0, s, static_cast<double>(i) / alignmentSamples);
+    samples.row(i) = pointAtParameter(loop, 0, s, static_cast<double>(i) / count);
   }
   return samples;
 }
@@ -93,15 +107,17 @@ Points normalized(const Points& loop, const Normalization& n)
   return (loop.rowwise() - n.centroid.transpose()) / n.scale;
 }
 
-/// The normalized arc length on target that best matches point 0 of source, over cyclic shifts,
-/// with the best rotation (or the given one when rotation is fixed). Both loops are normalized.
+/// The normalized arc length on target that best matches point 0 of source, over cyclic shifts
+/// (all of them, or only the one nearest onlyShift when that is not negative), with the best
+/// rotation (or the given one when rotation is fixed). Both loops are normalized.
 /// Corresponding points sourcePoints and targetPoints (#A by 2 each, normalized alike) weigh in
 /// the fit together a quarter as much as the loop: enough for inner anchors to fix the turn of a
 /// nearly round outline, too little to override an outline that has a clear best turn (with
 /// them weighing as much as the loop, S -> Z with inner anchors where its own mesh put them took
 /// 5.8 times the point budget, with a quarter 1.2 times).
 double bestShift(const Points& source, const Points& target, bool rotate, double& angle,
-  const Points& sourcePoints = Points(0, 2), const Points& targetPoints = Points(0, 2))
+  const Points& sourcePoints = Points(0, 2), const Points& targetPoints = Points(0, 2),
+  double onlyShift = -1.0)
 {
   const Points p = resample(source);
   const Points q = resample(target);
@@ -116,10 +132,13 @@ double bestShift(const Points& source, const Points& target, bool rotate, double
     pointCross += weight * (b(0) * a(1) - b(1) * a(0));
     pointSquares += weight * (a.squaredNorm() + b.squaredNorm());
   }
+  const int first = onlyShift < 0.0 ? 0
+                                     : static_cast<int>(std::lround(onlyShift * alignmentSamples)) % alignmentSamples;
+  const int last = onlyShift < 0.0 ? alignmentSamples : first + 1;
   double best = std::numeric_limits<double>::infinity();
-  int bestShift = 0;
+  int bestShift = first;
   double bestAngle = angle;
-  for (int shift = 0; shift < alignmentSamples; ++shift)
+  for (int shift = first; shift < last; ++shift)
   {
     double dot = pointDot, crossSum = pointCross, squares = pointSquares;
     for (int i = 0; i < alignmentSamples; ++i)
@@ -142,6 +161,165 @@ double bestShift(const Points& source, const Points& target, bool rotate, double
   angle = bestAngle;
   return static_cast<double>(bestShift) / alignmentSamples;
 }
+
+/// A loop's interior as the boundary map sees it: the loop's points (or distortionPoints at equal
+/// arc length when it has more and they make a simple loop), with points added so that no edge
+/// is longer than 1 / alignmentSamples of the perimeter, then the inner points; the normalized arc
+/// length of each loop point; the constrained Delaunay triangles inside the loop (holes not cut
+/// out); and their total area.
+struct LoopInterior
+{
+  Points points;
+  std::vector<double> parameters;
+  Triangles triangles;
+  double area = 0.0;
+};
+
+LoopInterior loopInterior(const Points& input, const Points& innerPoints)
+{
+  Points loop = input;
+  if (loop.rows() > distortionPoints)
+  {
+    if (Points samples = resample(input, distortionPoints); isSimple(samples))
+    {
+      loop = std::move(samples);
+    }
+  }
+  const std::vector<double> s = arcParameters(loop, 0);
+  const Eigen::Index n = loop.rows();
+  LoopInterior interior;
+  std::vector<Eigen::RowVector2d> points;
+  for (Eigen::Index k = 0; k < n; ++k)
+  {
+    const double end = k + 1 < n ? s[k + 1] : 1.0;
+    const int pieces = std::max(1, static_cast<int>(std::ceil((end - s[k]) * alignmentSamples)));
+    for (int j = 0; j < pieces; ++j)
+    {
+      const double w = static_cast<double>(j) / pieces;
+      points.push_back((1.0 - w) * loop.row(k) + w * loop.row((k + 1) % n));
+      interior.parameters.push_back(s[k] + w * (end - s[k]));
+    }
+  }
+  const Eigen::Index boundary = static_cast<Eigen::Index>(points.size());
+  interior.points.resize(boundary + innerPoints.rows(), 2);
+  for (Eigen::Index i = 0; i < boundary; ++i)
+  {
+    interior.points.row(i) = points[i];
+  }
+  interior.points.bottomRows(innerPoints.rows()) = innerPoints;
+  std::vector<std::pair<int, int>> edges;
+  for (int i = 0; i < boundary; ++i)
+  {
+    edges.emplace_back(i, static_cast<int>((i + 1) % boundary));
+  }
+  interior.triangles = constrainedDelaunay(interior.points, edges);
+  for (Eigen::Index t = 0; t < interior.triangles.rows(); ++t)
+  {
+    const Eigen::RowVector2d a = interior.points.row(interior.triangles(t, 0));
+    const Eigen::RowVector2d u = interior.points.row(interior.triangles(t, 1)) - a;
+    const Eigen::RowVector2d v = interior.points.row(interior.triangles(t, 2)) - a;
+    interior.area += 0.5 * (u(0) * v(1) - u(1) * v(0));
+  }
+  return interior;
+}
+
+/// How far the boundary map from interior's loop onto loop other (area otherArea), the point at
+/// normalized arc length u going to other's point at u + shift and the inner points to
+/// innerImages, is from a similarity over interior's triangles: the area-weighted mean of the
+/// log of each triangle's symmetric Dirichlet energy density (|J|^2 + |J^-1|^2) / 4, J the
+/// triangle's map with other scaled to interior's area (0 for a similarity; an inverted triangle
+/// counts as invertedDistortion). Across a thin stroke the triangles join its two sides, so a map
+/// that slides one side along the other, or a stroke's end along another's side, shows.
+double mapDistortion(const LoopInterior& interior, const Points& other,
+  const std::vector<double>& otherParameters, double otherArea, double shift,
+  const Points& innerImages)
+{
+  const Eigen::Index boundary = static_cast<Eigen::Index>(interior.parameters.size());
+  Points images(interior.points.rows(), 2);
+  for (Eigen::Index i = 0; i < boundary; ++i)
+  {
+    const double u = interior.parameters[i] + shift;
+    images.row(i) = pointAtParameter(other, 0, otherParameters, u - std::floor(u)).transpose();
+  }
+  images.bottomRows(innerImages.rows()) = innerImages;
+  const double squaredScale = interior.area / otherArea;
+  double distortion = 0.0;
+  for (Eigen::Index t = 0; t < interior.triangles.rows(); ++t)
+  {
+    const Eigen::Vector3i tri = interior.triangles.row(t).transpose();
+    Eigen::Matrix2d from, to;
+    from << (interior.points.row(tri(1)) - interior.points.row(tri(0))).transpose(),
+      (interior.points.row(tri(2)) - interior.points.row(tri(0))).transpose();
+    to << (images.row(tri(1)) - images.row(tri(0))).transpose(),
+      (images.row(tri(2)) - images.row(tri(0))).transpose();
+    const double area = 0.5 * from.determinant();
+    const Eigen::Matrix2d J = to * from.inverse();
+    const double determinant = squaredScale * J.determinant();
+    const double squaredNorm = squaredScale * J.squaredNorm();
+    const double density = determinant > 0.0
+      ? std::min(invertedDistortion, 0.25 * squaredNorm * (1.0 + 1.0 / (determinant * determinant)))
+      : invertedDistortion;
+    distortion += area * std::log(density);
+  }
+  return distortion / interior.area;
+}
+
+/// The boundary map's distortion (mapDistortion, both ways) of two outer loops over their
+/// interiors, inner anchor pairs sourcePoints and targetPoints (#A by 2 each) going to each
+/// other, as a function of the cyclic shift k / distortionShifts (the normalized arc length on
+/// target that point 0 of source goes to).
+class ShiftDistortion
+{
+public:
+  ShiftDistortion(const Points& source, const Points& target, const Points& sourcePoints,
+    const Points& targetPoints)
+    : loops{ &source, &target }
+    , innerPoints{ &sourcePoints, &targetPoints }
+    , interiors{ loopInterior(source, sourcePoints), loopInterior(target, targetPoints) }
+    , parameters{ arcParameters(source, 0), arcParameters(target, 0) }
+  {
+  }
+
+  double operator()(int k) const
+  {
+    const double shift = static_cast<double>(k) / distortionShifts;
+    return mapDistortion(interiors[0], *loops[1], parameters[1], interiors[1].area, shift,
+             *innerPoints[1]) +
+      mapDistortion(interiors[1], *loops[0], parameters[0], interiors[0].area, 1.0 - shift,
+        *innerPoints[0]);
+  }
+
+  /// The least distorted shift: every coarseShiftStep-th, then each around the best of those.
+  int least() const
+  {
+    double best = std::numeric_limits<double>::infinity();
+    int bestShift = 0;
+    const auto consider = [&](int k) {
+      const int wrapped = (k % distortionShifts + distortionShifts) % distortionShifts;
+      if (const double distortion = (*this)(wrapped); distortion < best)
+      {
+        best = distortion;
+        bestShift = wrapped;
+      }
+    };
+    for (int k = 0; k < distortionShifts; k += coarseShiftStep)
+    {
+      consider(k);
+    }
+    const int coarse = bestShift;
+    for (int k = coarse - coarseShiftStep + 1; k < coarse + coarseShiftStep; ++k)
+    {
+      consider(k);
+    }
+    return bestShift;
+  }
+
+private:
+  const Points* loops[2];
+  const Points* innerPoints[2];
+  LoopInterior interiors[2];
+  std::vector<double> parameters[2];
+};
 
 Points rotated(const Points& V, double angle)
 {
@@ -359,7 +537,8 @@ void appendMergedPolyline(const Points& source, const Points& target, LoopPair& 
 }
 
 Status correspondBoundaries(const Shape& source, const Shape& target,
-  BoundaryCorrespondence& correspondence, SlitPlacement placement, bool withCorners)
+  BoundaryCorrespondence& correspondence, SlitPlacement placement, bool withCorners,
+  ShiftChoice shiftChoice)
 {
   // Anchor id -> (loop, point) on each shape.
   using Location = std::pair<int, Eigen::Index>;
@@ -418,9 +597,23 @@ Status correspondBoundaries(const Shape& source, const Shape& target,
     }
   }
   double angle = 0.0;
-  const double outerShift = bestShift(normalized(source.loops[0], sourceFrame),
+  double outerShift = bestShift(normalized(source.loops[0], sourceFrame),
     normalized(target.loops[0], targetFrame), true, angle, normalized(innerSource, sourceFrame),
     normalized(innerTarget, targetFrame));
+  correspondence.shiftGain = 0.0;
+  const bool outerAnchored = std::any_of(sourceAnchors.begin(), sourceAnchors.end(),
+    [](const auto& anchor) { return anchor.second.first == 0; });
+  if (shiftChoice == ShiftChoice::LeastDistorted && !outerAnchored)
+  {
+    // The least distorted shift, and the rotation best at that shift.
+    const ShiftDistortion distortion(source.loops[0], target.loops[0], innerSource, innerTarget);
+    const int least = distortion.least();
+    const int aligned = static_cast<int>(std::lround(outerShift * distortionShifts)) % distortionShifts;
+    correspondence.shiftGain = distortion(aligned) - distortion(least);
+    outerShift = bestShift(normalized(source.loops[0], sourceFrame),
+      normalized(target.loops[0], targetFrame), true, angle, normalized(innerSource, sourceFrame),
+      normalized(innerTarget, targetFrame), static_cast<double>(least) / distortionShifts);
+  }
 
   // Pair loops: by anchors where a hole has them, else by centroid position after alignment,
   // nearest pairs first.

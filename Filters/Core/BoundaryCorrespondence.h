@@ -8,8 +8,9 @@
  * exactly. Without anchors, the correspondence is found automatically: the target is aligned to
  * the source by a similarity (centroid, scale, rotation) and the cyclic shift that best matches
  * the loops by arc length is taken (inner anchor pairs weigh in the rotation and shift, a quarter
- * as much as the outline), optionally with the loops' corners matched as anchors; holes are
- * paired by position after that alignment.
+ * as much as the outline), or the shift that least distorts the map between the interiors,
+ * optionally with the loops' corners matched as anchors; holes are paired by position after that
+ * alignment.
  * A hole left without a partner (the shapes have different numbers of holes) is paired with a
  * slit placed in the other shape (Slit.h), from which it opens during the morph.
  */
@@ -54,6 +55,23 @@ struct BoundaryCorrespondence
   std::vector<SlitPairing> slits;
   /// Corners matched as anchors (see correspondBoundaries' withCorners).
   int cornerAnchors = 0;
+  /// With ShiftChoice::LeastDistorted, how much less distorted the outer loops' boundary map is
+  /// at the shift taken than at the aligned one (in mean log energy density; 0 otherwise).
+  double shiftGain = 0.0;
+};
+
+/// How the cyclic shift of two outer loops without anchors is chosen.
+enum class ShiftChoice
+{
+  /// Best matches the loops' positions after the similarity alignment.
+  Aligned,
+  /// Least distorts the boundary map over the interiors: each loop's constrained Delaunay
+  /// triangulation (boundary points only, at most 1/128 of the perimeter apart, and the inner
+  /// anchors) mapped onto the other shape by the correspondence, scored by the area-weighted mean
+  /// log of the symmetric Dirichlet energy density of its triangles (inverted ones counting as a
+  /// density of 10^4), both ways, over 256 shifts. This follows strokes rather than positions:
+  /// an S and a Z, bending the other way, get their stroke ends matched.
+  LeastDistorted
 };
 
 /// Appends to pair the points strictly between the ends of two corresponding open polylines
@@ -69,10 +87,11 @@ void appendMergedPolyline(const Points& source, const Points& target, LoopPair& 
 /// anchors also gets its corners matched as anchors: points where the loops turn by more than
 /// 50 degrees, paired (in order, each at most once) when they lie within 8 % of the perimeter of
 /// each other along the aligned loops and turn alike, so that a stroke end meets a stroke end
-/// where plain arc length would slide it along the outline.
+/// where plain arc length would slide it along the outline. shiftChoice says how the outer
+/// loops' cyclic shift is chosen (the rotation is the best one at that shift).
 Status correspondBoundaries(const Shape& source, const Shape& target,
   BoundaryCorrespondence& correspondence, SlitPlacement placement = SlitPlacement::NearestRoomy,
-  bool withCorners = false);
+  bool withCorners = false, ShiftChoice shiftChoice = ShiftChoice::Aligned);
 } // namespace strainmorph
 
 #endif

@@ -35,6 +35,9 @@ constexpr double maximumAngleScale = 2.0;
 /// A coarser lattice's mesh replaces a finer one within the budget when its smallest angle is
 /// larger by this factor.
 constexpr double clearAngleGain = 1.25;
+/// The outer loops are meshed again at their least distorted shift when its boundary map is less
+/// distorted than the aligned shift's by this much (mean log energy density, ShiftChoice).
+constexpr double clearShiftGain = 1.0;
 /// Rounds of splitting triangles sharper than that.
 constexpr int maximumAngleRounds = 6;
 /// Collapse passes over the points of overlaid patch pairs (later passes remove few).
@@ -2702,8 +2705,9 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     }
   }
   // Slits go near where their holes land, and again at the roomiest point; the loops are paired
-  // by arc length, and again with their corners matched (correspondBoundaries). The best pair of
-  // meshes is kept: within the point budget first, then the less distorted (the attempts after
+  // by arc length, and again with their corners matched (correspondBoundaries); all of this at
+  // the aligned shift of the outer loops, and again at the least distorted one when that is
+  // clearly less distorted. The best pair of meshes is kept: within the point budget first, then the less distorted (the attempts after
   // the first report no further progress, only check for an abort).
   Status status = Status::failure("no meshing attempt was made");
   bool found = false;
@@ -2743,21 +2747,28 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   // Coarser first (fewer points); finer only if no coarser attempt succeeds.
   const double scales[] = { 1.0, 1.4, 2.0, 2.8, 4.0, 0.7, 0.5 };
   const int attempts = static_cast<int>(std::size(scales));
+  for (const ShiftChoice shiftChoice : { ShiftChoice::Aligned, ShiftChoice::LeastDistorted })
   for (const auto& [placement, withCorners] :
     { std::pair{ SlitPlacement::NearestRoomy, false }, std::pair{ SlitPlacement::Roomiest, false },
       std::pair{ SlitPlacement::NearestRoomy, true }, std::pair{ SlitPlacement::Roomiest, true } })
   {
-    const bool retry = placement != SlitPlacement::NearestRoomy || withCorners;
+    const bool retry =
+      shiftChoice != ShiftChoice::Aligned || placement != SlitPlacement::NearestRoomy || withCorners;
     if (placement != SlitPlacement::NearestRoomy && !slitsPlaced)
     {
       continue; // no slit: the placement changes nothing
     }
     BoundaryCorrespondence correspondence;
-    if (const Status corresponded =
-          correspondBoundaries(shapes[0], shapes[1], correspondence, placement, withCorners);
+    if (const Status corresponded = correspondBoundaries(
+          shapes[0], shapes[1], correspondence, placement, withCorners, shiftChoice);
         !corresponded.ok)
     {
       return corresponded;
+    }
+    if (shiftChoice == ShiftChoice::LeastDistorted &&
+      (correspondence.shiftGain < clearShiftGain || !correspondence.slits.empty()))
+    {
+      break; // the aligned shift is about as good, or the slits matter more than the outlines
     }
     if (withCorners && correspondence.cornerAnchors == 0)
     {

@@ -104,6 +104,14 @@ bool findIntersection(const Shape& shape, int& loopA, int& edgeA, int& loopB, in
 }
 } // namespace
 
+bool isSimple(const Points& loop)
+{
+  Shape shape;
+  shape.loops = { loop };
+  int loopA, edgeA, loopB, edgeB;
+  return !findIntersection(shape, loopA, edgeA, loopB, edgeB);
+}
+
 double polygonArea(const Points& loop)
 {
   double twice = 0.0;

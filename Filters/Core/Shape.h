@@ -33,6 +33,10 @@ double polygonPerimeter(const Points& loop);
 /// Distance from p to the segment ab.
 double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b);
 
+/// Whether the closed polygon loop is simple: no two edges cross or touch, other than
+/// neighbours at their common point.
+bool isSimple(const Points& loop);
+
 /// Whether p lies strictly inside the closed polygon loop (even-odd rule).
 bool insidePolygon(const Points& loop, const Eigen::Vector2d& p);
 

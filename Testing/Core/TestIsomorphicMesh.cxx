@@ -286,6 +286,108 @@ TEST_CASE("matched corners pair a square's corners with a rectangle's", "[isomor
   }
 }
 
+/// The outline of a stroke of the given width along an S-shaped centreline (two half turns the
+/// other way round, radius 1, from the top right to the bottom left end), or along its mirror
+/// image; ends gets the stroke's four end corners.
+Points sStroke(double width, bool mirrored, Points& ends)
+{
+  constexpr double pi = 3.14159265358979323846;
+  constexpr int perTurn = 40;
+  std::vector<Eigen::Vector2d> centre;
+  for (int k = 0; k <= perTurn; ++k) // the upper turn, counter-clockwise from 30 degrees
+  {
+    const double a = pi / 6.0 + k * (4.0 * pi / 3.0) / perTurn;
+    centre.emplace_back(std::cos(a), 1.0 + std::sin(a));
+  }
+  for (int k = 1; k <= perTurn; ++k) // the lower turn, clockwise from 90 degrees
+  {
+    const double a = pi / 2.0 - k * (4.0 * pi / 3.0) / perTurn;
+    centre.emplace_back(std::cos(a), -1.0 + std::sin(a));
+  }
+  const int n = static_cast<int>(centre.size());
+  Points outline(2 * n, 2);
+  for (int k = 0; k < n; ++k)
+  {
+    const Eigen::Vector2d along = centre[std::min(k + 1, n - 1)] - centre[std::max(k - 1, 0)];
+    const Eigen::Vector2d normal = Eigen::Vector2d(-along(1), along(0)).normalized();
+    outline.row(k) = (centre[k] + 0.5 * width * normal).transpose();
+    outline.row(2 * n - 1 - k) = (centre[k] - 0.5 * width * normal).transpose();
+  }
+  if (mirrored)
+  {
+    outline.col(0) *= -1.0;
+  }
+  ends.resize(4, 2);
+  ends << outline.row(0), outline.row(n - 1), outline.row(n), outline.row(2 * n - 1);
+  return outline;
+}
+
+/// Whether each end corner of one stroke corresponds, along the loops of pair, to a point
+/// within reach of an end corner of the other.
+bool endsMatched(const LoopPair& pair, const Points& sourceEnds, const Points& targetEnds, double reach)
+{
+  int matched = 0;
+  for (Eigen::Index k = 0; k < pair.source.rows(); ++k)
+  {
+    for (Eigen::Index e = 0; e < 4; ++e)
+    {
+      if ((pair.source.row(k) - sourceEnds.row(e)).norm() < 1e-12)
+      {
+        const double nearest =
+          (targetEnds.rowwise() - pair.target.row(k)).rowwise().norm().minCoeff();
+        matched += nearest < reach ? 1 : 0;
+      }
+    }
+  }
+  return matched == 4;
+}
+
+TEST_CASE("the least distorted shift matches the stroke ends of an S and of its mirror image",
+  "[isomorphic]")
+{
+  // No rotation takes an S onto its mirror image: aligned by position (turned by half a turn),
+  // the S's top end lands on the other's lower arc, about 2 from its nearest end. The least
+  // distorted boundary map takes each stroke end near a stroke end, at any scale and turn: within
+  // reach, an eighth of the stroke's length (arc length along the two sides of a bending stroke
+  // differs, so the map slides the ends a little, about 0.5 here, to spread that difference).
+  constexpr double width = 0.3;
+  constexpr double reach = 1.0;
+  for (const double scale : { 1e-3, 1.0, 1e3 })
+  {
+    for (const double turn : { 0.0, 0.7, 2.0 })
+    {
+      INFO("scale " << scale << ", turn " << turn);
+      Points sourceEnds, targetEnds;
+      Shape source = shapeOf(sStroke(width, false, sourceEnds));
+      const Eigen::Matrix2d rotation = Eigen::Rotation2Dd(turn).toRotationMatrix();
+      Shape target = shapeOf(scale * (sStroke(width, true, targetEnds) * rotation.transpose()));
+      targetEnds = scale * (targetEnds * rotation.transpose());
+      REQUIRE(normalizeShape(source, "S").ok);
+      REQUIRE(normalizeShape(target, "mirrored S").ok);
+      for (const ShiftChoice choice : { ShiftChoice::Aligned, ShiftChoice::LeastDistorted })
+      {
+        BoundaryCorrespondence correspondence;
+        REQUIRE(correspondBoundaries(source, target, correspondence, SlitPlacement::NearestRoomy,
+          false, choice).ok);
+        const bool matched = endsMatched(correspondence.loops[0], sourceEnds, targetEnds, reach * scale);
+        CHECK(matched == (choice == ShiftChoice::LeastDistorted));
+        CHECK((correspondence.shiftGain > 1.0) == (choice == ShiftChoice::LeastDistorted));
+      }
+      // The meshes keep the matched ends (one case: meshing takes about a second).
+      if (scale != 1.0 || turn != 0.7)
+      {
+        continue;
+      }
+      const IsomorphicMeshes meshes = mesh(source, target);
+      checkMeshes(source, target, meshes);
+      LoopPair boundary;
+      boundary.source = meshes.source;
+      boundary.target = meshes.target;
+      CHECK(endsMatched(boundary, sourceEnds, targetEnds, reach * scale));
+    }
+  }
+}
+
 TEST_CASE("a slit whose hole lands outside the shape goes to the roomy point nearest it",
   "[isomorphic]")
 {
