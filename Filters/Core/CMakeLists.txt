@@ -7,6 +7,7 @@ set(strainmorph_core_sources
   Slit.cxx
   ConstrainedTriangulation.cxx
   IsomorphicMesh.cxx
+  MapRelaxation.cxx
   MeanValueEmbedding.cxx
   Shape.cxx
   Energy.cxx

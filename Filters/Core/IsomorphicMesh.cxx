@@ -1,6 +1,7 @@
 #include "IsomorphicMesh.h"
 
 #include "BoundaryCorrespondence.h"
+#include "MapRelaxation.h"
 #include "MeanValueEmbedding.h"
 
 #include <algorithm>
@@ -38,6 +39,8 @@ constexpr double clearAngleGain = 1.25;
 /// The outer loops are meshed again at their least distorted shift when its boundary map is less
 /// distorted than the aligned shift's by this much (mean log energy density, ShiftChoice).
 constexpr double clearShiftGain = 1.0;
+/// Newton steps of the map relaxation (MapRelaxation.h) before the optimization.
+constexpr int mapRelaxationSteps = 6;
 /// Rounds of splitting triangles sharper than that.
 constexpr int maximumAngleRounds = 6;
 /// Collapse passes over the points of overlaid patch pairs (later passes remove few).
@@ -876,6 +879,58 @@ void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& t
   }
 }
 
+/// The line each slidable vertex (slidable: #V or fewer flags) of V may move along: the straight
+/// boundary between its two boundary neighbours, when it lies on that line, as a unit vector;
+/// else zero.
+std::vector<Eigen::Vector2d> slideDirections(
+  const Points& V, const std::vector<Eigen::Vector3i>& triangles, const std::vector<char>& slidable)
+{
+  // Each incident triangle as the two other corners, in counter-clockwise order after v.
+  std::vector<std::vector<std::pair<int, int>>> star(static_cast<size_t>(V.rows()));
+  for (const Eigen::Vector3i& tri : triangles)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      star[tri(k)].emplace_back(tri((k + 1) % 3), tri((k + 2) % 3));
+    }
+  }
+  std::vector<Eigen::Vector2d> slideDirection(static_cast<size_t>(V.rows()), Eigen::Vector2d::Zero());
+  for (int v = 0; v < static_cast<int>(slidable.size()); ++v)
+  {
+    if (!slidable[v])
+    {
+      continue;
+    }
+    // Along the boundary the star's fan opens: its first corner after v that follows no other
+    // corner of the star, and its last corner that no other one follows.
+    int after = -1, before = -1;
+    for (const auto& [a, b] : star[v])
+    {
+      const auto follows = [&](int x) {
+        return std::any_of(star[v].begin(), star[v].end(), [&](const auto& o) { return o.second == x; });
+      };
+      const auto followed = [&](int x) {
+        return std::any_of(star[v].begin(), star[v].end(), [&](const auto& o) { return o.first == x; });
+      };
+      after = !follows(a) ? a : after;
+      before = !followed(b) ? b : before;
+    }
+    if (after < 0 || before < 0)
+    {
+      continue;
+    }
+    const Eigen::Vector2d a = V.row(before).transpose(), b = V.row(after).transpose();
+    const Eigen::Vector2d p = V.row(v).transpose();
+    const Eigen::Vector2d line = b - a;
+    if (std::abs(cross(line, p - a)) <= 1e-9 * line.squaredNorm() && (p - a).dot(line) > 0.0 &&
+      (b - p).dot(line) > 0.0)
+    {
+      slideDirection[v] = line.normalized();
+    }
+  }
+  return slideDirection;
+}
+
 /// Moves the vertices not pinned of one mesh V, one at a time and a few sweeps over all, to the
 /// minimum over their star of the sum of q^12, q = (sum of squared edge lengths) / (4 sqrt(3)
 /// area) being a triangle's distortion from an equilateral one (1 for equilateral, infinite at
@@ -927,42 +982,7 @@ void relaxDistortion(Points& V, const Points& other, double minimumArea,
   }
   // The other mesh's total area over that of V; interior moves keep both, and so do slides.
   const double areaRatio = otherTotal / total;
-  // A slidable vertex moves along the straight boundary between its two boundary neighbours
-  // (when it lies on that line): the unit direction of the line, else zero.
-  std::vector<Eigen::Vector2d> slideDirection(static_cast<size_t>(V.rows()), Eigen::Vector2d::Zero());
-  for (int v = 0; v < static_cast<int>(slidable.size()); ++v)
-  {
-    if (!slidable[v])
-    {
-      continue;
-    }
-    // Along the boundary the star's fan opens: its first corner after v that follows no other
-    // corner of the star, and its last corner that no other one follows.
-    int after = -1, before = -1;
-    for (const Corner& c : star[v])
-    {
-      const auto follows = [&](int x) {
-        return std::any_of(star[v].begin(), star[v].end(), [&](const Corner& o) { return o.b == x; });
-      };
-      const auto followed = [&](int x) {
-        return std::any_of(star[v].begin(), star[v].end(), [&](const Corner& o) { return o.a == x; });
-      };
-      after = !follows(c.a) ? c.a : after;
-      before = !followed(c.b) ? c.b : before;
-    }
-    if (after < 0 || before < 0)
-    {
-      continue;
-    }
-    const Eigen::Vector2d a = V.row(before).transpose(), b = V.row(after).transpose();
-    const Eigen::Vector2d p = V.row(v).transpose();
-    const Eigen::Vector2d line = b - a;
-    if (std::abs(cross(line, p - a)) <= 1e-9 * line.squaredNorm() && (p - a).dot(line) > 0.0 &&
-      (b - p).dot(line) > 0.0)
-    {
-      slideDirection[v] = line.normalized();
-    }
-  }
+  const std::vector<Eigen::Vector2d> slideDirection = slideDirections(V, triangles, slidable);
   // Star energy at p, with gradient, Hessian, largest q and largest factor of change of area
   // share (at least 1, either way) when asked; infinite once a triangle is too small or changes
   // its share by a factor above allowedChange.
@@ -2520,8 +2540,10 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
         }
       }
     }
-    const auto optimizeTogether = [&]() {
-      for (int pass = 0; pass < 4; ++pass)
+    constexpr int optimizationPasses = 4;
+    // passes passes of flips and vertex moves; with finish, a last flip pass.
+    const auto optimizePasses = [&](int passes, bool finish) {
+      for (int pass = 0; pass < passes; ++pass)
       {
         flipPass(result, patchBorders, true);
         relaxDistortion(result.source, result.target, areaScale[0], result.triangles, pinned, slidable[0], 4);
@@ -2531,13 +2553,12 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
         raiseSmallestAngles(
           result.target, result.source, areaScale[1], result.triangles, pinned, targetMinimumAngleSine);
       }
-      flipPass(result, patchBorders, true);
+      if (finish)
+      {
+        flipPass(result, patchBorders, true);
+      }
     };
-    optimizeTogether();
-    // Triangles still sharper than the target angle in either mesh get their longest edge
-    // split (there), in both meshes alike, then a flip and a smoothing pass; the points may
-    // grow by half at most, and at the automatic density not beyond the point budget.
-    // Kept only when the smallest angle improves.
+    const auto optimizeTogether = [&]() { optimizePasses(optimizationPasses, true); };
     const auto smallestAngle = [&]() {
       double smallest = 1.0;
       for (const Eigen::Vector3i& t : result.triangles)
@@ -2546,6 +2567,30 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
       }
       return smallest;
     };
+    // The first optimization pass is made twice: once with the target relaxed against the
+    // source first, the map between the meshes as close to a similarity as the boundaries let it
+    // be (MapRelaxation.h), so that a triangle shaped well in one mesh is shaped well in the
+    // other; once without. The relaxation copies the source's slivers into the target too, so
+    // the larger smallest angle after that pass decides which goes on (flips keep each
+    // triangle's index and patch).
+    const MeshPair unrelaxed = result;
+    relaxMap(result.source, result.target, result.triangles, pinned,
+      slideDirections(result.target, result.triangles, slidable[1]), areaScale[1],
+      mapRelaxationSteps);
+    optimizePasses(1, false);
+    const MeshPair relaxed = result;
+    const double relaxedAngle = smallestAngle();
+    result = unrelaxed;
+    optimizePasses(1, false);
+    if (relaxedAngle >= smallestAngle())
+    {
+      result = relaxed;
+    }
+    optimizePasses(optimizationPasses - 1, true);
+    // Triangles still sharper than the target angle in either mesh get their longest edge
+    // split (there), in both meshes alike, then a flip and a smoothing pass; the points may
+    // grow by half at most, and at the automatic density not beyond the point budget.
+    // Kept only when the smallest angle improves.
     const double before = smallestAngle();
     const MeshPair unrefined = result;
     const std::vector<int> unrefinedPatchIds = patchIds;

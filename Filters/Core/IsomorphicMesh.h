@@ -11,7 +11,9 @@
  * triangulation mapped back to both shapes by barycentric coordinates; triangles that come back
  * inverted repaired by edge flips, else by more points and a redo; the cuts closed again; and
  * both meshes optimized together (edge flips and interior vertex moves, each kept only when
- * every triangle stays valid in both).
+ * every triangle stays valid in both), its first pass made with and without the target's map from
+ * the source relaxed towards a similarity first (MapRelaxation.h), the larger smallest angle going
+ * on.
  */
 #ifndef strainmorph_IsomorphicMesh_h
 #define strainmorph_IsomorphicMesh_h
