@@ -132,8 +132,9 @@ double bestShift(const Points& source, const Points& target, bool rotate, double
     pointCross += weight * (b(0) * a(1) - b(1) * a(0));
     pointSquares += weight * (a.squaredNorm() + b.squaredNorm());
   }
-  const int first = onlyShift < 0.0 ? 0
-                                     : static_cast<int>(std::lround(onlyShift * alignmentSamples)) % alignmentSamples;
+  const int first = onlyShift < 0.0
+    ? 0
+    : static_cast<int>(std::lround(onlyShift * alignmentSamples)) % alignmentSamples;
   const int last = onlyShift < 0.0 ? alignmentSamples : first + 1;
   double best = std::numeric_limits<double>::infinity();
   int bestShift = first;
@@ -178,14 +179,20 @@ struct LoopInterior
 LoopInterior loopInterior(const Points& input, const Points& innerPoints)
 {
   Points loop = input;
+  std::vector<double> s = arcParameters(input, 0);
   if (loop.rows() > distortionPoints)
   {
     if (Points samples = resample(input, distortionPoints); isSimple(samples))
     {
+      // The samples' arc lengths along the input loop, which the map's images follow.
       loop = std::move(samples);
+      s.resize(distortionPoints);
+      for (int k = 0; k < distortionPoints; ++k)
+      {
+        s[k] = static_cast<double>(k) / distortionPoints;
+      }
     }
   }
-  const std::vector<double> s = arcParameters(loop, 0);
   const Eigen::Index n = loop.rows();
   LoopInterior interior;
   std::vector<Eigen::RowVector2d> points;
@@ -608,7 +615,8 @@ Status correspondBoundaries(const Shape& source, const Shape& target,
     // The least distorted shift, and the rotation best at that shift.
     const ShiftDistortion distortion(source.loops[0], target.loops[0], innerSource, innerTarget);
     const int least = distortion.least();
-    const int aligned = static_cast<int>(std::lround(outerShift * distortionShifts)) % distortionShifts;
+    const int aligned =
+      static_cast<int>(std::lround(outerShift * distortionShifts)) % distortionShifts;
     correspondence.shiftGain = distortion(aligned) - distortion(least);
     outerShift = bestShift(normalized(source.loops[0], sourceFrame),
       normalized(target.loops[0], targetFrame), true, angle, normalized(innerSource, sourceFrame),

@@ -2752,8 +2752,9 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   // Slits go near where their holes land, and again at the roomiest point; the loops are paired
   // by arc length, and again with their corners matched (correspondBoundaries); all of this at
   // the aligned shift of the outer loops, and again at the least distorted one when that is
-  // clearly less distorted. The best pair of meshes is kept: within the point budget first, then the less distorted (the attempts after
-  // the first report no further progress, only check for an abort).
+  // clearly less distorted (and no slit is needed). The best pair of meshes is kept: within the
+  // point budget first, then the less distorted (the attempts after the first report no further
+  // progress, only check for an abort).
   Status status = Status::failure("no meshing attempt was made");
   bool found = false;
   const bool automatic = options.targetEdgeLength == 0.0;
@@ -2793,111 +2794,113 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   const double scales[] = { 1.0, 1.4, 2.0, 2.8, 4.0, 0.7, 0.5 };
   const int attempts = static_cast<int>(std::size(scales));
   for (const ShiftChoice shiftChoice : { ShiftChoice::Aligned, ShiftChoice::LeastDistorted })
-  for (const auto& [placement, withCorners] :
-    { std::pair{ SlitPlacement::NearestRoomy, false }, std::pair{ SlitPlacement::Roomiest, false },
-      std::pair{ SlitPlacement::NearestRoomy, true }, std::pair{ SlitPlacement::Roomiest, true } })
   {
-    const bool retry =
-      shiftChoice != ShiftChoice::Aligned || placement != SlitPlacement::NearestRoomy || withCorners;
-    if (placement != SlitPlacement::NearestRoomy && !slitsPlaced)
+    for (const auto& [placement, withCorners] :
+      { std::pair{ SlitPlacement::NearestRoomy, false }, std::pair{ SlitPlacement::Roomiest, false },
+        std::pair{ SlitPlacement::NearestRoomy, true }, std::pair{ SlitPlacement::Roomiest, true } })
     {
-      continue; // no slit: the placement changes nothing
-    }
-    BoundaryCorrespondence correspondence;
-    if (const Status corresponded = correspondBoundaries(
-          shapes[0], shapes[1], correspondence, placement, withCorners, shiftChoice);
-        !corresponded.ok)
-    {
-      return corresponded;
-    }
-    if (shiftChoice == ShiftChoice::LeastDistorted &&
-      (correspondence.shiftGain < clearShiftGain || !correspondence.slits.empty()))
-    {
-      break; // the aligned shift is about as good, or the slits matter more than the outlines
-    }
-    if (withCorners && correspondence.cornerAnchors == 0)
-    {
-      break; // no corner matched: the same correspondence again
-    }
-    slitsPlaced = !correspondence.slits.empty();
-    // Slits are meshed around as thin holes of their shape, inner anchors kept clear of the
-    // lattice like boundary points.
-    Shape meshedShapes[2] = { shapes[0], shapes[1] };
-    for (int s = 0; s < 2; ++s)
-    {
-      for (Eigen::Index a = 0; a < shapes[s].innerAnchors.rows(); ++a)
+      const bool retry =
+        shiftChoice != ShiftChoice::Aligned || placement != SlitPlacement::NearestRoomy || withCorners;
+      if (placement != SlitPlacement::NearestRoomy && !slitsPlaced)
       {
-        meshedShapes[s].loops.emplace_back(shapes[s].innerAnchors.row(a));
-        meshedShapes[s].anchors.emplace_back(1, shapes[s].innerAnchorIds[a]);
+        continue; // no slit: the placement changes nothing
       }
-    }
-    for (const SlitPairing& pairing : correspondence.slits)
-    {
-      Shape& shape = meshedShapes[pairing.shape];
-      shape.loops.push_back(pairing.slit.open);
-      if (!shape.anchors.empty())
+      BoundaryCorrespondence correspondence;
+      if (const Status corresponded = correspondBoundaries(
+            shapes[0], shapes[1], correspondence, placement, withCorners, shiftChoice);
+          !corresponded.ok)
       {
-        shape.anchors.emplace_back(static_cast<size_t>(pairing.slit.open.rows()), -1);
+        return corresponded;
       }
-    }
+      if (shiftChoice == ShiftChoice::LeastDistorted &&
+        (correspondence.shiftGain < clearShiftGain || !correspondence.slits.empty()))
+      {
+        break; // the aligned shift is about as good, or the slits matter more than the outlines
+      }
+      if (withCorners && correspondence.cornerAnchors == 0)
+      {
+        break; // no corner matched: the same correspondence again
+      }
+      slitsPlaced = !correspondence.slits.empty();
+      // Slits are meshed around as thin holes of their shape, inner anchors kept clear of the
+      // lattice like boundary points.
+      Shape meshedShapes[2] = { shapes[0], shapes[1] };
+      for (int s = 0; s < 2; ++s)
+      {
+        for (Eigen::Index a = 0; a < shapes[s].innerAnchors.rows(); ++a)
+        {
+          meshedShapes[s].loops.emplace_back(shapes[s].innerAnchors.row(a));
+          meshedShapes[s].anchors.emplace_back(1, shapes[s].innerAnchorIds[a]);
+        }
+      }
+      for (const SlitPairing& pairing : correspondence.slits)
+      {
+        Shape& shape = meshedShapes[pairing.shape];
+        shape.loops.push_back(pairing.slit.open);
+        if (!shape.anchors.empty())
+        {
+          shape.anchors.emplace_back(static_cast<size_t>(pairing.slit.open.rows()), -1);
+        }
+      }
 
-    IsomorphicMeshes attempt;
-    IsomorphicMeshes placed;
-    bool placedFound = false;
-    Status placedStatus = Status::failure("no meshing attempt was made");
-    // Each attempt has its share of the progress; the last one ends at 1 however many ran.
-    for (int attemptIndex = 0; attemptIndex < attempts; ++attemptIndex)
-    {
-      const double scale = scales[attemptIndex];
-      if (placedFound && scale < 1.0)
+      IsomorphicMeshes attempt;
+      IsomorphicMeshes placed;
+      bool placedFound = false;
+      Status placedStatus = Status::failure("no meshing attempt was made");
+      // Each attempt has its share of the progress; the last one ends at 1 however many ran.
+      for (int attemptIndex = 0; attemptIndex < attempts; ++attemptIndex)
       {
-        break;
+        const double scale = scales[attemptIndex];
+        if (placedFound && scale < 1.0)
+        {
+          break;
+        }
+        const auto patchDone = [&](int done, int count) {
+          return !progress ||
+            progress(retry ? 1.0 - 1.0 / attempts : (attemptIndex + static_cast<double>(done) / count) / attempts);
+        };
+        const Status tried =
+          meshCorresponding(meshedShapes, correspondence, options, scale,
+            automatic ? budget : std::numeric_limits<Eigen::Index>::max(), attempt, patchDone);
+        if (!tried.ok && tried.message == meshingAborted)
+        {
+          return tried;
+        }
+        // Fewer points first; among attempts within the budget, a clearly larger smallest angle
+        // (the finer lattice, tried first, otherwise stays: it resolves the strain field better).
+        if (tried.ok &&
+          (!placedFound ||
+            (withinBudget(placed)
+                ? withinBudget(attempt) && smallerAngle(attempt) > clearAngleGain * smallerAngle(placed)
+                : attempt.source.rows() < placed.source.rows())))
+        {
+          placed = attempt;
+          placedFound = true;
+        }
+        placedStatus = placedFound ? Status::success() : tried;
+        // Within the budget but sharper than the angle target, a coarser lattice leaves the
+        // angle splitting more of the budget: it is tried up to maximumAngleScale.
+        if (placedFound &&
+          (!automatic ||
+            (withinBudget(placed) &&
+              (smallerAngle(placed) >= targetMinimumAngle || scale >= maximumAngleScale))))
+        {
+          break;
+        }
+        if (!automatic && !placedFound && scale == 1.0)
+        {
+          break;
+        }
       }
-      const auto patchDone = [&](int done, int count) {
-        return !progress ||
-          progress(retry ? 1.0 - 1.0 / attempts : (attemptIndex + static_cast<double>(done) / count) / attempts);
-      };
-      const Status tried =
-        meshCorresponding(meshedShapes, correspondence, options, scale,
-          automatic ? budget : std::numeric_limits<Eigen::Index>::max(), attempt, patchDone);
-      if (!tried.ok && tried.message == meshingAborted)
-      {
-        return tried;
-      }
-      // Fewer points first; among attempts within the budget, a clearly larger smallest angle
-      // (the finer lattice, tried first, otherwise stays: it resolves the strain field better).
-      if (tried.ok &&
-        (!placedFound ||
-          (withinBudget(placed)
-              ? withinBudget(attempt) && smallerAngle(attempt) > clearAngleGain * smallerAngle(placed)
-              : attempt.source.rows() < placed.source.rows())))
-      {
-        placed = attempt;
-        placedFound = true;
-      }
-      placedStatus = placedFound ? Status::success() : tried;
-      // Within the budget but sharper than the angle target, a coarser lattice leaves the
-      // angle splitting more of the budget: it is tried up to maximumAngleScale.
       if (placedFound &&
-        (!automatic ||
-          (withinBudget(placed) &&
-            (smallerAngle(placed) >= targetMinimumAngle || scale >= maximumAngleScale))))
+        (!found || (withinBudget(placed) && !withinBudget(meshes)) ||
+          (withinBudget(placed) == withinBudget(meshes) && betterMeshes(placed, meshes))))
       {
-        break;
+        meshes = std::move(placed);
+        found = true;
       }
-      if (!automatic && !placedFound && scale == 1.0)
-      {
-        break;
-      }
+      status = found ? Status::success() : placedStatus;
     }
-    if (placedFound &&
-      (!found || (withinBudget(placed) && !withinBudget(meshes)) ||
-        (withinBudget(placed) == withinBudget(meshes) && betterMeshes(placed, meshes))))
-    {
-      meshes = std::move(placed);
-      found = true;
-    }
-    status = found ? Status::success() : placedStatus;
   }
   if (!found && !automatic && status.message != meshingAborted)
   {
