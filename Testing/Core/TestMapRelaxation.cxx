@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
 
 using namespace strainmorph;
 using namespace strainmorph::test;
