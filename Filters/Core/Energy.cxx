@@ -11,13 +11,15 @@ namespace strainmorph
 {
 namespace
 {
-/// W, gradient and tangent of one cell with N vertices.
+/// W, gradient and tangent of one cell with N vertices. elementTerms sets them all (the
+/// tangent only when asked for): zeroing them first, a memset of 42 or 72 doubles, had been a
+/// seventh of the assembly's time.
 template <int N>
 struct ElementTerms
 {
-  double energy = 0.0;
-  Eigen::Matrix<double, 2 * N, 1> gradient = Eigen::Matrix<double, 2 * N, 1>::Zero();
-  Eigen::Matrix<double, 2 * N, 2 * N> tangent = Eigen::Matrix<double, 2 * N, 2 * N>::Zero();
+  double energy;
+  Eigen::Matrix<double, 2 * N, 1> gradient;
+  Eigen::Matrix<double, 2 * N, 2 * N> tangent;
 };
 
 template <int N>
@@ -26,10 +28,17 @@ void elementTerms(const StrainTarget& target, const Points& V, Eigen::Index c, b
 {
   const ReferenceGeometry& geometry = *target.geometry;
   const double s = target.shearWeight;
-  for (int p = geometry.firstPoint[c]; p < geometry.firstPoint[c + 1]; ++p)
+  const int first = geometry.firstPoint[c];
+  terms.energy = 0.0;
+  terms.gradient.setZero();
+  if (withTangent && first + 1 < geometry.firstPoint[c + 1])
+  {
+    terms.tangent.setZero(); // else the one point's terms are assigned
+  }
+  for (int p = first; p < geometry.firstPoint[c + 1]; ++p)
   {
     const QuadraturePoint& q = geometry.points[p];
-    const Eigen::Matrix2d F = deformationGradient(geometry, V, c, q);
+    const Eigen::Matrix2d F = deformationGradient<N>(geometry, V, c, q);
     const StrainVector r = greenLagrangeStrain(F) - target.strain->row(p).transpose();
     const Eigen::Vector3d weightedResidual(r(0), r(1), s * r(2));
     terms.energy += 0.5 * q.weight * r.dot(weightedResidual);
@@ -50,7 +59,14 @@ void elementTerms(const StrainTarget& target, const Points& V, Eigen::Index c, b
       continue;
     }
     const Eigen::Vector3d shear(1.0, 1.0, s);
-    terms.tangent.noalias() += q.weight * B.transpose() * shear.asDiagonal() * B;
+    if (p == first && first + 1 == geometry.firstPoint[c + 1])
+    {
+      terms.tangent.noalias() = q.weight * B.transpose() * shear.asDiagonal() * B;
+    }
+    else
+    {
+      terms.tangent.noalias() += q.weight * B.transpose() * shear.asDiagonal() * B;
+    }
     // Geometric term G^T (S' - S) G: the residual-weighted second derivatives of the strain.
     Eigen::Matrix2d stress;
     stress << weightedResidual(0), weightedResidual(2), weightedResidual(2), weightedResidual(1);

@@ -21,6 +21,14 @@ double signedCellArea(const Points& V, const Cells& cells, Eigen::Index c)
 double minCornerArea(const Points& V, const Cells& cells, Eigen::Index c)
 {
   const int n = cellSize(cells, c);
+  if (n == 3)
+  {
+    // A triangle's three corner areas are all twice its area: one cross product.
+    const Eigen::Vector2d corner = V.row(cells(c, 0));
+    const Eigen::Vector2d next = V.row(cells(c, 1)).transpose() - corner;
+    const Eigen::Vector2d prev = V.row(cells(c, 2)).transpose() - corner;
+    return next(0) * prev(1) - next(1) * prev(0);
+  }
   double smallest = std::numeric_limits<double>::infinity();
   for (int k = 0; k < n; ++k)
   {

@@ -75,16 +75,4 @@ ReferenceGeometry buildReferenceGeometry(const Points& X, const Cells& cells)
   geometry.firstPoint.push_back(static_cast<int>(geometry.points.size()));
   return geometry;
 }
-
-Eigen::Matrix2d deformationGradient(
-  const ReferenceGeometry& geometry, const Points& V, Eigen::Index c, const QuadraturePoint& q)
-{
-  const int n = cellSize(geometry.cells, c);
-  Eigen::Matrix2d F = Eigen::Matrix2d::Zero();
-  for (int j = 0; j < n; ++j)
-  {
-    F += V.row(geometry.cells(c, j)).transpose() * q.shapeGradients.row(j);
-  }
-  return F;
-}
 } // namespace strainmorph

@@ -39,9 +39,27 @@ struct ReferenceGeometry
 /// (positive corner areas) at X.
 ReferenceGeometry buildReferenceGeometry(const Points& X, const Cells& cells);
 
-/// Deformation gradient F = dx/dX (2 x 2) at quadrature point q of cell c for positions V.
-Eigen::Matrix2d deformationGradient(
-  const ReferenceGeometry& geometry, const Points& V, Eigen::Index c, const QuadraturePoint& q);
+/// Deformation gradient F = dx/dX (2 x 2) at quadrature point q of cell c, which has N
+/// vertices, for positions V. Inline: the morph's assembly evaluates it for every cell.
+template <int N>
+inline Eigen::Matrix2d deformationGradient(
+  const ReferenceGeometry& geometry, const Points& V, Eigen::Index c, const QuadraturePoint& q)
+{
+  Eigen::Matrix2d F = V.row(geometry.cells(c, 0)).transpose() * q.shapeGradients.row(0);
+  for (int j = 1; j < N; ++j)
+  {
+    F.noalias() += V.row(geometry.cells(c, j)).transpose() * q.shapeGradients.row(j);
+  }
+  return F;
+}
+
+/// The same for a cell of either size.
+inline Eigen::Matrix2d deformationGradient(
+  const ReferenceGeometry& geometry, const Points& V, Eigen::Index c, const QuadraturePoint& q)
+{
+  return cellSize(geometry.cells, c) == 3 ? deformationGradient<3>(geometry, V, c, q)
+                                          : deformationGradient<4>(geometry, V, c, q);
+}
 } // namespace strainmorph
 
 #endif
