@@ -1,6 +1,7 @@
 #include "Assembly.h"
 
 #include <algorithm>
+#include <utility>
 
 namespace strainmorph
 {
@@ -17,6 +18,35 @@ DofMap makeDofMap(Eigen::Index vertexCount, const std::vector<int>& fixedDofs)
     r = r < 0 ? -1 : dofs.freeCount++;
   }
   return dofs;
+}
+
+std::vector<int> pairedSlots(const DofMap& dofs)
+{
+  // (first free dof, vertex) of every vertex with a free dof, in the order of the former.
+  std::vector<std::pair<int, int>> vertices;
+  const int vertexCount = static_cast<int>(dofs.reduced.size() / 2);
+  for (int v = 0; v < vertexCount; ++v)
+  {
+    const int x = dofs.reduced[2 * v], y = dofs.reduced[2 * v + 1];
+    if (x >= 0 || y >= 0)
+    {
+      vertices.emplace_back(x < 0 ? y : (y < 0 ? x : std::min(x, y)), v);
+    }
+  }
+  std::sort(vertices.begin(), vertices.end());
+  std::vector<int> slots(static_cast<size_t>(dofs.freeCount));
+  for (size_t b = 0; b < vertices.size(); ++b)
+  {
+    for (int axis = 0; axis < 2; ++axis)
+    {
+      const int dof = dofs.reduced[2 * vertices[b].second + axis];
+      if (dof >= 0)
+      {
+        slots[dof] = static_cast<int>(2 * b) + axis;
+      }
+    }
+  }
+  return slots;
 }
 
 TangentPattern analyseTangentPattern(const Cells& cells, const DofMap& dofs)

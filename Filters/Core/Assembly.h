@@ -28,6 +28,11 @@ struct DofMap
 /// Numbers the 2 vertexCount dofs, leaving out fixedDofs (indices 2v + axis).
 DofMap makeDofMap(Eigen::Index vertexCount, const std::vector<int>& fixedDofs);
 
+/// The free dofs as pairs, for a factorization in 2 x 2 blocks (BlockCholesky): entry d is
+/// 2 b + axis for free dof d, of the b-th vertex with a free dof, the vertices taken in the
+/// order of their first free dof. Size dofs.freeCount.
+std::vector<int> pairedSlots(const DofMap& dofs);
+
 /// Lower triangle of the reduced tangent matrix with, for each cell, the slot of each element
 /// matrix entry in its value array.
 struct TangentPattern

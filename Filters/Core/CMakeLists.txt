@@ -2,6 +2,7 @@
 # test). Built position-independent so the shared VTK module can link it in.
 set(strainmorph_core_sources
   Assembly.cxx
+  BlockCholesky.cxx
   BoundaryCorrespondence.cxx
   ConjugateGradient.cxx
   Slit.cxx

@@ -68,16 +68,42 @@ NewtonWorkspace makeNewtonWorkspace(
 {
   NewtonWorkspace workspace;
   workspace.dofs = makeDofMap(vertexCount, fixedDofs);
-  // The free dofs are numbered in a fill-reducing order once, which every factorization then
-  // keeps (no permuted copy of each tangent, no permutation in each solve).
-  const std::vector<int> order =
-    fillReducingOrder(analyseTangentPattern(cells, workspace.dofs).matrix);
-  for (int& dof : workspace.dofs.reduced)
+  // The vertices are put in a fill-reducing order once, and their free dofs numbered in it, x
+  // before y: every factorization keeps it, in 2 x 2 blocks.
+  std::vector<Eigen::Triplet<double>> edges;
+  for (Eigen::Index c = 0; c < cells.rows(); ++c)
   {
-    dof = dof < 0 ? dof : order[dof];
+    const int n = cellSize(cells, c);
+    for (int i = 0; i < n; ++i)
+    {
+      for (int j = 0; j < n; ++j)
+      {
+        if (cells(c, i) >= cells(c, j))
+        {
+          edges.emplace_back(cells(c, i), cells(c, j), 1.0);
+        }
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> vertexGraph(vertexCount, vertexCount);
+  vertexGraph.setFromTriplets(edges.begin(), edges.end());
+  const std::vector<int> position = fillReducingOrder(vertexGraph);
+  std::vector<int> vertexAt(position.size());
+  for (size_t v = 0; v < position.size(); ++v)
+  {
+    vertexAt[position[v]] = static_cast<int>(v);
+  }
+  int next = 0;
+  for (const int v : vertexAt)
+  {
+    for (int axis = 0; axis < 2; ++axis)
+    {
+      int& dof = workspace.dofs.reduced[2 * v + axis];
+      dof = dof < 0 ? dof : next++;
+    }
   }
   workspace.pattern = analyseTangentPattern(cells, workspace.dofs);
-  workspace.factorization = std::make_unique<SparseCholesky>(true);
+  workspace.factorization = std::make_unique<SparseCholesky>(pairedSlots(workspace.dofs));
   return workspace;
 }
 

@@ -1,7 +1,11 @@
 #include "SparseCholesky.h"
 
+#include "BlockCholesky.h"
+
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
+
+#include <utility>
 #ifdef STRAINMORPH_HAVE_CHOLMOD
 #include <Eigen/CholmodSupport>
 #endif
@@ -30,9 +34,9 @@ public:
 #endif
 
 /// Factorizes lower with a simplicial LL^T, its pattern analysed on the first call.
-template <class Simplicial>
 bool factorizeSimplicial(
-  Simplicial& simplicial, bool& analysed, const Eigen::SparseMatrix<double>& lower)
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower>& simplicial, bool& analysed,
+  const Eigen::SparseMatrix<double>& lower)
 {
   if (!analysed)
   {
@@ -64,20 +68,25 @@ std::vector<int> fillReducingOrder(const Eigen::SparseMatrix<double>& lower)
 
 struct SparseCholesky::Implementation
 {
-  bool ordered = false;
+  /// Empty when the unknowns are not in pairs.
+  std::vector<int> slotOfUnknown;
   bool analysed = false;
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower> simplicial;
-  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
-    orderedSimplicial;
+  std::unique_ptr<BlockCholesky> block;
 #ifdef STRAINMORPH_HAVE_CHOLMOD
   std::unique_ptr<Supernodal> supernodal;
 #endif
 };
 
-SparseCholesky::SparseCholesky(bool ordered)
+SparseCholesky::SparseCholesky()
   : implementation(std::make_unique<Implementation>())
 {
-  implementation->ordered = ordered;
+}
+
+SparseCholesky::SparseCholesky(std::vector<int> slotOfUnknown)
+  : implementation(std::make_unique<Implementation>())
+{
+  implementation->slotOfUnknown = std::move(slotOfUnknown);
 }
 
 SparseCholesky::~SparseCholesky() = default;
@@ -103,8 +112,15 @@ bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& lower)
       self.supernodal->pivotRatio() > smallestPivotRatio;
   }
 #endif
-  return self.ordered ? factorizeSimplicial(self.orderedSimplicial, self.analysed, lower)
-                      : factorizeSimplicial(self.simplicial, self.analysed, lower);
+  if (!self.slotOfUnknown.empty())
+  {
+    if (!self.block)
+    {
+      self.block = std::make_unique<BlockCholesky>(self.slotOfUnknown);
+    }
+    return self.block->factorize(lower, smallestPivotRatio);
+  }
+  return factorizeSimplicial(self.simplicial, self.analysed, lower);
 }
 
 Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& rhs) const
@@ -115,9 +131,9 @@ Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& rhs) const
     return implementation->supernodal->solve(rhs);
   }
 #endif
-  if (implementation->ordered)
+  if (implementation->block)
   {
-    return implementation->orderedSimplicial.solve(rhs);
+    return implementation->block->solve(rhs);
   }
   return implementation->simplicial.solve(rhs);
 }
@@ -130,6 +146,6 @@ const char* SparseCholesky::backend() const
     return "cholmod-supernodal";
   }
 #endif
-  return "eigen-simplicial";
+  return implementation->block ? "block-simplicial" : "eigen-simplicial";
 }
 } // namespace strainmorph

@@ -2,9 +2,10 @@
  * @file SparseCholesky.h
  * @brief Cholesky factorization of a sparse symmetric matrix, its pattern analysed once.
  *
- * Small systems use Eigen's simplicial LL^T; systems of at least supernodalThreshold unknowns
- * use CHOLMOD's supernodal LL^T when StrainMorph is built with SuiteSparse (about 3 times
- * faster at 200k unknowns with OpenBLAS; slower than the simplicial one below some 50k).
+ * Systems whose unknowns come in pairs (the x and y of a vertex) are factorized in 2 x 2
+ * blocks (BlockCholesky); others by Eigen's simplicial LL^T. Systems of at least
+ * supernodalThreshold unknowns use CHOLMOD's supernodal LL^T when StrainMorph is built with
+ * SuiteSparse.
  */
 #ifndef strainmorph_SparseCholesky_h
 #define strainmorph_SparseCholesky_h
@@ -25,14 +26,17 @@ std::vector<int> fillReducingOrder(const Eigen::SparseMatrix<double>& lower);
 class SparseCholesky
 {
 public:
-  /// Unknowns from which the supernodal factorization is used (when available).
-  static constexpr Eigen::Index supernodalThreshold = 50000;
+  /// Unknowns from which the supernodal factorization is used (when available). On the bent
+  /// bar's tangents, one BLAS thread, the 2 x 2 block factorization takes 0.42 times
+  /// CHOLMOD's time at 81k unknowns, 0.8-0.9 at 204k, 1.1 at 404k and 5.6 at 2M.
+  static constexpr Eigen::Index supernodalThreshold = 250000;
 
-  /// ordered: the unknowns are in a fill-reducing order already (fillReducingOrder), which the
-  /// simplicial factorization then keeps, with no permuted copy of the matrix and no
-  /// permutation in solves; else it orders them itself (approximate minimum degree). The
-  /// supernodal one always orders them itself.
-  explicit SparseCholesky(bool ordered = false);
+  /// Unknowns in no particular order: the factorization orders them itself (approximate
+  /// minimum degree).
+  SparseCholesky();
+  /// Unknowns in pairs, for the 2 x 2 block factorization: slotOfUnknown as for BlockCholesky,
+  /// the blocks in a fill-reducing order (fillReducingOrder of the vertices, say).
+  explicit SparseCholesky(std::vector<int> slotOfUnknown);
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
@@ -43,7 +47,7 @@ public:
   bool factorize(const Eigen::SparseMatrix<double>& lower);
   /// The solution x of A x = rhs (n entries) with the last factorization.
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
-  /// "cholmod-supernodal" or "eigen-simplicial", once factorize has chosen.
+  /// "cholmod-supernodal", "block-simplicial" or "eigen-simplicial", once factorize has chosen.
   const char* backend() const;
 
 private:

@@ -40,6 +40,17 @@ Eigen::SparseMatrix<double> gridLaplacian(int n, double shift)
   return lower;
 }
 
+/// Unknowns 2b and 2b + 1 as block b (the last block alone when count is odd).
+std::vector<int> consecutivePairs(int count)
+{
+  std::vector<int> slots(count);
+  for (int i = 0; i < count; ++i)
+  {
+    slots[i] = i;
+  }
+  return slots;
+}
+
 double relativeResidual(const Eigen::SparseMatrix<double>& lower, const Eigen::VectorXd& x,
   const Eigen::VectorXd& b)
 {
@@ -50,18 +61,21 @@ double relativeResidual(const Eigen::SparseMatrix<double>& lower, const Eigen::V
 
 TEST_CASE("sparse Cholesky solves and refuses what is not positive definite", "[cholesky]")
 {
-  // 30^2 unknowns stay simplicial; 240^2 = 57,600 are past the supernodal threshold.
-  for (const int n : { 30, 240 })
+  // 30^2 unknowns stay simplicial; 510^2 = 260,100 are past the supernodal threshold. Each
+  // either in no particular order or in pairs of consecutive unknowns.
+  for (const int n : { 30, 510 })
   {
-    INFO(n * n << " unknowns");
-    SparseCholesky cholesky;
+    for (const bool paired : { false, true })
+    {
+    INFO(n * n << " unknowns, paired " << paired);
+    SparseCholesky cholesky = paired ? SparseCholesky(consecutivePairs(n * n)) : SparseCholesky();
     Eigen::SparseMatrix<double> A = gridLaplacian(n, 0.01);
     const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n * n, -1.0, 2.0);
     REQUIRE(cholesky.factorize(A));
     INFO("backend " << cholesky.backend());
     if (n * n < SparseCholesky::supernodalThreshold)
     {
-      CHECK(std::string(cholesky.backend()) == "eigen-simplicial");
+      CHECK(std::string(cholesky.backend()) == (paired ? "block-simplicial" : "eigen-simplicial"));
     }
     CHECK(relativeResidual(A, cholesky.solve(b), b) < 1e-10);
 
@@ -81,12 +95,15 @@ TEST_CASE("sparse Cholesky solves and refuses what is not positive definite", "[
     // And good again afterwards.
     REQUIRE(cholesky.factorize(A));
     CHECK(relativeResidual(A, cholesky.solve(b), b) < 1e-10);
+    }
   }
 }
 
-TEST_CASE("unknowns renumbered in a fill-reducing order solve the same system", "[cholesky]")
+TEST_CASE("unknowns renumbered in a fill-reducing order, and paired in 2 x 2 blocks in any way, "
+          "solve the same system", "[cholesky]")
 {
-  for (const int n : { 1, 7, 30 })
+  // Odd counts leave a block with one unknown.
+  for (const int n : { 1, 2, 7, 30 })
   {
     INFO("grid " << n);
     const Eigen::SparseMatrix<double> lower = gridLaplacian(n, 0.5);
@@ -116,7 +133,7 @@ TEST_CASE("unknowns renumbered in a fill-reducing order solve the same system", 
       renumberedB(order[i]) = b(i);
     }
     SparseCholesky ordering;
-    SparseCholesky ordered(true);
+    SparseCholesky ordered(consecutivePairs(n * n));
     REQUIRE(ordering.factorize(lower));
     REQUIRE(ordered.factorize(renumbered));
     const Eigen::VectorXd x = ordering.solve(b);
@@ -126,6 +143,20 @@ TEST_CASE("unknowns renumbered in a fill-reducing order solve the same system", 
       CHECK(std::abs(renumberedX(order[i]) - x(i)) <= 1e-12 * x.cwiseAbs().maxCoeff());
     }
     CHECK(relativeResidual(renumbered, renumberedX, renumberedB) < 1e-12);
+
+    // Pairs of unknowns far apart, the blocks in reverse order, a single unknown first: the
+    // same solution (only the fill differs).
+    std::vector<int> scattered(n * n);
+    const int blocks = (n * n + 1) / 2;
+    for (int i = 0; i < n * n; ++i)
+    {
+      const int partner = i < blocks ? i : i - blocks;
+      scattered[i] = 2 * (blocks - 1 - partner) + (i < blocks ? 1 : 0);
+    }
+    SparseCholesky scatteredPairs(scattered);
+    REQUIRE(scatteredPairs.factorize(lower));
+    const Eigen::VectorXd scatteredX = scatteredPairs.solve(b);
+    CHECK((scatteredX - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
   }
 }
 

@@ -1,0 +1,67 @@
+/**
+ * @file BlockCholesky.h
+ * @brief Sparse LL^T of a symmetric matrix whose unknowns come in pairs, in 2 x 2 blocks.
+ *
+ * The morph's unknowns are the x and y of each vertex, which couple to the same vertices: its
+ * tangent, and its Cholesky factor, are sparse in 2 x 2 blocks. Factorized block by block (the
+ * up-looking Cholesky of Davis, "Direct Methods for Sparse Linear Systems", 2006, CSparse's
+ * cs_chol, with 2 x 2 blocks for numbers), a factor needs one index for four values rather than
+ * one for each, and its inner loops are small dense products: on the morph's tangents from 1k to
+ * 100k vertices, 3-4 times faster than Eigen's scalar simplicial LL^T in the same order, and
+ * solves with it 1.5-2.6 times.
+ */
+#ifndef strainmorph_BlockCholesky_h
+#define strainmorph_BlockCholesky_h
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include <vector>
+
+namespace strainmorph
+{
+class BlockCholesky
+{
+public:
+  /// slotOfUnknown[i] = 2 b + c: unknown i is component c (0 or 1) of block b, blocks numbered
+  /// 0 .. #blocks - 1 in elimination order (a fill-reducing one). A block may hold only one
+  /// unknown; its other component is then decoupled (an identity row in the factorization).
+  explicit BlockCholesky(std::vector<int> slotOfUnknown);
+
+  /// Factorizes the symmetric matrix whose lower triangle is lower (n by n, n the size of
+  /// slotOfUnknown). The block pattern is analysed on the first call; later calls must keep
+  /// the pattern. True when the matrix is numerically positive definite (its smallest pivot
+  /// above smallestPivotRatio times its largest, squared); else the factorization must not be
+  /// used.
+  bool factorize(const Eigen::SparseMatrix<double>& lower, double smallestPivotRatio);
+
+  /// The solution x of A x = rhs (n entries) with the last factorization.
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
+
+private:
+  void analyse(const Eigen::SparseMatrix<double>& lower);
+  /// Pushes the blocks of row k of L (block columns j < k), in topological order, onto
+  /// stack[top ..), and returns top.
+  int rowPattern(int k, std::vector<int>& stack);
+
+  std::vector<int> slotOfUnknown;
+  int blockCount = 0;
+  /// The upper block triangle of the matrix, by block columns: column k holds the blocks
+  /// (i, k), i <= k, rows ascending; values 4 per block, column-major 2 x 2.
+  std::vector<int> matrixStart, matrixRow;
+  std::vector<double> matrixValues;
+  /// For each stored entry of lower (in its value order), where it goes in matrixValues; for an
+  /// entry off the diagonal of a diagonal block also its mirror (else -1).
+  std::vector<int> entryTarget, entryMirror;
+  /// The elimination tree of the blocks.
+  std::vector<int> parent;
+  /// L by block columns: the diagonal block first, then the blocks below it, rows ascending.
+  std::vector<int> factorStart, factorRow;
+  std::vector<double> factorValues;
+  /// Marks for rowPattern, and which of the 2 #blocks slots hold unknowns.
+  std::vector<int> marks;
+  std::vector<char> slotUsed;
+};
+} // namespace strainmorph
+
+#endif
