@@ -7,9 +7,8 @@
  * up-looking Cholesky of Davis, "Direct Methods for Sparse Linear Systems", 2006, CSparse's
  * cs_chol, with 2 x 2 blocks for numbers), a factor needs one index for four values rather than
  * one for each, and its inner loops are small dense products: on the morph's tangents from 1k to
- * 100k vertices, 3-4.5 times faster than Eigen's scalar simplicial LL^T (each in its own minimum-degree
- * order), and
- * solves with it 1.6-2.6 times.
+ * 100k vertices, 3-4.5 times faster than Eigen's scalar simplicial LL^T (each in its own
+ * minimum-degree order), and solves with it 1.6-2.6 times faster.
  */
 #ifndef strainmorph_BlockCholesky_h
 #define strainmorph_BlockCholesky_h
