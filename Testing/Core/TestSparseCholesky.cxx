@@ -4,10 +4,13 @@
 #include "ConjugateGradient.h"
 #include "SparseCholesky.h"
 
+#include <Eigen/Cholesky>
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -157,6 +160,53 @@ TEST_CASE("unknowns renumbered in a fill-reducing order, and paired in 2 x 2 blo
     REQUIRE(scatteredPairs.factorize(lower));
     const Eigen::VectorXd scatteredX = scatteredPairs.solve(b);
     CHECK((scatteredX - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
+  }
+}
+
+TEST_CASE("the 2 x 2 block factorization solves random sparse systems paired at random",
+  "[cholesky]")
+{
+  // Random sparse symmetric matrices, diagonally dominant (positive definite), with random
+  // pairings of their unknowns into blocks (some alone); solutions against a dense LL^T.
+  std::mt19937 random(7);
+  for (const int n : { 1, 2, 3, 9, 40, 151 })
+  {
+    for (const double density : { 0.05, 0.3 })
+    {
+      INFO(n << " unknowns, density " << density);
+      std::uniform_real_distribution<double> value(-1.0, 1.0), chance(0.0, 1.0);
+      Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(n, n);
+      for (int i = 0; i < n; ++i)
+      {
+        for (int j = 0; j < i; ++j)
+        {
+          dense(i, j) = dense(j, i) = chance(random) < density ? value(random) : 0.0;
+        }
+      }
+      for (int i = 0; i < n; ++i)
+      {
+        dense(i, i) = 0.5 + dense.row(i).cwiseAbs().sum();
+      }
+      const Eigen::SparseMatrix<double> lower =
+        Eigen::MatrixXd(dense.triangularView<Eigen::Lower>()).sparseView();
+      // Slots 0 .. 2 blocks - 1 shuffled, as many blocks as leave about a fifth alone.
+      const int blocks = std::max(1, (3 * n + 4) / 5);
+      std::vector<int> slots(2 * blocks);
+      std::iota(slots.begin(), slots.end(), 0);
+      std::shuffle(slots.begin(), slots.end(), random);
+      REQUIRE(static_cast<int>(slots.size()) >= n);
+      slots.resize(n);
+      SparseCholesky paired(slots);
+      REQUIRE(paired.factorize(lower));
+      const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -2.0, 1.0);
+      const Eigen::VectorXd expected = dense.llt().solve(b);
+      CHECK((paired.solve(b) - expected).cwiseAbs().maxCoeff() <=
+        1e-12 * expected.cwiseAbs().maxCoeff());
+      // Made indefinite by one negative diagonal entry: refused.
+      Eigen::SparseMatrix<double> indefinite = lower;
+      indefinite.coeffRef(n / 2, n / 2) = -1.0;
+      CHECK_FALSE(paired.factorize(indefinite));
+    }
   }
 }
 
