@@ -29,9 +29,10 @@ void elementTerms(const StrainTarget& target, const Points& V, Eigen::Index c, b
   const ReferenceGeometry& geometry = *target.geometry;
   const double s = target.shearWeight;
   const int first = geometry.firstPoint[c];
+  const bool onePoint = first + 1 == geometry.firstPoint[c + 1]; // a triangle
   terms.energy = 0.0;
   terms.gradient.setZero();
-  if (withTangent && first + 1 < geometry.firstPoint[c + 1])
+  if (withTangent && !onePoint)
   {
     terms.tangent.setZero(); // else the one point's terms are assigned
   }
@@ -59,7 +60,7 @@ void elementTerms(const StrainTarget& target, const Points& V, Eigen::Index c, b
       continue;
     }
     const Eigen::Vector3d shear(1.0, 1.0, s);
-    if (p == first && first + 1 == geometry.firstPoint[c + 1])
+    if (onePoint)
     {
       terms.tangent.noalias() = q.weight * B.transpose() * shear.asDiagonal() * B;
     }

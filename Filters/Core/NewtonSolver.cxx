@@ -47,6 +47,36 @@ bool factorizeTangent(const StrainTarget& target, const Points& V, NewtonWorkspa
   return true;
 }
 
+/// The vertices (0 .. vertexCount - 1) of cells in a fill-reducing order (approximate minimum
+/// degree on the graph of the vertices that share a cell).
+std::vector<int> fillReducingVertexOrder(const Cells& cells, Eigen::Index vertexCount)
+{
+  std::vector<Eigen::Triplet<double>> edges;
+  for (Eigen::Index c = 0; c < cells.rows(); ++c)
+  {
+    const int n = cellSize(cells, c);
+    for (int i = 0; i < n; ++i)
+    {
+      for (int j = 0; j < n; ++j)
+      {
+        if (cells(c, i) >= cells(c, j))
+        {
+          edges.emplace_back(cells(c, i), cells(c, j), 1.0);
+        }
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> graph(vertexCount, vertexCount);
+  graph.setFromTriplets(edges.begin(), edges.end());
+  const std::vector<int> position = fillReducingOrder(graph);
+  std::vector<int> vertexAt(position.size());
+  for (size_t v = 0; v < position.size(); ++v)
+  {
+    vertexAt[position[v]] = static_cast<int>(v);
+  }
+  return vertexAt;
+}
+
 /// V + alpha * step over the free dofs.
 void applyStep(const Points& V, const Eigen::VectorXd& step, double alpha, const DofMap& dofs,
   Points& result)
@@ -70,29 +100,7 @@ NewtonWorkspace makeNewtonWorkspace(
   workspace.dofs = makeDofMap(vertexCount, fixedDofs);
   // The vertices are put in a fill-reducing order once, and their free dofs numbered in it, x
   // before y: every factorization keeps it, in 2 x 2 blocks.
-  std::vector<Eigen::Triplet<double>> edges;
-  for (Eigen::Index c = 0; c < cells.rows(); ++c)
-  {
-    const int n = cellSize(cells, c);
-    for (int i = 0; i < n; ++i)
-    {
-      for (int j = 0; j < n; ++j)
-      {
-        if (cells(c, i) >= cells(c, j))
-        {
-          edges.emplace_back(cells(c, i), cells(c, j), 1.0);
-        }
-      }
-    }
-  }
-  Eigen::SparseMatrix<double> vertexGraph(vertexCount, vertexCount);
-  vertexGraph.setFromTriplets(edges.begin(), edges.end());
-  const std::vector<int> position = fillReducingOrder(vertexGraph);
-  std::vector<int> vertexAt(position.size());
-  for (size_t v = 0; v < position.size(); ++v)
-  {
-    vertexAt[position[v]] = static_cast<int>(v);
-  }
+  const std::vector<int> vertexAt = fillReducingVertexOrder(cells, vertexCount);
   int next = 0;
   for (const int v : vertexAt)
   {
