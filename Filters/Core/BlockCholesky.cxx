@@ -153,6 +153,11 @@ int BlockCholesky::rowPattern(int k, std::vector<int>& stack)
 
 bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double smallestPivotRatio)
 {
+  if (!lower.isCompressed() || lower.cols() != static_cast<Eigen::Index>(slotOfUnknown.size()) ||
+    (!factorStart.empty() && static_cast<size_t>(lower.nonZeros()) != entryTarget.size()))
+  {
+    return false; // not the matrix, or not the pattern, this factorization is for
+  }
   if (factorStart.empty())
   {
     analyse(lower);

@@ -29,10 +29,11 @@ public:
   explicit BlockCholesky(std::vector<int> slotOfUnknown);
 
   /// Factorizes the symmetric matrix whose lower triangle is lower (n by n, n the size of
-  /// slotOfUnknown). The block pattern is analysed on the first call; later calls must keep
-  /// the pattern. True when the matrix is numerically positive definite (its smallest pivot
-  /// above smallestPivotRatio times its largest, squared); else the factorization must not be
-  /// used.
+  /// slotOfUnknown, compressed). The block pattern is analysed on the first call; later calls
+  /// must keep the pattern. True when the matrix is numerically positive definite (its smallest
+  /// pivot above smallestPivotRatio times its largest, squared); false also for a matrix of
+  /// another size or number of entries, or not compressed. When false, the factorization must
+  /// not be used.
   bool factorize(const Eigen::SparseMatrix<double>& lower, double smallestPivotRatio);
 
   /// The solution x of A x = rhs (n entries) with the last factorization.
