@@ -206,6 +206,10 @@ TEST_CASE("the 2 x 2 block factorization solves random sparse systems paired at 
       Eigen::SparseMatrix<double> indefinite = lower;
       indefinite.coeffRef(n / 2, n / 2) = -1.0;
       CHECK_FALSE(paired.factorize(indefinite));
+      // A matrix of another size is refused, not read past the analysed pattern.
+      Eigen::SparseMatrix<double> larger(n + 1, n + 1);
+      larger.setIdentity();
+      CHECK_FALSE(paired.factorize(larger));
     }
   }
 }
