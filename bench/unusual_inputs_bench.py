@@ -5,10 +5,10 @@ orientations, sampling and topologies that the sample letters do not have.
 For each pair: whether the meshes are valid (identical triangles, all counter-clockwise in both),
 the mesh points against the budget of 2 x (source + target boundary points), the smaller
 minimum angle of the two meshes next to the smallest interior corner angle of the inputs (no
-triangle in a corner can have a larger angle than the corner), the meshing time, then a morph of 11 frames:
-its time, the cells inverted in any frame and the frames left unconverged. A pair that cannot be
-meshed prints the filter's error. With --hard, also random jagged stars of 400 points, whose
-corners go down to hundredths of a degree.
+triangle in a corner can have a larger angle than the corner), the meshing time, then a morph
+of 11 frames: its time, the cells inverted in any frame and the frames left unconverged. A
+pair that cannot be meshed prints the filter's error. With --hard, also random jagged stars of
+400 points, whose corners go down to hundredths of a degree.
 Run with /usr/bin/python3 and the build's package on PYTHONPATH.
 """
 import math

@@ -372,7 +372,8 @@ Morph blockSolver(const Morph& morph, int blockStart, int blockEnd)
   block.stepTolerance = morph.stepTolerance;
   block.workspace.dofs = morph.workspace.dofs;
   block.workspace.pattern = morph.workspace.pattern;
-  block.workspace.factorization = std::make_unique<SparseCholesky>(pairedSlots(block.workspace.dofs));
+  block.workspace.factorization =
+    std::make_unique<SparseCholesky>(pairedSlots(block.workspace.dofs));
   block.steps.resize(morph.steps.size());
   block.steps.front() = morph.steps.front();
   block.steps.back() = morph.steps.back();

@@ -68,10 +68,9 @@ std::vector<int> fillReducingOrder(const Eigen::SparseMatrix<double>& lower)
 
 struct SparseCholesky::Implementation
 {
-  /// Empty when the unknowns are not in pairs.
-  std::vector<int> slotOfUnknown;
   bool analysed = false;
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower> simplicial;
+  /// Null when the unknowns are not in pairs.
   std::unique_ptr<BlockCholesky> block;
 #ifdef STRAINMORPH_HAVE_CHOLMOD
   std::unique_ptr<Supernodal> supernodal;
@@ -86,7 +85,7 @@ SparseCholesky::SparseCholesky()
 SparseCholesky::SparseCholesky(std::vector<int> slotOfUnknown)
   : implementation(std::make_unique<Implementation>())
 {
-  implementation->slotOfUnknown = std::move(slotOfUnknown);
+  implementation->block = std::make_unique<BlockCholesky>(std::move(slotOfUnknown));
 }
 
 SparseCholesky::~SparseCholesky() = default;
@@ -112,15 +111,8 @@ bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& lower)
       self.supernodal->pivotRatio() > smallestPivotRatio;
   }
 #endif
-  if (!self.slotOfUnknown.empty())
-  {
-    if (!self.block)
-    {
-      self.block = std::make_unique<BlockCholesky>(self.slotOfUnknown);
-    }
-    return self.block->factorize(lower, smallestPivotRatio);
-  }
-  return factorizeSimplicial(self.simplicial, self.analysed, lower);
+  return self.block ? self.block->factorize(lower, smallestPivotRatio)
+                    : factorizeSimplicial(self.simplicial, self.analysed, lower);
 }
 
 Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& rhs) const
