@@ -1,6 +1,7 @@
 #include "BoundaryCorrespondence.h"
 
 #include "ConstrainedTriangulation.h"
+#include "MapRelaxation.h"
 
 #include <Eigen/LU>
 
@@ -263,9 +264,8 @@ double mapDistortion(const LoopInterior& interior, const Points& other,
     const Eigen::Matrix2d J = to * from.inverse();
     const double determinant = squaredScale * J.determinant();
     const double squaredNorm = squaredScale * J.squaredNorm();
-    const double density = determinant > 0.0
-      ? std::min(invertedDistortion, 0.25 * squaredNorm * (1.0 + 1.0 / (determinant * determinant)))
-      : invertedDistortion;
+    const double density =
+      std::min(invertedDistortion, 0.25 * symmetricDirichletDensity(squaredNorm, determinant));
     distortion += area * std::log(density);
   }
   return distortion / interior.area;

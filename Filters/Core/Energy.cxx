@@ -1,5 +1,6 @@
 #include "Energy.h"
 
+#include "Mesh.h"
 #include "SymmetricEigen.h"
 
 #include <Eigen/Cholesky>
@@ -99,16 +100,11 @@ bool addCornerBarrier(const StrainTarget& target, const Points& V, Eigen::Index 
   const ReferenceGeometry& geometry = *target.geometry;
   const double minimum = (*target.minimumCornerArea)(c);
   const double zone = (target.barrierActivation - 1.0) * minimum;
-  if (N == 3)
+  // Most cells are clear of the zone: one test of the smallest corner (one cross product for a
+  // triangle) clears all of them.
+  if (minCornerArea(V, geometry.cells, c) - minimum >= zone)
   {
-    // A triangle's three corner areas are all twice its area: one test clears them all.
-    const Eigen::Vector2d p = V.row(geometry.cells(c, 0));
-    const Eigen::Vector2d u = V.row(geometry.cells(c, 1)).transpose() - p;
-    const Eigen::Vector2d v = V.row(geometry.cells(c, 2)).transpose() - p;
-    if (u(0) * v(1) - u(1) * v(0) - minimum >= zone)
-    {
-      return true;
-    }
+    return true;
   }
   double cellArea = -1.0; // the reference area, summed once a corner is in the zone
   for (int k = 0; k < N; ++k)

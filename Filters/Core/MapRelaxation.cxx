@@ -70,12 +70,15 @@ Eigen::Matrix<double, 6, 1> cornerCoordinates(const Points& V, const Eigen::Vect
 double density(const Eigen::Vector4d& j, Eigen::Vector4d* gradient, Eigen::Matrix4d* hessian)
 {
   const double d = j(0) * j(3) - j(1) * j(2);
-  if (!(d > 0.0))
-  {
-    return std::numeric_limits<double>::infinity();
-  }
   const double n = j.squaredNorm();
-  if (gradient)
+  const double value = symmetricDirichletDensity(n, d);
+  if (gradient && !std::isfinite(value))
+  {
+    // No derivatives where J folds; the callers never ask there (every step keeps the areas).
+    gradient->setZero();
+    hessian->setZero();
+  }
+  else if (gradient)
   {
     const Eigen::Vector4d g(j(3), -j(2), -j(1), j(0)); // d det / d j
     *gradient = 2.0 * (1.0 + 1.0 / (d * d)) * j - 2.0 * n / (d * d * d) * g;
@@ -89,7 +92,7 @@ double density(const Eigen::Vector4d& j, Eigen::Vector4d* gradient, Eigen::Matri
     *hessian = eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() *
       eigen.eigenvectors().transpose();
   }
-  return n * (1.0 + 1.0 / (d * d));
+  return value;
 }
 
 double totalEnergy(const std::vector<Element>& elements, const Points& V,

@@ -17,6 +17,7 @@
 
 #include "Mesh.h"
 
+#include <limits>
 #include <vector>
 
 namespace strainmorph
@@ -34,6 +35,15 @@ struct MapRelaxationResult
   /// (else the iteration budget ran out, or the line search found no lower energy).
   bool converged = false;
 };
+
+/// The symmetric Dirichlet energy density |J|^2 + |J^-1|^2 = |J|^2 (1 + det(J)^-2) of a 2 x 2 map
+/// J, from its squared Frobenius norm and its determinant (4 for a rotation); infinite when J
+/// folds (determinant not positive).
+inline double symmetricDirichletDensity(double squaredNorm, double determinant)
+{
+  return determinant > 0.0 ? squaredNorm * (1.0 + 1.0 / (determinant * determinant))
+                           : std::numeric_limits<double>::infinity();
+}
 
 /// Relaxes V (#V by 2, every triangle counter-clockwise with area above minimumArea) against the
 /// reference R (#V by 2, every triangle counter-clockwise) over triangles (counter-clockwise
