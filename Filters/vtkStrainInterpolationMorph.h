@@ -126,11 +126,14 @@ public:
   ///@}
 
   ///@{
-  /// Threads that solve the frames (default 1; 0 = one per core). With more than one, the first
-  /// request for a frame not yet solved solves every frame from there to the target at once, in
-  /// contiguous blocks of time steps, each after the first started straight from the source as
-  /// a time-parallel block is: the frames agree with a sequential run to the Newton tolerance,
-  /// not bit for bit, and each thread needs memory for a factorization of its own.
+  /// Threads that solve the frames (default 1; 0 = one per core). With more than one, meshes of
+  /// 2,000 vertices or more with fewer than 40 frames per thread have each factorization and
+  /// its solves split over two threads (frames solved in order, as sequentially). Otherwise,
+  /// and with the threads left, the first request for a frame not yet solved solves every
+  /// frame from there to the target at once, in contiguous blocks of time steps, each after
+  /// the first started straight from the source as a time-parallel block is: the frames agree
+  /// with a sequential run to the Newton tolerance, not bit for bit, and each block needs
+  /// memory for a factorization of its own.
   vtkSetClampMacro(NumberOfThreads, int, 0, VTK_INT_MAX);
   vtkGetMacro(NumberOfThreads, int);
   ///@}

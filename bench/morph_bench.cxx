@@ -230,10 +230,10 @@ void run(int nx, int ny, int frames)
     factorizations, static_cast<double>(conjugateGradient) / (frames - 2),
     100 * assembly / newtonStep, 100 * factorization / newtonStep, 100 * solve / newtonStep,
     perVertexKilobytes);
-  std::printf("           %d threads (blocks from steps %s): %.4g s, speed-up %.2f, largest "
-              "distance from the sequential frames %.3g; peak %.1f MB\n",
-    threads, blockList.c_str(), threadedTotal, total / threadedTotal, largestDifference,
-    threadedPeak);
+  std::printf("           %d threads (blocks from steps %s; %d per factorization): %.4g s, "
+              "speed-up %.2f, largest distance from the sequential frames %.3g; peak %.1f MB\n",
+    threads, blockList.c_str(), threaded.workspace.factorization->threads(), threadedTotal,
+    total / threadedTotal, largestDifference, threadedPeak);
   std::fflush(stdout);
   (void)step;
 }

@@ -1,5 +1,7 @@
 #include "BlockCholesky.h"
 
+#include "HelperThread.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,10 +13,16 @@ namespace
 {
 using Block = Eigen::Map<Eigen::Matrix2d>;
 using ConstBlock = Eigen::Map<const Eigen::Matrix2d>;
+/// The shared blocks may cost at most this fraction of a solve.
+constexpr double sharedLimit = 0.3;
+/// Two threads are used when the larger part and the shared blocks cost at most this fraction
+/// of a solve: a speed-up of 1.33 at best (solves are bound by memory bandwidth).
+constexpr double largestParallelCost = 0.75;
 } // namespace
 
-BlockCholesky::BlockCholesky(std::vector<int> slots)
+BlockCholesky::BlockCholesky(std::vector<int> slots, int threadCount)
   : slotOfUnknown(std::move(slots))
+  , threads(threadCount)
 {
   for (const int slot : slotOfUnknown)
   {
@@ -27,7 +35,127 @@ BlockCholesky::BlockCholesky(std::vector<int> slots)
   }
 }
 
+BlockCholesky::~BlockCholesky() = default;
+
 void BlockCholesky::analyse(const Eigen::SparseMatrix<double>& lower)
+{
+  partEnd = { { blockCount, blockCount } };
+  analysePattern(lower);
+  if (threads >= 2 && blockCount >= twoThreadBlocks && renumberForTwoThreads())
+  {
+    analysePattern(lower);
+    helper = std::make_unique<HelperThread>();
+  }
+}
+
+bool BlockCholesky::renumberForTwoThreads()
+{
+  // A block's solve cost is its column's blocks; a subtree's, the sum over it.
+  std::vector<double> cost(blockCount), subtreeCost(blockCount);
+  std::vector<int> childStart(blockCount + 1, 0), children(blockCount);
+  double total = 0.0;
+  for (int j = 0; j < blockCount; ++j)
+  {
+    cost[j] = factorStart[j + 1] - factorStart[j];
+    total += cost[j];
+    if (parent[j] >= 0)
+    {
+      ++childStart[parent[j] + 1];
+    }
+  }
+  for (int j = 0; j < blockCount; ++j)
+  {
+    childStart[j + 1] += childStart[j];
+  }
+  std::vector<int> filled(childStart.begin(), childStart.end() - 1);
+  std::vector<int> candidates;
+  for (int j = 0; j < blockCount; ++j)
+  {
+    subtreeCost[j] += cost[j];
+    if (parent[j] >= 0)
+    {
+      subtreeCost[parent[j]] += subtreeCost[j]; // a parent comes after its children
+      children[filled[parent[j]]++] = j;
+    }
+    else
+    {
+      candidates.push_back(j);
+    }
+  }
+  // Whole subtrees go to the lighter part, heaviest first. Then the heaviest subtree's root is
+  // shared and its children's subtrees taken instead, again and again: the split kept is the
+  // one of least parallel cost (the larger part plus the shared blocks), as long as the shared
+  // blocks stay within sharedLimit.
+  std::vector<int> part(blockCount, 2);
+  const auto assignParts = [&](std::vector<int>& roots, double partCost[2]) {
+    std::sort(roots.begin(), roots.end(), [&](int a, int b) { return subtreeCost[a] > subtreeCost[b]; });
+    partCost[0] = partCost[1] = 0.0;
+    for (const int root : roots)
+    {
+      const int lighter = partCost[0] <= partCost[1] ? 0 : 1;
+      part[root] = lighter;
+      partCost[lighter] += subtreeCost[root];
+    }
+  };
+  std::vector<int> bestCandidates;
+  double shared = 0.0, bestCost = total;
+  for (;;)
+  {
+    double partCost[2];
+    assignParts(candidates, partCost);
+    const double parallelCost = std::max(partCost[0], partCost[1]) + shared;
+    if (parallelCost < bestCost)
+    {
+      bestCost = parallelCost;
+      bestCandidates = candidates;
+    }
+    if (candidates.empty() || shared > sharedLimit * total)
+    {
+      break;
+    }
+    const int heaviest = candidates.front();
+    shared += cost[heaviest];
+    candidates.erase(candidates.begin());
+    candidates.insert(candidates.end(), children.begin() + childStart[heaviest],
+      children.begin() + childStart[heaviest + 1]);
+  }
+  if (bestCost > largestParallelCost * total)
+  {
+    return false;
+  }
+  // The blocks shared after the best split are back in its subtrees.
+  std::fill(part.begin(), part.end(), 2);
+  double partCost[2];
+  assignParts(bestCandidates, partCost);
+  // Every block below a part's root is in that part.
+  for (int j = blockCount - 1; j >= 0; --j)
+  {
+    const bool root = parent[j] < 0 || part[parent[j]] == 2;
+    part[j] = root ? part[j] : part[parent[j]];
+  }
+  std::vector<int> renumbered(blockCount);
+  int next = 0;
+  for (int p = 0; p < 3; ++p)
+  {
+    for (int j = 0; j < blockCount; ++j)
+    {
+      renumbered[j] = part[j] == p ? next++ : renumbered[j];
+    }
+    if (p < 2)
+    {
+      partEnd[p] = next;
+    }
+  }
+  std::fill(slotUsed.begin(), slotUsed.end(), 0);
+  for (int& slot : slotOfUnknown)
+  {
+    slot = 2 * renumbered[slot / 2] + slot % 2;
+    slotUsed[slot] = 1;
+  }
+  return true; // balanced parts are both non-empty
+}
+
+void BlockCholesky::analysePattern(const Eigen::SparseMatrix<double>& lower)
 {
   const int* outer = lower.outerIndexPtr();
   const int* inner = lower.innerIndexPtr();
@@ -113,17 +241,28 @@ void BlockCholesky::analyse(const Eigen::SparseMatrix<double>& lower)
   marks.assign(blockCount, -1);
   std::vector<int> stack(blockCount);
   factorStart.assign(blockCount + 1, 0);
+  std::vector<int> sharedRows(partEnd[1], 0);
   for (int k = 0; k < blockCount; ++k)
   {
     ++factorStart[k + 1];
     for (int t = rowPattern(k, stack); t < blockCount; ++t)
     {
       ++factorStart[stack[t] + 1];
+      if (k >= partEnd[1] && stack[t] < partEnd[1])
+      {
+        ++sharedRows[stack[t]];
+      }
     }
   }
   for (int k = 0; k < blockCount; ++k)
   {
     factorStart[k + 1] += factorStart[k];
+  }
+  // A column's rows ascend, the shared ones last.
+  firstSharedEntry.resize(partEnd[1]);
+  for (int j = 0; j < partEnd[1]; ++j)
+  {
+    firstSharedEntry[j] = factorStart[j + 1] - sharedRows[j];
   }
   factorRow.resize(factorStart[blockCount]);
   factorValues.resize(4 * static_cast<size_t>(factorStart[blockCount]));
@@ -149,6 +288,66 @@ int BlockCholesky::rowPattern(int k, std::vector<int>& stack)
     }
   }
   return top;
+}
+
+void BlockCholesky::factorizeRows(
+  int begin, int end, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots)
+{
+  // Plain pointers: with the vectors behind references, gcc reloads them in the inner loop
+  // (1.4 times slower).
+  Eigen::Matrix2d* const work = x.data();
+  int* const fill = next.data();
+  const int* const columnStart = factorStart.data();
+  int* const rows = factorRow.data();
+  double* const values = factorValues.data();
+  std::vector<int> stack(blockCount);
+  for (int k = begin; k < end; ++k)
+  {
+    for (int p = matrixStart[k]; p < matrixStart[k + 1]; ++p)
+    {
+      work[matrixRow[p]] = ConstBlock(matrixValues.data() + 4 * p);
+    }
+    Eigen::Matrix2d d = work[k];
+    work[k].setZero();
+    for (int t = rowPattern(k, stack); t < blockCount; ++t)
+    {
+      const int j = stack[t];
+      const ConstBlock diagonal(values + 4 * columnStart[j]);
+      Eigen::Matrix2d y;
+      y.row(0) = work[j].row(0) / diagonal(0, 0);
+      y.row(1) = (work[j].row(1) - diagonal(1, 0) * y.row(0)) / diagonal(1, 1);
+      work[j].setZero();
+      const int filled = fill[j];
+      for (int p = columnStart[j] + 1; p < filled; ++p)
+      {
+        work[rows[p]].noalias() -= ConstBlock(values + 4 * p) * y;
+      }
+      d.noalias() -= y.transpose() * y;
+      const int p = fill[j]++;
+      rows[p] = k;
+      Block(values + 4 * p) = y.transpose();
+    }
+    // The 2 x 2 Cholesky factor of what is left of the diagonal block.
+    const double first = d(0, 0);
+    const double l00 = std::sqrt(first), l10 = d(1, 0) / l00;
+    const double second = d(1, 1) - l10 * l10;
+    if (!(first > 0.0 && second > 0.0))
+    {
+      pivots.positive = false;
+      return;
+    }
+    for (int c = 0; c < 2; ++c)
+    {
+      if (slotUsed[2 * k + c])
+      {
+        pivots.smallest = std::min(pivots.smallest, c == 0 ? first : second);
+        pivots.largest = std::max(pivots.largest, c == 0 ? first : second);
+      }
+    }
+    const int p = fill[k]++;
+    rows[p] = k;
+    Block(values + 4 * p) << l00, 0.0, l10, std::sqrt(second);
+  }
 }
 
 bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double smallestPivotRatio)
@@ -183,61 +382,30 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
   }
 
   // Up-looking: row k of L solves L(0:k, 0:k) Y = A(0:k, k) over its pattern, Y = L(k, 0:k)^T.
+  // Row k reads and writes only blocks below k in the elimination tree, so each part's rows
+  // touch that part's blocks only (x, next, marks and L's columns are shared, their entries
+  // not).
   std::vector<Eigen::Matrix2d> x(blockCount, Eigen::Matrix2d::Zero());
   std::vector<int> next(factorStart.begin(), factorStart.end() - 1);
-  std::vector<int> stack(blockCount);
   std::fill(marks.begin(), marks.end(), -1);
-  double smallest = std::numeric_limits<double>::infinity(), largest = 0.0;
-  for (int k = 0; k < blockCount; ++k)
+  Pivots parts[2], shared;
+  if (helper)
   {
-    for (int p = matrixStart[k]; p < matrixStart[k + 1]; ++p)
-    {
-      x[matrixRow[p]] = ConstBlock(matrixValues.data() + 4 * p);
-    }
-    Eigen::Matrix2d d = x[k];
-    x[k].setZero();
-    for (int t = rowPattern(k, stack); t < blockCount; ++t)
-    {
-      const int j = stack[t];
-      const ConstBlock diagonal(factorValues.data() + 4 * factorStart[j]);
-      Eigen::Matrix2d y;
-      y.row(0) = x[j].row(0) / diagonal(0, 0);
-      y.row(1) = (x[j].row(1) - diagonal(1, 0) * y.row(0)) / diagonal(1, 1);
-      x[j].setZero();
-      for (int p = factorStart[j] + 1; p < next[j]; ++p)
-      {
-        x[factorRow[p]].noalias() -= ConstBlock(factorValues.data() + 4 * p) * y;
-      }
-      d.noalias() -= y.transpose() * y;
-      const int p = next[j]++;
-      factorRow[p] = k;
-      Block(factorValues.data() + 4 * p) = y.transpose();
-    }
-    // The 2 x 2 Cholesky factor of what is left of the diagonal block.
-    const double first = d(0, 0);
-    if (!(first > 0.0))
-    {
-      return false;
-    }
-    const double l00 = std::sqrt(first), l10 = d(1, 0) / l00;
-    const double second = d(1, 1) - l10 * l10;
-    if (!(second > 0.0))
-    {
-      return false;
-    }
-    for (int c = 0; c < 2; ++c)
-    {
-      if (slotUsed[2 * k + c])
-      {
-        smallest = std::min(smallest, c == 0 ? first : second);
-        largest = std::max(largest, c == 0 ? first : second);
-      }
-    }
-    const int p = next[k]++;
-    factorRow[p] = k;
-    Block(factorValues.data() + 4 * p) << l00, 0.0, l10, std::sqrt(second);
+    helper->runBoth([&] { factorizeRows(0, partEnd[0], x, next, parts[0]); },
+      [&] { factorizeRows(partEnd[0], partEnd[1], x, next, parts[1]); });
   }
-  return blockCount == 0 || smallest > smallestPivotRatio * largest;
+  else
+  {
+    factorizeRows(0, partEnd[1], x, next, parts[0]);
+  }
+  if (!parts[0].positive || !parts[1].positive)
+  {
+    return false;
+  }
+  factorizeRows(partEnd[1], blockCount, x, next, shared);
+  const double smallest = std::min({ parts[0].smallest, parts[1].smallest, shared.smallest });
+  const double largest = std::max({ parts[0].largest, parts[1].largest, shared.largest });
+  return shared.positive && (blockCount == 0 || smallest > smallestPivotRatio * largest);
 }
 
 Eigen::VectorXd BlockCholesky::solve(const Eigen::VectorXd& rhs) const
@@ -247,29 +415,65 @@ Eigen::VectorXd BlockCholesky::solve(const Eigen::VectorXd& rhs) const
   {
     y(slotOfUnknown[i]) = rhs(static_cast<Eigen::Index>(i));
   }
-  // L z = y, then L^T x = z, block by block.
-  for (int j = 0; j < blockCount; ++j)
-  {
-    const ConstBlock diagonal(factorValues.data() + 4 * factorStart[j]);
-    auto z = y.segment<2>(2 * j);
-    z(0) /= diagonal(0, 0);
-    z(1) = (z(1) - diagonal(1, 0) * z(0)) / diagonal(1, 1);
-    for (int p = factorStart[j] + 1; p < factorStart[j + 1]; ++p)
+  // L z = y, then L^T x = z, block by block. Forwards, a part's columns update the shared
+  // rows in an array of the part's own (sharedUpdates, added after both parts are done).
+  // Plain pointers, as in factorizeRows.
+  const int sharedStart = partEnd[1];
+  double* const solution = y.data();
+  const int* const columnStart = factorStart.data();
+  const int* const rows = factorRow.data();
+  const double* const values = factorValues.data();
+  const int* const firstShared = firstSharedEntry.data();
+  const auto forwards = [=](int begin, int end, double* sharedUpdates) {
+    for (int j = begin; j < end; ++j)
     {
-      y.segment<2>(2 * factorRow[p]).noalias() -= ConstBlock(factorValues.data() + 4 * p) * z;
+      const ConstBlock diagonal(values + 4 * columnStart[j]);
+      double* const z = solution + 2 * j;
+      z[0] /= diagonal(0, 0);
+      z[1] = (z[1] - diagonal(1, 0) * z[0]) / diagonal(1, 1);
+      const Eigen::Vector2d zj(z[0], z[1]);
+      const int own = sharedUpdates ? firstShared[j] : columnStart[j + 1];
+      for (int p = columnStart[j] + 1; p < own; ++p)
+      {
+        Eigen::Map<Eigen::Vector2d>(solution + 2 * rows[p]).noalias() -= ConstBlock(values + 4 * p) * zj;
+      }
+      for (int p = own; p < columnStart[j + 1]; ++p)
+      {
+        Eigen::Map<Eigen::Vector2d>(sharedUpdates + 2 * (rows[p] - sharedStart)).noalias() -=
+          ConstBlock(values + 4 * p) * zj;
+      }
     }
+  };
+  const auto backwards = [=](int begin, int end) {
+    for (int j = end - 1; j >= begin; --j)
+    {
+      Eigen::Vector2d t(solution[2 * j], solution[2 * j + 1]);
+      for (int p = columnStart[j] + 1; p < columnStart[j + 1]; ++p)
+      {
+        t.noalias() -= ConstBlock(values + 4 * p).transpose() *
+          Eigen::Map<const Eigen::Vector2d>(solution + 2 * rows[p]);
+      }
+      const ConstBlock diagonal(values + 4 * columnStart[j]);
+      solution[2 * j + 1] = t(1) / diagonal(1, 1);
+      solution[2 * j] = (t(0) - diagonal(1, 0) * solution[2 * j + 1]) / diagonal(0, 0);
+    }
+  };
+  if (helper)
+  {
+    const Eigen::Index sharedSize = 2 * (blockCount - sharedStart);
+    Eigen::VectorXd sharedUpdates = Eigen::VectorXd::Zero(2 * sharedSize);
+    helper->runBoth([&] { forwards(0, partEnd[0], sharedUpdates.data()); },
+      [&] { forwards(partEnd[0], partEnd[1], sharedUpdates.data() + sharedSize); });
+    y.tail(sharedSize) += sharedUpdates.head(sharedSize) + sharedUpdates.tail(sharedSize);
+    forwards(sharedStart, blockCount, nullptr);
+    backwards(sharedStart, blockCount);
+    helper->runBoth(
+      [&] { backwards(0, partEnd[0]); }, [&] { backwards(partEnd[0], partEnd[1]); });
   }
-  for (int j = blockCount - 1; j >= 0; --j)
+  else
   {
-    Eigen::Vector2d t = y.segment<2>(2 * j);
-    for (int p = factorStart[j] + 1; p < factorStart[j + 1]; ++p)
-    {
-      t.noalias() -=
-        ConstBlock(factorValues.data() + 4 * p).transpose() * y.segment<2>(2 * factorRow[p]);
-    }
-    const ConstBlock diagonal(factorValues.data() + 4 * factorStart[j]);
-    y(2 * j + 1) = t(1) / diagonal(1, 1);
-    y(2 * j) = (t(0) - diagonal(1, 0) * y(2 * j + 1)) / diagonal(0, 0);
+    forwards(0, blockCount, nullptr);
+    backwards(0, blockCount);
   }
   Eigen::VectorXd x(static_cast<Eigen::Index>(slotOfUnknown.size()));
   for (size_t i = 0; i < slotOfUnknown.size(); ++i)

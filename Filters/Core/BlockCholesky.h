@@ -9,6 +9,12 @@
  * one for each, and its inner loops are small dense products: on the morph's tangents from 1k to
  * 100k vertices, 3-4.5 times faster than Eigen's scalar simplicial LL^T (each in its own
  * minimum-degree order), and solves with it 1.6-2.6 times faster.
+ *
+ * On two threads, the elimination tree is split into two sets of whole subtrees of about equal
+ * solve cost plus the shared blocks above them (the subtrees' ancestors); the blocks are
+ * renumbered in that order (each set, then the shared blocks: a topological order of the
+ * same tree, so the factor's fill is the same), each set is factorized and solved on its own
+ * thread, and the shared blocks after (forwards) or before (backwards) them.
  */
 #ifndef strainmorph_BlockCholesky_h
 #define strainmorph_BlockCholesky_h
@@ -16,17 +22,31 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include <array>
+#include <limits>
+#include <memory>
 #include <vector>
 
 namespace strainmorph
 {
+class HelperThread;
+
 class BlockCholesky
 {
 public:
   /// slotOfUnknown[i] = 2 b + c: unknown i is component c (0 or 1) of block b, blocks numbered
   /// 0 .. #blocks - 1 in elimination order (a fill-reducing one). A block may hold only one
   /// unknown; its other component is then decoupled (an identity row in the factorization).
-  explicit BlockCholesky(std::vector<int> slotOfUnknown);
+  /// With threads of 2 or more, a matrix of at least twoThreadBlocks blocks whose elimination
+  /// tree splits well (see above) is factorized and solved on two threads; else, on one.
+  explicit BlockCholesky(std::vector<int> slotOfUnknown, int threads = 1);
+  ~BlockCholesky();
+  BlockCholesky(const BlockCholesky&) = delete;
+  BlockCholesky& operator=(const BlockCholesky&) = delete;
+
+  /// The fewest blocks worth two threads: below, a solve takes tens of microseconds, and
+  /// waking the helper thread is a good part of that.
+  static constexpr int twoThreadBlocks = 2000;
 
   /// Factorizes the symmetric matrix whose lower triangle is lower (n by n, n the size of
   /// slotOfUnknown, compressed). The block pattern is analysed on the first call; later calls
@@ -39,14 +59,35 @@ public:
   /// The solution x of A x = rhs (n entries) with the last factorization.
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
 
+  /// Whether factorizations and solves run on two threads (known after the first factorize).
+  bool usesTwoThreads() const { return helper != nullptr; }
+
 private:
+  /// The pivots of the rows factorized, and whether all were positive.
+  struct Pivots
+  {
+    double smallest = std::numeric_limits<double>::infinity();
+    double largest = 0.0;
+    bool positive = true;
+  };
+
   void analyse(const Eigen::SparseMatrix<double>& lower);
+  /// Rows [begin, end) of L (all their blocks below in the elimination tree already done),
+  /// with x a zero work block per block and next the fill position of each column.
+  void factorizeRows(
+    int begin, int end, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots);
+  void analysePattern(const Eigen::SparseMatrix<double>& lower);
+  /// Splits the elimination tree for two threads and renumbers the blocks (slotOfUnknown,
+  /// slotUsed) to match, setting partEnd; false, with nothing changed, when no split gains
+  /// enough (the constants in BlockCholesky.cxx).
+  bool renumberForTwoThreads();
   /// Pushes the blocks of row k of L (block columns j < k), in topological order, onto
   /// stack[top ..), and returns top.
   int rowPattern(int k, std::vector<int>& stack);
 
   std::vector<int> slotOfUnknown;
   int blockCount = 0;
+  int threads = 1;
   /// The upper block triangle of the matrix, by block columns: column k holds the blocks
   /// (i, k), i <= k, rows ascending; values 4 per block, column-major 2 x 2.
   std::vector<int> matrixStart, matrixRow;
@@ -62,6 +103,14 @@ private:
   /// Marks for rowPattern, and which of the 2 #blocks slots hold unknowns.
   std::vector<int> marks;
   std::vector<char> slotUsed;
+  /// Blocks [0, partEnd[0]) and [partEnd[0], partEnd[1]) are the two threads' parts, the rest
+  /// shared; on one thread, both ends are #blocks.
+  std::array<int, 2> partEnd{ { 0, 0 } };
+  /// For each block column of the parts, its first block in a shared row (its column's end
+  /// if none).
+  std::vector<int> firstSharedEntry;
+  /// Null on one thread.
+  std::unique_ptr<HelperThread> helper;
 };
 } // namespace strainmorph
 

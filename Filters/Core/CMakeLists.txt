@@ -13,6 +13,7 @@ set(strainmorph_core_sources
   Shape.cxx
   Energy.cxx
   Interpolation.cxx
+  HelperThread.cxx
   Mesh.cxx
   MeshValidation.cxx
   Morph.cxx

@@ -1,5 +1,6 @@
 #include "Morph.h"
 
+#include "BlockCholesky.h"
 #include "MeshValidation.h"
 
 #include <algorithm>
@@ -20,6 +21,11 @@ constexpr int maximumBisections = 6;
 /// solved one after another (see balancedBlockStarts): 2.3-3.5 measured on the bent bar with
 /// 31 and 301 frames at 1k and 10k vertices.
 constexpr double blockStartSubstepCost = 3.0;
+/// Steps per thread below which two threads serve each factorization rather than a
+/// time-parallel block each (bent bar at 10k vertices on 2 threads: 31 frames 0.48 against
+/// 0.52 s, 61 frames 0.70 against 0.76 s, 101 frames 0.96 against 0.87 s; 100k vertices and
+/// 31 frames 11.5 against 14.3 s, sequentially 0.58, 1.00, 1.24 and 15.6 s).
+constexpr int timeParallelStepsPerThread = 40;
 /// No frame may shrink a cell's corner below this fraction of its smaller endpoint one.
 constexpr double minimumCornerAreaFraction = 1e-4;
 /// Corners below this many times that minimum (a tenth of the smaller endpoint corner) feel the
@@ -352,6 +358,36 @@ const FrameSolution* solvedStepInOrder(
   return report(progress, done, needed) ? &*morph.steps[step] : nullptr;
 }
 
+/// The threads options.threads allows (0: one per core).
+int allowedThreads(const MorphOptions& options)
+{
+  return options.threads > 0 ? options.threads
+                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+/// Threads for each factorization and its solves: two where the 2 x 2 block factorization can
+/// use them (vertexCount blocks at least BlockCholesky::twoThreadBlocks, fewer unknowns than
+/// the supernodal factorization takes), the morph may use two or more, and the steps are too
+/// few for time-parallel blocks to pay for their fresh starts (fewer than
+/// timeParallelStepsPerThread per thread); else one.
+int factorizationThreads(const MorphOptions& options, Eigen::Index vertexCount)
+{
+  const int threads = allowedThreads(options);
+  const int steps = options.numberOfTimeSteps - 2;
+  return threads >= 2 && steps < timeParallelStepsPerThread * threads &&
+      vertexCount >= BlockCholesky::twoThreadBlocks &&
+      2 * vertexCount < SparseCholesky::supernodalThreshold
+    ? 2
+    : 1;
+}
+
+/// Blocks of steps solved at once: the threads allowed, each block taking a factorization's.
+int timeBlocks(const Morph& morph)
+{
+  return std::max(
+    1, allowedThreads(morph.options) / factorizationThreads(morph.options, morph.source.rows()));
+}
+
 /// A morph of its own for one block of steps, [blockStart, blockEnd]: the setup of morph
 /// (copied), a fresh workspace, morph's cached steps in the block and at both ends.
 Morph blockSolver(const Morph& morph, int blockStart, int blockEnd)
@@ -372,8 +408,8 @@ Morph blockSolver(const Morph& morph, int blockStart, int blockEnd)
   block.stepTolerance = morph.stepTolerance;
   block.workspace.dofs = morph.workspace.dofs;
   block.workspace.pattern = morph.workspace.pattern;
-  block.workspace.factorization =
-    std::make_unique<SparseCholesky>(pairedSlots(block.workspace.dofs));
+  block.workspace.factorization = std::make_unique<SparseCholesky>(pairedSlots(block.workspace.dofs),
+    factorizationThreads(morph.options, morph.source.rows()));
   block.steps.resize(morph.steps.size());
   block.steps.front() = morph.steps.front();
   block.steps.back() = morph.steps.back();
@@ -397,11 +433,8 @@ bool solveStepsInBlocks(Morph& morph, int step, const ProgressCallback& progress
   {
     ++first;
   }
-  const int threads = morph.options.threads > 0
-    ? morph.options.threads
-    : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const bool firstStartsFresh = first == blockStart;
-  std::vector<int> starts = balancedBlockStarts(first, last, threads, firstStartsFresh);
+  std::vector<int> starts = balancedBlockStarts(first, last, timeBlocks(morph), firstStartsFresh);
   starts.push_back(last);
   const size_t blockCount = starts.size() - 1;
   std::vector<Morph> blocks;
@@ -475,11 +508,11 @@ bool solveStepsInBlocks(Morph& morph, int step, const ProgressCallback& progress
   return !aborted && reportAll();
 }
 
-/// solvedStepInOrder, or solveStepsInBlocks first when step is not cached and more threads
-/// than one may solve.
+/// solvedStepInOrder, or solveStepsInBlocks first when step is not cached and more than one
+/// block of steps may be solved at once.
 const FrameSolution* solvedStep(Morph& morph, int step, const ProgressCallback& progress, int extra)
 {
-  if (morph.options.threads == 1 || morph.steps[step])
+  if (timeBlocks(morph) == 1 || morph.steps[step])
   {
     return solvedStepInOrder(morph, step, progress, extra);
   }
@@ -562,8 +595,8 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
   }
   morph.stepTolerance = options.tolerance * boundingBoxDiagonal(source);
   // A is held at the origin and B on the x axis: the three rigid-motion dofs.
-  morph.workspace = makeNewtonWorkspace(
-    orientedCells, source.rows(), { 2 * chosen.a, 2 * chosen.a + 1, 2 * chosen.b + 1 });
+  morph.workspace = makeNewtonWorkspace(orientedCells, source.rows(),
+    { 2 * chosen.a, 2 * chosen.a + 1, 2 * chosen.b + 1 }, factorizationThreads(options, source.rows()));
 
   const int last = options.numberOfTimeSteps - 1;
   morph.steps.resize(options.numberOfTimeSteps);

@@ -61,12 +61,16 @@ struct MorphOptions
   /// about sqrt(blockStartStep) continuation sub-steps, and the steps after it follow on from it;
   /// steps before it are still solved from the source in order. 0 = no block.
   int blockStartStep = 0;
-  /// Threads that solve the steps; 0 = one per core. With more than one, the first request for
-  /// a step not yet solved solves all steps from there to the target, split into contiguous
-  /// blocks of about equal cost (balancedBlockStarts) solved at once. Every block after the
-  /// first starts straight from the source, as a time-parallel process's block does, so the
-  /// steps agree with a sequential run to the tolerance, not bit for bit; each thread keeps a
-  /// copy of the setup and a factorization of its own (memory grows with the threads).
+  /// Threads that solve the steps; 0 = one per core. With more than one, on meshes of at least
+  /// BlockCholesky::twoThreadBlocks vertices (and below the supernodal threshold) with fewer
+  /// than 40 steps per thread, each factorization and its solves take two threads (split along
+  /// the elimination tree; the steps are solved in order, agreeing with a sequential run to
+  /// rounding). Otherwise, and with the threads left, the first request for a step not yet
+  /// solved solves all steps from there to the target, split into contiguous blocks of about
+  /// equal cost (balancedBlockStarts) solved at once. Every block after the first starts
+  /// straight from the source, as a time-parallel process's block does, so the steps agree
+  /// with a sequential run to the tolerance, not bit for bit; each block keeps a copy of the
+  /// setup and a factorization of its own (memory grows with the blocks).
   int threads = 1;
 };
 

@@ -93,8 +93,8 @@ void applyStep(const Points& V, const Eigen::VectorXd& step, double alpha, const
 }
 } // namespace
 
-NewtonWorkspace makeNewtonWorkspace(
-  const Cells& cells, Eigen::Index vertexCount, const std::vector<int>& fixedDofs)
+NewtonWorkspace makeNewtonWorkspace(const Cells& cells, Eigen::Index vertexCount,
+  const std::vector<int>& fixedDofs, int factorizationThreads)
 {
   NewtonWorkspace workspace;
   workspace.dofs = makeDofMap(vertexCount, fixedDofs);
@@ -111,7 +111,8 @@ NewtonWorkspace makeNewtonWorkspace(
     }
   }
   workspace.pattern = analyseTangentPattern(cells, workspace.dofs);
-  workspace.factorization = std::make_unique<SparseCholesky>(pairedSlots(workspace.dofs));
+  workspace.factorization =
+    std::make_unique<SparseCholesky>(pairedSlots(workspace.dofs), factorizationThreads);
   return workspace;
 }
 

@@ -105,9 +105,10 @@ struct NewtonWorkspace
 /// constant), so that the next solve depends only on its own start.
 void forgetEarlierSolves(NewtonWorkspace& workspace);
 
-/// Prepares a workspace for cells on vertexCount vertices with the dofs fixedDofs held.
-NewtonWorkspace makeNewtonWorkspace(
-  const Cells& cells, Eigen::Index vertexCount, const std::vector<int>& fixedDofs);
+/// Prepares a workspace for cells on vertexCount vertices with the dofs fixedDofs held, its
+/// factorizations and solves on up to factorizationThreads threads (SparseCholesky).
+NewtonWorkspace makeNewtonWorkspace(const Cells& cells, Eigen::Index vertexCount,
+  const std::vector<int>& fixedDofs, int factorizationThreads = 1);
 
 /// Minimizes W for target starting from V (#V by 2, every cell valid: corner areas above
 /// target.minimumCornerArea), which receives the result; fixed dofs keep their values. V stays

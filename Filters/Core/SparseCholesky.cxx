@@ -82,10 +82,10 @@ SparseCholesky::SparseCholesky()
 {
 }
 
-SparseCholesky::SparseCholesky(std::vector<int> slotOfUnknown)
+SparseCholesky::SparseCholesky(std::vector<int> slotOfUnknown, int threads)
   : implementation(std::make_unique<Implementation>())
 {
-  implementation->block = std::make_unique<BlockCholesky>(std::move(slotOfUnknown));
+  implementation->block = std::make_unique<BlockCholesky>(std::move(slotOfUnknown), threads);
 }
 
 SparseCholesky::~SparseCholesky() = default;
@@ -139,5 +139,16 @@ const char* SparseCholesky::backend() const
   }
 #endif
   return implementation->block ? "block-simplicial" : "eigen-simplicial";
+}
+
+int SparseCholesky::threads() const
+{
+#ifdef STRAINMORPH_HAVE_CHOLMOD
+  if (implementation->supernodal)
+  {
+    return 1;
+  }
+#endif
+  return implementation->block && implementation->block->usesTwoThreads() ? 2 : 1;
 }
 } // namespace strainmorph

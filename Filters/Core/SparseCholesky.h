@@ -35,8 +35,9 @@ public:
   /// minimum degree).
   SparseCholesky();
   /// Unknowns in pairs, for the 2 x 2 block factorization: slotOfUnknown as for BlockCholesky,
-  /// the blocks in a fill-reducing order (fillReducingOrder of the vertices, say).
-  explicit SparseCholesky(std::vector<int> slotOfUnknown);
+  /// the blocks in a fill-reducing order (fillReducingOrder of the vertices, say); threads as
+  /// for BlockCholesky (the supernodal factorization keeps to BLAS's own threads).
+  explicit SparseCholesky(std::vector<int> slotOfUnknown, int threads = 1);
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
@@ -49,6 +50,8 @@ public:
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
   /// "cholmod-supernodal", "block-simplicial" or "eigen-simplicial", once factorize has chosen.
   const char* backend() const;
+  /// Threads the factorizations and solves run on (1 or 2), once factorize has chosen.
+  int threads() const;
 
 private:
   struct Implementation;

@@ -329,6 +329,40 @@ TEST_CASE("blocks started without the steps before them, alone or on threads, ag
   CHECK(status.message.find("BlockStartStep must lie in [0, NumberOfTimeSteps - 1 = 4]") == 0);
 }
 
+TEST_CASE("two threads on each factorization solve the steps in order, as sequentially",
+  "[morph][block]")
+{
+  // 2,106 vertices, few steps: each factorization takes the two threads.
+  const MeshPair pair = bentBar(80, 25, CellKind::Triangles);
+  MorphOptions options;
+  options.numberOfTimeSteps = 11;
+  Morph sequential = makeMorph(pair, options);
+  const std::vector<Frame> expected = allFrames(sequential);
+  REQUIRE(sequential.workspace.factorization->threads() == 1);
+  const double diagonal = boundingBoxDiagonal(pair.source);
+  options.threads = 2;
+  Morph threaded = makeMorph(pair, options);
+  // Only the steps up to the one requested, in order (no time-parallel blocks).
+  const Frame third = morphFrame(threaded, stepTime(threaded, 3));
+  CHECK(threaded.framesSolved == 3);
+  CHECK(threaded.workspace.factorization->threads() == 2);
+  CHECK((third.positions - expected[3].positions).cwiseAbs().maxCoeff() <= 1e-5 * diagonal);
+  for (int k = 0; k < options.numberOfTimeSteps; ++k)
+  {
+    const Frame frame = morphFrame(threaded, stepTime(threaded, k));
+    REQUIRE(frame.converged);
+    CHECK(countInvalidCells(frame.positions, pair.cells) == 0);
+    // Only rounding differs (the factor's other summation order): both are minimizers to the
+    // Newton tolerance (1e-6 of the diagonal).
+    CHECK((frame.positions - expected[k].positions).cwiseAbs().maxCoeff() <= 1e-5 * diagonal);
+  }
+  CHECK(threaded.framesSolved == options.numberOfTimeSteps - 2);
+  // With many steps per thread, time-parallel blocks instead.
+  options.numberOfTimeSteps = 201;
+  Morph blocks = makeMorph(pair, options);
+  CHECK(blocks.workspace.factorization->threads() == 1);
+}
+
 TEST_CASE("blocks for threads cover the steps in order and balance their cost", "[morph][block]")
 {
   for (const int first : { 1, 5, 40 })

@@ -1,6 +1,7 @@
 // SparseCholesky on both sides of the supernodal threshold: solutions, refactorization on the
 // same pattern, and refusal of matrices that are not positive definite; conjugate gradients
 // preconditioned by a factorization.
+#include "BlockCholesky.h"
 #include "ConjugateGradient.h"
 #include "SparseCholesky.h"
 
@@ -211,6 +212,93 @@ TEST_CASE("the 2 x 2 block factorization solves random sparse systems paired at 
       larger.setIdentity();
       CHECK_FALSE(paired.factorize(larger));
     }
+  }
+}
+
+TEST_CASE("on two threads, the 2 x 2 block factorization solves as on one", "[cholesky]")
+{
+  // The x and y of each vertex of an n by n grid, coupled to each other and to the 8
+  // neighbours: vertices in a fill-reducing order split along the elimination tree; in the
+  // grid's own order the tree is a path, which does not split.
+  for (const int n : { 20, 50, 71 })
+  {
+    const int vertices = n * n;
+    std::vector<Eigen::Triplet<double>> entries, graph;
+    const auto id = [n](int i, int j) { return i * n + j; };
+    for (int i = 0; i < n; ++i)
+    {
+      for (int j = 0; j < n; ++j)
+      {
+        const int v = id(i, j);
+        entries.emplace_back(2 * v, 2 * v, 9.0 + std::sin(v));
+        entries.emplace_back(2 * v + 1, 2 * v + 1, 9.0 + std::cos(v));
+        entries.emplace_back(2 * v + 1, 2 * v, 0.3);
+        graph.emplace_back(v, v, 1.0);
+        for (const auto& [di, dj] : { std::pair{ 1, -1 }, { 1, 0 }, { 1, 1 }, { 0, 1 } })
+        {
+          if (i + di < n && j + dj >= 0 && j + dj < n)
+          {
+            const int w = id(i + di, j + dj);
+            for (int a = 0; a < 2; ++a)
+            {
+              for (int b = 0; b < 2; ++b)
+              {
+                entries.emplace_back(2 * std::max(v, w) + a, 2 * std::min(v, w) + b, -0.5 + 0.1 * a * b);
+              }
+            }
+            graph.emplace_back(std::max(v, w), std::min(v, w), 1.0);
+          }
+        }
+      }
+    }
+    Eigen::SparseMatrix<double> lower(2 * vertices, 2 * vertices), vertexGraph(vertices, vertices);
+    lower.setFromTriplets(entries.begin(), entries.end());
+    vertexGraph.setFromTriplets(graph.begin(), graph.end());
+    const std::vector<int> position = fillReducingOrder(vertexGraph);
+    std::vector<int> ordered(2 * vertices), natural(2 * vertices);
+    for (int v = 0; v < vertices; ++v)
+    {
+      for (int c = 0; c < 2; ++c)
+      {
+        ordered[2 * v + c] = 2 * position[v] + c;
+        natural[2 * v + c] = 2 * v + c;
+      }
+    }
+    const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(2 * vertices, -1.0, 2.0).array().sin();
+    for (const double shift : { 0.0, 1.5 })
+    {
+      INFO("grid " << n << ", diagonal shifted by " << shift);
+      Eigen::SparseMatrix<double> shifted = lower;
+      for (int i = 0; i < 2 * vertices; ++i)
+      {
+        shifted.coeffRef(i, i) += shift;
+      }
+      BlockCholesky one(ordered), two(ordered, 2), path(natural, 2);
+      REQUIRE(one.factorize(shifted, 1e-13));
+      REQUIRE(two.factorize(shifted, 1e-13));
+      REQUIRE(path.factorize(shifted, 1e-13));
+      CHECK(two.usesTwoThreads() == (vertices >= BlockCholesky::twoThreadBlocks));
+      CHECK_FALSE(path.usesTwoThreads());
+      const Eigen::VectorXd x = one.solve(b);
+      CHECK(relativeResidual(shifted, x, b) < 1e-12);
+      CHECK((two.solve(b) - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
+      CHECK((path.solve(b) - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
+      // Refactorized on the same pattern after the split: still the same solutions.
+      REQUIRE(two.factorize(shifted, 1e-13));
+      CHECK((two.solve(b) - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
+    }
+    // A negative pivot anywhere (in either thread's part or in the shared blocks) is refused.
+    BlockCholesky two(ordered, 2);
+    REQUIRE(two.factorize(lower, 1e-13));
+    for (int v = 0; v < vertices; v += vertices / 7)
+    {
+      INFO("grid " << n << ", vertex " << v << " made indefinite");
+      Eigen::SparseMatrix<double> indefinite = lower;
+      indefinite.coeffRef(2 * v + 1, 2 * v + 1) = -1.0;
+      CHECK_FALSE(two.factorize(indefinite, 1e-13));
+    }
+    REQUIRE(two.factorize(lower, 1e-13));
+    CHECK(relativeResidual(lower, two.solve(b), b) < 1e-12);
   }
 }
 
