@@ -20,9 +20,9 @@ constexpr double sharedLimit = 0.3;
 constexpr double largestParallelCost = 0.75;
 } // namespace
 
-BlockCholesky::BlockCholesky(std::vector<int> slots, int threadCount)
+BlockCholesky::BlockCholesky(std::vector<int> slots, HelperThread* helperThread)
   : slotOfUnknown(std::move(slots))
-  , threads(threadCount)
+  , availableHelper(helperThread)
 {
   for (const int slot : slotOfUnknown)
   {
@@ -37,14 +37,29 @@ BlockCholesky::BlockCholesky(std::vector<int> slots, int threadCount)
 
 BlockCholesky::~BlockCholesky() = default;
 
+std::vector<int> BlockCholesky::unknownParts() const
+{
+  std::vector<int> parts;
+  if (helper)
+  {
+    parts.reserve(slotOfUnknown.size());
+    for (const int slot : slotOfUnknown)
+    {
+      const int block = slot / 2;
+      parts.push_back(block < partEnd[0] ? 0 : block < partEnd[1] ? 1 : 2);
+    }
+  }
+  return parts;
+}
+
 void BlockCholesky::analyse(const Eigen::SparseMatrix<double>& lower)
 {
   partEnd = { { blockCount, blockCount } };
   analysePattern(lower);
-  if (threads >= 2 && blockCount >= twoThreadBlocks && renumberForTwoThreads())
+  if (availableHelper && blockCount >= twoThreadBlocks && renumberForTwoThreads())
   {
     analysePattern(lower);
-    helper = std::make_unique<HelperThread>();
+    helper = availableHelper;
   }
 }
 

@@ -24,7 +24,6 @@
 
 #include <array>
 #include <limits>
-#include <memory>
 #include <vector>
 
 namespace strainmorph
@@ -37,9 +36,10 @@ public:
   /// slotOfUnknown[i] = 2 b + c: unknown i is component c (0 or 1) of block b, blocks numbered
   /// 0 .. #blocks - 1 in elimination order (a fill-reducing one). A block may hold only one
   /// unknown; its other component is then decoupled (an identity row in the factorization).
-  /// With threads of 2 or more, a matrix of at least twoThreadBlocks blocks whose elimination
-  /// tree splits well (see above) is factorized and solved on two threads; else, on one.
-  explicit BlockCholesky(std::vector<int> slotOfUnknown, int threads = 1);
+  /// With a helper thread (which must outlive this), a matrix of at least twoThreadBlocks
+  /// blocks whose elimination tree splits well (see above) is factorized and solved on this
+  /// thread and the helper; else on this thread alone.
+  explicit BlockCholesky(std::vector<int> slotOfUnknown, HelperThread* helper = nullptr);
   ~BlockCholesky();
   BlockCholesky(const BlockCholesky&) = delete;
   BlockCholesky& operator=(const BlockCholesky&) = delete;
@@ -61,6 +61,9 @@ public:
 
   /// Whether factorizations and solves run on two threads (known after the first factorize).
   bool usesTwoThreads() const { return helper != nullptr; }
+  /// With two threads, each unknown's part: 0 or 1 for the threads' own, 2 for the shared
+  /// blocks (rows of both parts' columns); on one thread, empty.
+  std::vector<int> unknownParts() const;
 
 private:
   /// The pivots of the rows factorized, and whether all were positive.
@@ -87,7 +90,9 @@ private:
 
   std::vector<int> slotOfUnknown;
   int blockCount = 0;
-  int threads = 1;
+  /// The helper thread offered, and the one used (null on one thread).
+  HelperThread* availableHelper = nullptr;
+  HelperThread* helper = nullptr;
   /// The upper block triangle of the matrix, by block columns: column k holds the blocks
   /// (i, k), i <= k, rows ascending; values 4 per block, column-major 2 x 2.
   std::vector<int> matrixStart, matrixRow;
@@ -109,8 +114,6 @@ private:
   /// For each block column of the parts, its first block in a shared row (its column's end
   /// if none).
   std::vector<int> firstSharedEntry;
-  /// Null on one thread.
-  std::unique_ptr<HelperThread> helper;
 };
 } // namespace strainmorph
 

@@ -294,8 +294,31 @@ double accumulateCell(const StrainTarget& target, const Points& V, const DofMap&
 }
 } // namespace
 
+CellPartition partitionCells(
+  const Cells& cells, const DofMap& dofs, const std::vector<int>& unknownPart, HelperThread* helper)
+{
+  CellPartition partition;
+  partition.helper = helper;
+  for (Eigen::Index c = 0; c < cells.rows(); ++c)
+  {
+    // Parts met, as bits: 1 for part 0, 2 for part 1, 4 for the shared part.
+    int parts = 0;
+    for (int j = 0; j < cellSize(cells, c); ++j)
+    {
+      for (int axis = 0; axis < 2; ++axis)
+      {
+        const int dof = dofs.reduced[2 * cells(c, j) + axis];
+        parts |= dof >= 0 ? 1 << unknownPart[dof] : 0;
+      }
+    }
+    partition.groups[parts <= 1 ? 0 : parts == 2 ? 1 : 2].push_back(c);
+  }
+  return partition;
+}
+
 double evaluateObjective(const StrainTarget& target, const Points& V, const DofMap& dofs,
-  Eigen::VectorXd* gradient, TangentKind kind, TangentPattern* pattern)
+  Eigen::VectorXd* gradient, TangentKind kind, TangentPattern* pattern,
+  const CellPartition* partition)
 {
   if (gradient)
   {
@@ -306,20 +329,33 @@ double evaluateObjective(const StrainTarget& target, const Points& V, const DofM
     std::fill_n(pattern->matrix.valuePtr(), pattern->matrix.nonZeros(), 0.0);
   }
   const Cells& cells = target.geometry->cells;
-  double energy = 0.0;
-  if (!gradient && kind == TangentKind::None)
-  {
-    for (Eigen::Index c = 0; c < cells.rows(); ++c)
+  const bool energyOnly = !gradient && kind == TangentKind::None;
+  const auto cellTerm = [&](Eigen::Index c) {
+    if (energyOnly)
     {
-      energy += cellEnergy(target, V, c);
+      return cellEnergy(target, V, c);
     }
-    return energy;
+    return cellSize(cells, c) == 3 ? accumulateCell<3>(target, V, dofs, c, gradient, kind, pattern)
+                                   : accumulateCell<4>(target, V, dofs, c, gradient, kind, pattern);
+  };
+  if (partition && partition->helper)
+  {
+    const auto sumOver = [&](const std::vector<Eigen::Index>& group, double& sum) {
+      for (const Eigen::Index c : group)
+      {
+        sum += cellTerm(c);
+      }
+    };
+    double sums[3] = { 0.0, 0.0, 0.0 };
+    partition->helper->runBoth([&] { sumOver(partition->groups[0], sums[0]); },
+      [&] { sumOver(partition->groups[1], sums[1]); });
+    sumOver(partition->groups[2], sums[2]);
+    return sums[0] + sums[1] + sums[2];
   }
+  double energy = 0.0;
   for (Eigen::Index c = 0; c < cells.rows(); ++c)
   {
-    energy += cellSize(cells, c) == 3
-      ? accumulateCell<3>(target, V, dofs, c, gradient, kind, pattern)
-      : accumulateCell<4>(target, V, dofs, c, gradient, kind, pattern);
+    energy += cellTerm(c);
   }
   return energy;
 }

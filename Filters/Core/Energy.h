@@ -21,7 +21,12 @@
 #include "Assembly.h"
 #include "Strain.h"
 
+#include "HelperThread.h"
+
 #include <Eigen/Core>
+
+#include <array>
+#include <vector>
 
 namespace strainmorph
 {
@@ -63,13 +68,31 @@ enum class TangentKind
 /// the Serif @ -> Sans Mono o spiral 7,892 (11,781 clamped, 10,115 at full size).
 constexpr double negativeCurvatureReflection = 0.5;
 
+/// The cells split for evaluation on two threads: no free dof belongs to cells of both
+/// groups[0] and groups[1], so that the two fill the gradient and the tangent at once; the
+/// cells of groups[2] follow on one thread.
+struct CellPartition
+{
+  std::array<std::vector<Eigen::Index>, 3> groups;
+  /// The thread that evaluates groups[1]; null for no partition (one thread, cells in order).
+  HelperThread* helper = nullptr;
+};
+
+/// The partition of cells by the parts of their free dofs (unknownPart: 0, 1 or 2 for each
+/// free dof, as BlockCholesky::unknownParts gives): a cell whose free dofs all lie in part 0
+/// (or that has none) goes to group 0, one whose free dofs all lie in part 1 to group 1, any
+/// other to group 2; groups[1] evaluated on helper.
+CellPartition partitionCells(
+  const Cells& cells, const DofMap& dofs, const std::vector<int>& unknownPart, HelperThread* helper);
+
 /// Evaluates W (with the barrier, when active) at positions V (#V by 2). When gradient is
 /// given, it is resized to dofs.freeCount and receives dW/dV over the free dofs. When kind is
 /// not None, pattern->matrix receives the lower triangle of the tangent over the free dofs.
-/// Returns W, infinite when a corner area is at or below its minimum with the barrier on.
+/// With a partition (its helper not null), on two threads. Returns W, infinite when a corner
+/// area is at or below its minimum with the barrier on.
 double evaluateObjective(const StrainTarget& target, const Points& V, const DofMap& dofs,
   Eigen::VectorXd* gradient, TangentKind kind = TangentKind::None,
-  TangentPattern* pattern = nullptr);
+  TangentPattern* pattern = nullptr, const CellPartition* partition = nullptr);
 } // namespace strainmorph
 
 #endif

@@ -406,10 +406,8 @@ Morph blockSolver(const Morph& morph, int blockStart, int blockEnd)
   block.targetStrain = morph.targetStrain;
   block.minimumCornerArea = morph.minimumCornerArea;
   block.stepTolerance = morph.stepTolerance;
-  block.workspace.dofs = morph.workspace.dofs;
-  block.workspace.pattern = morph.workspace.pattern;
-  block.workspace.factorization = std::make_unique<SparseCholesky>(pairedSlots(block.workspace.dofs),
-    factorizationThreads(morph.options, morph.source.rows()));
+  block.workspace =
+    workspaceLike(morph.workspace, factorizationThreads(morph.options, morph.source.rows()));
   block.steps.resize(morph.steps.size());
   block.steps.front() = morph.steps.front();
   block.steps.back() = morph.steps.back();

@@ -1,5 +1,6 @@
 #include "NewtonSolver.h"
 
+#include "BlockCholesky.h"
 #include "ConjugateGradient.h"
 
 #include <algorithm>
@@ -31,11 +32,18 @@ void shiftDiagonal(TangentPattern& pattern, double shift)
 bool factorizeTangent(const StrainTarget& target, const Points& V, NewtonWorkspace& workspace)
 {
   workspace.factorizationValid = factorizePositiveDefinite(workspace);
+  // The first factorization has split the dofs for its two threads (or not): the cells follow.
+  if (workspace.helper && !workspace.cellPartition.helper && workspace.factorization->threads() == 2)
+  {
+    workspace.cellPartition = partitionCells(target.geometry->cells, workspace.dofs,
+      workspace.factorization->unknownParts(), workspace.helper.get());
+  }
   if (workspace.factorizationValid)
   {
     return false;
   }
-  evaluateObjective(target, V, workspace.dofs, nullptr, TangentKind::Projected, &workspace.pattern);
+  evaluateObjective(target, V, workspace.dofs, nullptr, TangentKind::Projected, &workspace.pattern,
+    &workspace.cellPartition);
   double meanDiagonal = workspace.pattern.matrix.diagonal().cwiseAbs().mean();
   double shift = 1e-12 * (meanDiagonal > 0.0 ? meanDiagonal : 1.0);
   while (!(workspace.factorizationValid = factorizePositiveDefinite(workspace)) &&
@@ -93,8 +101,21 @@ void applyStep(const Points& V, const Eigen::VectorXd& step, double alpha, const
 }
 } // namespace
 
+/// A fresh factorization for workspace (its dofs set), with a helper thread when threads
+/// allow one and the mesh is large enough for the factorization to use it.
+void attachFactorization(NewtonWorkspace& workspace, int threads)
+{
+  const Eigen::Index vertexCount = static_cast<Eigen::Index>(workspace.dofs.reduced.size() / 2);
+  workspace.helper = threads >= 2 && vertexCount >= BlockCholesky::twoThreadBlocks
+    ? std::make_unique<HelperThread>()
+    : nullptr;
+  workspace.factorization =
+    std::make_unique<SparseCholesky>(pairedSlots(workspace.dofs), workspace.helper.get());
+  workspace.cellPartition = CellPartition();
+}
+
 NewtonWorkspace makeNewtonWorkspace(const Cells& cells, Eigen::Index vertexCount,
-  const std::vector<int>& fixedDofs, int factorizationThreads)
+  const std::vector<int>& fixedDofs, int threads)
 {
   NewtonWorkspace workspace;
   workspace.dofs = makeDofMap(vertexCount, fixedDofs);
@@ -111,8 +132,16 @@ NewtonWorkspace makeNewtonWorkspace(const Cells& cells, Eigen::Index vertexCount
     }
   }
   workspace.pattern = analyseTangentPattern(cells, workspace.dofs);
-  workspace.factorization =
-    std::make_unique<SparseCholesky>(pairedSlots(workspace.dofs), factorizationThreads);
+  attachFactorization(workspace, threads);
+  return workspace;
+}
+
+NewtonWorkspace workspaceLike(const NewtonWorkspace& like, int threads)
+{
+  NewtonWorkspace workspace;
+  workspace.dofs = like.dofs;
+  workspace.pattern = like.pattern;
+  attachFactorization(workspace, threads);
   return workspace;
 }
 
@@ -134,6 +163,8 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
   const Cells& cells = target.geometry->cells;
   const DofMap& dofs = workspace.dofs;
   TangentPattern& pattern = workspace.pattern;
+  // Evaluations run on two threads once the first factorization has split the cells.
+  const CellPartition* partition = &workspace.cellPartition;
   ConjugateGradientOptions iterative;
   iterative.relativeTolerance = options.iterativeTolerance;
   // Below a tenth of the tolerance the step's error no longer matters: the step that ends the
@@ -148,8 +179,8 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
   Points expanded;
   // pattern.matrix holds the exact tangent at V when tangentAtV.
   double energy = options.maximumIterations > 0
-    ? evaluateObjective(target, V, dofs, &gradient, TangentKind::Exact, &pattern)
-    : evaluateObjective(target, V, dofs, nullptr);
+    ? evaluateObjective(target, V, dofs, &gradient, TangentKind::Exact, &pattern, partition)
+    : evaluateObjective(target, V, dofs, nullptr, TangentKind::None, nullptr, partition);
   bool tangentAtV = true;
   bool refactorize = !options.reuseFactorization;
   // Norm of the last step when it was a full step on the factorized exact tangent, else NaN.
@@ -192,7 +223,7 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     {
       if (!tangentAtV)
       {
-        energy = evaluateObjective(target, V, dofs, &gradient, TangentKind::Exact, &pattern);
+        energy = evaluateObjective(target, V, dofs, &gradient, TangentKind::Exact, &pattern, partition);
       }
       projected = factorizeTangent(target, V, workspace);
       result.projectedIterations += projected ? 1 : 0;
@@ -248,13 +279,13 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
       tangentAtV = tangentAtV && !trialTangentKnown;
       trialEnergy = evaluateObjective(target, trial, dofs,
         trialGradientKnown ? &trialGradient : nullptr,
-        trialTangentKnown ? TangentKind::Exact : TangentKind::None, &pattern);
+        trialTangentKnown ? TangentKind::Exact : TangentKind::None, &pattern, partition);
       accepted = trialEnergy <= energy + armijo * alpha * slope + slack;
       if (!accepted && halving == 0 && std::abs(trialEnergy - energy) <= 1e-9 * std::abs(energy))
       {
         if (!trialGradientKnown)
         {
-          evaluateObjective(target, trial, dofs, &trialGradient);
+          evaluateObjective(target, trial, dofs, &trialGradient, TangentKind::None, nullptr, partition);
           trialGradientKnown = true;
         }
         accepted = trialGradient.norm() <= 0.5 * gradient.norm();
@@ -290,7 +321,8 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
         {
           break;
         }
-        const double expandedEnergy = evaluateObjective(target, expanded, dofs, nullptr);
+        const double expandedEnergy =
+          evaluateObjective(target, expanded, dofs, nullptr, TangentKind::None, nullptr, partition);
         if (!(expandedEnergy < trialEnergy))
         {
           break;
@@ -322,7 +354,7 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     }
     else
     {
-      energy = evaluateObjective(target, V, dofs, &gradient, TangentKind::Exact, &pattern);
+      energy = evaluateObjective(target, V, dofs, &gradient, TangentKind::Exact, &pattern, partition);
       tangentAtV = true;
     }
     // Short steps again and again: stuck against a cell about to invert. Give up so that the

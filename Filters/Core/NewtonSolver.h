@@ -88,8 +88,13 @@ struct NewtonWorkspace
 {
   DofMap dofs;
   TangentPattern pattern;
+  /// The second thread of factorizations, solves and evaluations; null on one thread.
+  std::unique_ptr<HelperThread> helper;
   /// Factorization of a tangent; its symbolic analysis is done on first use and then reused.
   std::unique_ptr<SparseCholesky> factorization;
+  /// The cells split as the factorization's two threads split the dofs, once it has (else no
+  /// partition).
+  CellPartition cellPartition;
   /// Whether factorization holds a positive definite factorization (kept across solves).
   bool factorizationValid = false;
   /// Newton steps since the last factorization, the solves they took, and those of the last.
@@ -105,10 +110,17 @@ struct NewtonWorkspace
 /// constant), so that the next solve depends only on its own start.
 void forgetEarlierSolves(NewtonWorkspace& workspace);
 
-/// Prepares a workspace for cells on vertexCount vertices with the dofs fixedDofs held, its
-/// factorizations and solves on up to factorizationThreads threads (SparseCholesky).
+/// Prepares a workspace for cells on vertexCount vertices with the dofs fixedDofs held. With
+/// two threads or more, a mesh of at least BlockCholesky::twoThreadBlocks vertices gets a
+/// helper thread: factorizations and solves run on both threads where the factorization's
+/// elimination tree splits (SparseCholesky), and so do evaluations of W with a gradient or
+/// tangent, cells split alike.
 NewtonWorkspace makeNewtonWorkspace(const Cells& cells, Eigen::Index vertexCount,
-  const std::vector<int>& fixedDofs, int factorizationThreads = 1);
+  const std::vector<int>& fixedDofs, int threads = 1);
+
+/// A workspace with the dofs and tangent pattern of like, and a factorization (and, for two
+/// threads or more, a helper thread) of its own, as makeNewtonWorkspace would make it.
+NewtonWorkspace workspaceLike(const NewtonWorkspace& like, int threads);
 
 /// Minimizes W for target starting from V (#V by 2, every cell valid: corner areas above
 /// target.minimumCornerArea), which receives the result; fixed dofs keep their values. V stays

@@ -82,10 +82,10 @@ SparseCholesky::SparseCholesky()
 {
 }
 
-SparseCholesky::SparseCholesky(std::vector<int> slotOfUnknown, int threads)
+SparseCholesky::SparseCholesky(std::vector<int> slotOfUnknown, HelperThread* helper)
   : implementation(std::make_unique<Implementation>())
 {
-  implementation->block = std::make_unique<BlockCholesky>(std::move(slotOfUnknown), threads);
+  implementation->block = std::make_unique<BlockCholesky>(std::move(slotOfUnknown), helper);
 }
 
 SparseCholesky::~SparseCholesky() = default;
@@ -150,5 +150,10 @@ int SparseCholesky::threads() const
   }
 #endif
   return implementation->block && implementation->block->usesTwoThreads() ? 2 : 1;
+}
+
+std::vector<int> SparseCholesky::unknownParts() const
+{
+  return threads() == 2 ? implementation->block->unknownParts() : std::vector<int>();
 }
 } // namespace strainmorph

@@ -18,6 +18,8 @@
 
 namespace strainmorph
 {
+class HelperThread;
+
 /// A fill-reducing order (approximate minimum degree) of the unknowns of the symmetric matrix
 /// whose lower triangle is lower (n by n): entry i is the position of unknown i (a permutation
 /// of 0 .. n - 1).
@@ -35,9 +37,9 @@ public:
   /// minimum degree).
   SparseCholesky();
   /// Unknowns in pairs, for the 2 x 2 block factorization: slotOfUnknown as for BlockCholesky,
-  /// the blocks in a fill-reducing order (fillReducingOrder of the vertices, say); threads as
-  /// for BlockCholesky (the supernodal factorization keeps to BLAS's own threads).
-  explicit SparseCholesky(std::vector<int> slotOfUnknown, int threads = 1);
+  /// the blocks in a fill-reducing order (fillReducingOrder of the vertices, say); a helper
+  /// thread as for BlockCholesky (the supernodal factorization keeps to BLAS's own threads).
+  explicit SparseCholesky(std::vector<int> slotOfUnknown, HelperThread* helper = nullptr);
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
@@ -52,6 +54,8 @@ public:
   const char* backend() const;
   /// Threads the factorizations and solves run on (1 or 2), once factorize has chosen.
   int threads() const;
+  /// On two threads, each unknown's part (BlockCholesky::unknownParts); else empty.
+  std::vector<int> unknownParts() const;
 
 private:
   struct Implementation;

@@ -235,3 +235,64 @@ TEST_CASE("projected tangent is positive semi-definite and equals the exact one 
     CHECK((denseTangent(pattern) - exactRelaxed).norm() <= 1e-10 * exactRelaxed.norm());
   }
 }
+
+TEST_CASE("W, its gradient and tangent on two threads equal those on one", "[energy]")
+{
+  std::mt19937 random(3);
+  HelperThread helper;
+  for (const CellKind kind : { CellKind::Triangles, CellKind::Quads })
+  {
+    const Grid grid = makeGrid(30, 12, 5.0, 2.0, kind);
+    Problem problem = randomProblem(grid, 1.0, random);
+    const StrainTarget target{ &problem.geometry, &problem.strain, 1.0 };
+    const DofMap dofs = makeDofMap(problem.V.rows(), { 0, 1, 3 });
+    TangentPattern pattern = analyseTangentPattern(grid.cells, dofs);
+    // Dofs of the left two fifths in part 0, of the right two fifths in part 1, the rest shared.
+    std::vector<int> unknownPart(static_cast<size_t>(dofs.freeCount));
+    for (size_t d = 0; d < dofs.reduced.size(); ++d)
+    {
+      const double x = grid.points(static_cast<Eigen::Index>(d / 2), 0);
+      if (dofs.reduced[d] >= 0)
+      {
+        unknownPart[dofs.reduced[d]] = x < 2.0 ? 0 : x > 3.0 ? 1 : 2;
+      }
+    }
+    const CellPartition partition = partitionCells(grid.cells, dofs, unknownPart, &helper);
+    // Every cell in one group; no free dof in cells of both thread groups.
+    REQUIRE(partition.groups[0].size() + partition.groups[1].size() + partition.groups[2].size() ==
+      static_cast<size_t>(grid.cells.rows()));
+    std::vector<int> groupOfDof(static_cast<size_t>(dofs.freeCount), -1);
+    for (int g = 0; g < 2; ++g)
+    {
+      CHECK_FALSE(partition.groups[g].empty());
+      for (const Eigen::Index c : partition.groups[g])
+      {
+        for (int j = 0; j < cellSize(grid.cells, c); ++j)
+        {
+          for (int axis = 0; axis < 2; ++axis)
+          {
+            const int dof = dofs.reduced[2 * grid.cells(c, j) + axis];
+            if (dof >= 0)
+            {
+              CHECK(groupOfDof[dof] != 1 - g);
+              groupOfDof[dof] = g;
+            }
+          }
+        }
+      }
+    }
+    for (const TangentKind tangent : { TangentKind::Exact, TangentKind::Projected })
+    {
+      Eigen::VectorXd gradient, threadedGradient;
+      const double energy = evaluateObjective(target, problem.V, dofs, &gradient, tangent, &pattern);
+      const Eigen::MatrixXd matrix = denseTangent(pattern);
+      const double threadedEnergy = evaluateObjective(
+        target, problem.V, dofs, &threadedGradient, tangent, &pattern, &partition);
+      CHECK(std::abs(threadedEnergy - energy) <= 1e-13 * energy);
+      CHECK((threadedGradient - gradient).norm() <= 1e-13 * gradient.norm());
+      CHECK((denseTangent(pattern) - matrix).norm() <= 1e-13 * matrix.norm());
+      CHECK(std::abs(evaluateObjective(target, problem.V, dofs, nullptr, TangentKind::None, nullptr,
+                       &partition) - energy) <= 1e-13 * energy);
+    }
+  }
+}

@@ -3,6 +3,7 @@
 // preconditioned by a factorization.
 #include "BlockCholesky.h"
 #include "ConjugateGradient.h"
+#include "HelperThread.h"
 #include "SparseCholesky.h"
 
 #include <Eigen/Cholesky>
@@ -265,6 +266,7 @@ TEST_CASE("on two threads, the 2 x 2 block factorization solves as on one", "[ch
       }
     }
     const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(2 * vertices, -1.0, 2.0).array().sin();
+    HelperThread helper;
     for (const double shift : { 0.0, 1.5 })
     {
       INFO("grid " << n << ", diagonal shifted by " << shift);
@@ -273,7 +275,7 @@ TEST_CASE("on two threads, the 2 x 2 block factorization solves as on one", "[ch
       {
         shifted.coeffRef(i, i) += shift;
       }
-      BlockCholesky one(ordered), two(ordered, 2), path(natural, 2);
+      BlockCholesky one(ordered), two(ordered, &helper), path(natural, &helper);
       REQUIRE(one.factorize(shifted, 1e-13));
       REQUIRE(two.factorize(shifted, 1e-13));
       REQUIRE(path.factorize(shifted, 1e-13));
@@ -288,7 +290,7 @@ TEST_CASE("on two threads, the 2 x 2 block factorization solves as on one", "[ch
       CHECK((two.solve(b) - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
     }
     // A negative pivot anywhere (in either thread's part or in the shared blocks) is refused.
-    BlockCholesky two(ordered, 2);
+    BlockCholesky two(ordered, &helper);
     REQUIRE(two.factorize(lower, 1e-13));
     for (int v = 0; v < vertices; v += vertices / 7)
     {
