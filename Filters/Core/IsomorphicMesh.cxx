@@ -885,13 +885,17 @@ void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& t
 std::vector<Eigen::Vector2d> slideDirections(
   const Points& V, const std::vector<Eigen::Vector3i>& triangles, const std::vector<char>& slidable)
 {
-  // Each incident triangle as the two other corners, in counter-clockwise order after v.
-  std::vector<std::vector<std::pair<int, int>>> star(static_cast<size_t>(V.rows()));
+  // Each incident triangle of a slidable vertex as the two other corners, in counter-clockwise
+  // order after it.
+  std::vector<std::vector<std::pair<int, int>>> star(slidable.size());
   for (const Eigen::Vector3i& tri : triangles)
   {
     for (int k = 0; k < 3; ++k)
     {
-      star[tri(k)].emplace_back(tri((k + 1) % 3), tri((k + 2) % 3));
+      if (static_cast<size_t>(tri(k)) < slidable.size() && slidable[tri(k)])
+      {
+        star[tri(k)].emplace_back(tri((k + 1) % 3), tri((k + 2) % 3));
+      }
     }
   }
   std::vector<Eigen::Vector2d> slideDirection(static_cast<size_t>(V.rows()), Eigen::Vector2d::Zero());
