@@ -257,16 +257,32 @@ void BlockCholesky::analysePattern(const Eigen::SparseMatrix<double>& lower)
   std::vector<int> stack(blockCount);
   factorStart.assign(blockCount + 1, 0);
   std::vector<int> sharedRows(partEnd[1], 0);
+  const int sharedStart = partEnd[1];
+  sharedPatternStart.assign(1, 0);
+  sharedPatternBlocks.clear();
   for (int k = 0; k < blockCount; ++k)
   {
     ++factorStart[k + 1];
+    const size_t first = sharedPatternBlocks.size();
     for (int t = rowPattern(k, stack); t < blockCount; ++t)
     {
       ++factorStart[stack[t] + 1];
-      if (k >= partEnd[1] && stack[t] < partEnd[1])
+      if (k >= sharedStart)
       {
-        ++sharedRows[stack[t]];
+        if (stack[t] < sharedStart)
+        {
+          ++sharedRows[stack[t]];
+        }
+        else
+        {
+          sharedPatternBlocks.push_back(stack[t]);
+        }
       }
+    }
+    if (k >= sharedStart)
+    {
+      std::sort(sharedPatternBlocks.begin() + first, sharedPatternBlocks.end());
+      sharedPatternStart.push_back(static_cast<int>(sharedPatternBlocks.size()));
     }
   }
   for (int k = 0; k < blockCount; ++k)
@@ -281,6 +297,11 @@ void BlockCholesky::analysePattern(const Eigen::SparseMatrix<double>& lower)
   }
   factorRow.resize(factorStart[blockCount]);
   factorValues.resize(4 * static_cast<size_t>(factorStart[blockCount]));
+  const size_t sharedCount = static_cast<size_t>(blockCount - sharedStart);
+  for (std::vector<double>& updates : sharedRowUpdates)
+  {
+    updates.assign(sharedStart < blockCount ? 4 * (sharedPatternBlocks.size() + sharedCount) : 0, 0.0);
+  }
 }
 
 int BlockCholesky::rowPattern(int k, std::vector<int>& stack)
@@ -342,26 +363,164 @@ void BlockCholesky::factorizeRows(
       rows[p] = k;
       Block(values + 4 * p) = y.transpose();
     }
-    // The 2 x 2 Cholesky factor of what is left of the diagonal block.
-    const double first = d(0, 0);
-    const double l00 = std::sqrt(first), l10 = d(1, 0) / l00;
-    const double second = d(1, 1) - l10 * l10;
-    if (!(first > 0.0 && second > 0.0))
+    if (!appendDiagonal(k, d, fill, rows, values, pivots))
     {
-      pivots.positive = false;
       return;
     }
-    for (int c = 0; c < 2; ++c)
+  }
+}
+
+bool BlockCholesky::appendDiagonal(
+  int k, const Eigen::Matrix2d& d, int* fill, int* rows, double* values, Pivots& pivots) const
+{
+  // The 2 x 2 Cholesky factor of what is left of the diagonal block.
+  const double first = d(0, 0);
+  const double l00 = std::sqrt(first), l10 = d(1, 0) / l00;
+  const double second = d(1, 1) - l10 * l10;
+  if (!(first > 0.0 && second > 0.0))
+  {
+    pivots.positive = false;
+    return false;
+  }
+  for (int c = 0; c < 2; ++c)
+  {
+    if (slotUsed[2 * k + c])
     {
-      if (slotUsed[2 * k + c])
+      pivots.smallest = std::min(pivots.smallest, c == 0 ? first : second);
+      pivots.largest = std::max(pivots.largest, c == 0 ? first : second);
+    }
+  }
+  const int p = fill[k]++;
+  rows[p] = k;
+  Block(values + 4 * p) << l00, 0.0, l10, std::sqrt(second);
+  return true;
+}
+
+void BlockCholesky::factorizeSharedRowsInPart(
+  int part, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next)
+{
+  const int begin = part == 0 ? 0 : partEnd[0], end = partEnd[part];
+  const int sharedStart = partEnd[1];
+  Eigen::Matrix2d* const work = x.data();
+  int* const fill = next.data();
+  const int* const columnStart = factorStart.data();
+  int* const rows = factorRow.data();
+  double* const values = factorValues.data();
+  // Updates of the shared blocks of the row, then stored by its shared pattern (diagonal
+  // block first).
+  std::vector<Eigen::Matrix2d> shared(static_cast<size_t>(blockCount - sharedStart), Eigen::Matrix2d::Zero());
+  double* updates = sharedRowUpdates[part].data();
+  std::vector<int> stack(blockCount);
+  for (int k = sharedStart; k < blockCount; ++k)
+  {
+    // The row's pattern in this part: the etree paths from the part's blocks of column k, up
+    // to the part's roots.
+    int top = blockCount;
+    for (int p = matrixStart[k]; p < matrixStart[k + 1]; ++p)
+    {
+      const int row = matrixRow[p];
+      if (row < begin || row >= end)
       {
-        pivots.smallest = std::min(pivots.smallest, c == 0 ? first : second);
-        pivots.largest = std::max(pivots.largest, c == 0 ? first : second);
+        continue;
+      }
+      work[row] = ConstBlock(matrixValues.data() + 4 * p);
+      int length = 0;
+      for (int i = row; i >= begin && i < end && marks[i] != k; i = parent[i])
+      {
+        stack[length++] = i;
+        marks[i] = k;
+      }
+      while (length > 0)
+      {
+        stack[--top] = stack[--length];
       }
     }
-    const int p = fill[k]++;
-    rows[p] = k;
-    Block(values + 4 * p) << l00, 0.0, l10, std::sqrt(second);
+    Eigen::Matrix2d d = Eigen::Matrix2d::Zero();
+    for (int t = top; t < blockCount; ++t)
+    {
+      const int j = stack[t];
+      const ConstBlock diagonal(values + 4 * columnStart[j]);
+      Eigen::Matrix2d y;
+      y.row(0) = work[j].row(0) / diagonal(0, 0);
+      y.row(1) = (work[j].row(1) - diagonal(1, 0) * y.row(0)) / diagonal(1, 1);
+      work[j].setZero();
+      const int filled = fill[j];
+      for (int p = columnStart[j] + 1; p < filled; ++p)
+      {
+        const int row = rows[p];
+        (row < sharedStart ? work[row] : shared[row - sharedStart]).noalias() -=
+          ConstBlock(values + 4 * p) * y;
+      }
+      d.noalias() -= y.transpose() * y;
+      const int p = fill[j]++;
+      rows[p] = k;
+      Block(values + 4 * p) = y.transpose();
+    }
+    Block{ updates } = d;
+    updates += 4;
+    for (int q = sharedPatternStart[k - sharedStart]; q < sharedPatternStart[k - sharedStart + 1]; ++q)
+    {
+      Eigen::Matrix2d& update = shared[sharedPatternBlocks[q] - sharedStart];
+      Block{ updates } = update;
+      updates += 4;
+      update.setZero();
+    }
+  }
+}
+
+void BlockCholesky::factorizeSharedRows(std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots)
+{
+  const int sharedStart = partEnd[1];
+  Eigen::Matrix2d* const work = x.data();
+  int* const fill = next.data();
+  const int* const columnStart = factorStart.data();
+  int* const rows = factorRow.data();
+  double* const values = factorValues.data();
+  const double* updates[2] = { sharedRowUpdates[0].data(), sharedRowUpdates[1].data() };
+  for (int k = sharedStart; k < blockCount; ++k)
+  {
+    for (int p = matrixStart[k]; p < matrixStart[k + 1]; ++p)
+    {
+      if (matrixRow[p] >= sharedStart)
+      {
+        work[matrixRow[p]] = ConstBlock(matrixValues.data() + 4 * p);
+      }
+    }
+    // What the parts' columns took off the row (factorizeSharedRowsInPart).
+    Eigen::Matrix2d d = work[k] + ConstBlock(updates[0]) + ConstBlock(updates[1]);
+    work[k].setZero();
+    updates[0] += 4;
+    updates[1] += 4;
+    const int first = sharedPatternStart[k - sharedStart], last = sharedPatternStart[k - sharedStart + 1];
+    for (int q = first; q < last; ++q)
+    {
+      work[sharedPatternBlocks[q]] += ConstBlock(updates[0]) + ConstBlock(updates[1]);
+      updates[0] += 4;
+      updates[1] += 4;
+    }
+    // The shared blocks of the pattern, ascending: a topological order.
+    for (int q = first; q < last; ++q)
+    {
+      const int j = sharedPatternBlocks[q];
+      const ConstBlock diagonal(values + 4 * columnStart[j]);
+      Eigen::Matrix2d y;
+      y.row(0) = work[j].row(0) / diagonal(0, 0);
+      y.row(1) = (work[j].row(1) - diagonal(1, 0) * y.row(0)) / diagonal(1, 1);
+      work[j].setZero();
+      const int filled = fill[j];
+      for (int p = columnStart[j] + 1; p < filled; ++p)
+      {
+        work[rows[p]].noalias() -= ConstBlock(values + 4 * p) * y;
+      }
+      d.noalias() -= y.transpose() * y;
+      const int p = fill[j]++;
+      rows[p] = k;
+      Block(values + 4 * p) = y.transpose();
+    }
+    if (!appendDiagonal(k, d, fill, rows, values, pivots))
+    {
+      return;
+    }
   }
 }
 
@@ -406,18 +565,28 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
   Pivots parts[2], shared;
   if (helper)
   {
-    helper->runBoth([&] { factorizeRows(0, partEnd[0], x, next, parts[0]); },
-      [&] { factorizeRows(partEnd[0], partEnd[1], x, next, parts[1]); });
+    // Each part's rows, then its columns' share of the shared rows; the rest of those after.
+    const auto factorizePart = [&](int part) {
+      factorizeRows(part == 0 ? 0 : partEnd[0], partEnd[part], x, next, parts[part]);
+      if (parts[part].positive)
+      {
+        factorizeSharedRowsInPart(part, x, next);
+      }
+    };
+    helper->runBoth([&] { factorizePart(0); }, [&] { factorizePart(1); });
+    if (parts[0].positive && parts[1].positive)
+    {
+      factorizeSharedRows(x, next, shared);
+    }
   }
   else
   {
-    factorizeRows(0, partEnd[1], x, next, parts[0]);
+    factorizeRows(0, blockCount, x, next, parts[0]);
   }
   if (!parts[0].positive || !parts[1].positive)
   {
     return false;
   }
-  factorizeRows(partEnd[1], blockCount, x, next, shared);
   const double smallest = std::min({ parts[0].smallest, parts[1].smallest, shared.smallest });
   const double largest = std::max({ parts[0].largest, parts[1].largest, shared.largest });
   return shared.positive && (blockCount == 0 || smallest > smallestPivotRatio * largest);

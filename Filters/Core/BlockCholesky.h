@@ -79,6 +79,15 @@ private:
   /// with x a zero work block per block and next the fill position of each column.
   void factorizeRows(
     int begin, int end, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots);
+  /// On two threads, after part's rows: the shared rows' blocks in part's columns, and what
+  /// they take off the shared blocks of their rows (into sharedRowUpdates[part]).
+  void factorizeSharedRowsInPart(int part, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next);
+  /// On two threads, after both parts: the rest of the shared rows.
+  void factorizeSharedRows(std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots);
+  /// Factorizes what is left, d, of row k's diagonal block and appends it to L (fill, rows and
+  /// values as in factorizeRows); false when d is not positive definite.
+  bool appendDiagonal(
+    int k, const Eigen::Matrix2d& d, int* fill, int* rows, double* values, Pivots& pivots) const;
   void analysePattern(const Eigen::SparseMatrix<double>& lower);
   /// Splits the elimination tree for two threads and renumbers the blocks (slotOfUnknown,
   /// slotUsed) to match, setting partEnd; false, with nothing changed, when no split gains
@@ -114,6 +123,12 @@ private:
   /// For each block column of the parts, its first block in a shared row (its column's end
   /// if none).
   std::vector<int> firstSharedEntry;
+  /// For each shared row (from partEnd[1]), its shared blocks left of the diagonal, ascending:
+  /// sharedPatternBlocks[sharedPatternStart[k - partEnd[1]] ..).
+  std::vector<int> sharedPatternStart, sharedPatternBlocks;
+  /// For each part, what its columns take off the shared rows: per shared row, its diagonal
+  /// block, then its shared pattern's blocks, 4 values each.
+  std::array<std::vector<double>, 2> sharedRowUpdates;
 };
 } // namespace strainmorph
 
