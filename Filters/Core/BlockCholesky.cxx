@@ -13,6 +13,30 @@ namespace
 {
 using Block = Eigen::Map<Eigen::Matrix2d>;
 using ConstBlock = Eigen::Map<const Eigen::Matrix2d>;
+/// One block of row k of L in the up-looking factorization: y = L(k, j)^T from what is left of
+/// x_j (work[j], zeroed after), subtract(row, L(row, j) y) for the blocks of column j above row
+/// k, y^T y taken off d (the row's diagonal block), L(k, j) = y^T appended to column j (fill[j]
+/// its next position; columnStart, rows and values as L's).
+template <class Subtract>
+inline void eliminateBlock(int j, int k, Eigen::Matrix2d* work, Eigen::Matrix2d& d, int* fill,
+  const int* columnStart, int* rows, double* values, Subtract subtract)
+{
+  const ConstBlock diagonal(values + 4 * columnStart[j]);
+  Eigen::Matrix2d y;
+  y.row(0) = work[j].row(0) / diagonal(0, 0);
+  y.row(1) = (work[j].row(1) - diagonal(1, 0) * y.row(0)) / diagonal(1, 1);
+  work[j].setZero();
+  const int filled = fill[j];
+  for (int p = columnStart[j] + 1; p < filled; ++p)
+  {
+    subtract(rows[p], ConstBlock(values + 4 * p) * y);
+  }
+  d.noalias() -= y.transpose() * y;
+  const int p = fill[j]++;
+  rows[p] = k;
+  Block(values + 4 * p) = y.transpose();
+}
+
 /// The shared blocks may cost at most this fraction of a solve.
 constexpr double sharedLimit = 0.3;
 /// Two threads are used when the larger part and the shared blocks cost at most this fraction
@@ -347,21 +371,8 @@ void BlockCholesky::factorizeRows(
     work[k].setZero();
     for (int t = rowPattern(k, stack); t < blockCount; ++t)
     {
-      const int j = stack[t];
-      const ConstBlock diagonal(values + 4 * columnStart[j]);
-      Eigen::Matrix2d y;
-      y.row(0) = work[j].row(0) / diagonal(0, 0);
-      y.row(1) = (work[j].row(1) - diagonal(1, 0) * y.row(0)) / diagonal(1, 1);
-      work[j].setZero();
-      const int filled = fill[j];
-      for (int p = columnStart[j] + 1; p < filled; ++p)
-      {
-        work[rows[p]].noalias() -= ConstBlock(values + 4 * p) * y;
-      }
-      d.noalias() -= y.transpose() * y;
-      const int p = fill[j]++;
-      rows[p] = k;
-      Block(values + 4 * p) = y.transpose();
+      eliminateBlock(stack[t], k, work, d, fill, columnStart, rows, values,
+        [work](int row, const Eigen::Matrix2d& product) { work[row] -= product; });
     }
     if (!appendDiagonal(k, d, fill, rows, values, pivots))
     {
@@ -436,25 +447,13 @@ void BlockCholesky::factorizeSharedRowsInPart(
       }
     }
     Eigen::Matrix2d d = Eigen::Matrix2d::Zero();
+    Eigen::Matrix2d* const sharedWork = shared.data() - sharedStart;
     for (int t = top; t < blockCount; ++t)
     {
-      const int j = stack[t];
-      const ConstBlock diagonal(values + 4 * columnStart[j]);
-      Eigen::Matrix2d y;
-      y.row(0) = work[j].row(0) / diagonal(0, 0);
-      y.row(1) = (work[j].row(1) - diagonal(1, 0) * y.row(0)) / diagonal(1, 1);
-      work[j].setZero();
-      const int filled = fill[j];
-      for (int p = columnStart[j] + 1; p < filled; ++p)
-      {
-        const int row = rows[p];
-        (row < sharedStart ? work[row] : shared[row - sharedStart]).noalias() -=
-          ConstBlock(values + 4 * p) * y;
-      }
-      d.noalias() -= y.transpose() * y;
-      const int p = fill[j]++;
-      rows[p] = k;
-      Block(values + 4 * p) = y.transpose();
+      eliminateBlock(stack[t], k, work, d, fill, columnStart, rows, values,
+        [work, sharedWork, sharedStart](int row, const Eigen::Matrix2d& product) {
+          (row < sharedStart ? work[row] : sharedWork[row]) -= product;
+        });
     }
     Block{ updates } = d;
     updates += 4;
@@ -501,21 +500,8 @@ void BlockCholesky::factorizeSharedRows(std::vector<Eigen::Matrix2d>& x, std::ve
     // The shared blocks of the pattern, ascending: a topological order.
     for (int q = first; q < last; ++q)
     {
-      const int j = sharedPatternBlocks[q];
-      const ConstBlock diagonal(values + 4 * columnStart[j]);
-      Eigen::Matrix2d y;
-      y.row(0) = work[j].row(0) / diagonal(0, 0);
-      y.row(1) = (work[j].row(1) - diagonal(1, 0) * y.row(0)) / diagonal(1, 1);
-      work[j].setZero();
-      const int filled = fill[j];
-      for (int p = columnStart[j] + 1; p < filled; ++p)
-      {
-        work[rows[p]].noalias() -= ConstBlock(values + 4 * p) * y;
-      }
-      d.noalias() -= y.transpose() * y;
-      const int p = fill[j]++;
-      rows[p] = k;
-      Block(values + 4 * p) = y.transpose();
+      eliminateBlock(sharedPatternBlocks[q], k, work, d, fill, columnStart, rows, values,
+        [work](int row, const Eigen::Matrix2d& product) { work[row] -= product; });
     }
     if (!appendDiagonal(k, d, fill, rows, values, pivots))
     {

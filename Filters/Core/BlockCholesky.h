@@ -14,7 +14,8 @@
  * solve cost plus the shared blocks above them (the subtrees' ancestors); the blocks are
  * renumbered in that order (each set, then the shared blocks: a topological order of the
  * same tree, so the factor's fill is the same), each set is factorized and solved on its own
- * thread, and the shared blocks after (forwards) or before (backwards) them.
+ * thread, and the shared blocks after (forwards) or before (backwards) them. Each thread also
+ * factorizes its set's columns of the shared rows, so that only the shared columns remain.
  */
 #ifndef strainmorph_BlockCholesky_h
 #define strainmorph_BlockCholesky_h
@@ -75,6 +76,14 @@ private:
   };
 
   void analyse(const Eigen::SparseMatrix<double>& lower);
+  void analysePattern(const Eigen::SparseMatrix<double>& lower);
+  /// Splits the elimination tree for two threads and renumbers the blocks (slotOfUnknown,
+  /// slotUsed) to match, setting partEnd; false, with nothing changed, when no split gains
+  /// enough (the constants in BlockCholesky.cxx).
+  bool renumberForTwoThreads();
+  /// Pushes the blocks of row k of L (block columns j < k), in topological order, onto
+  /// stack[top ..), and returns top.
+  int rowPattern(int k, std::vector<int>& stack);
   /// Rows [begin, end) of L (all their blocks below in the elimination tree already done),
   /// with x a zero work block per block and next the fill position of each column.
   void factorizeRows(
@@ -88,14 +97,6 @@ private:
   /// values as in factorizeRows); false when d is not positive definite.
   bool appendDiagonal(
     int k, const Eigen::Matrix2d& d, int* fill, int* rows, double* values, Pivots& pivots) const;
-  void analysePattern(const Eigen::SparseMatrix<double>& lower);
-  /// Splits the elimination tree for two threads and renumbers the blocks (slotOfUnknown,
-  /// slotUsed) to match, setting partEnd; false, with nothing changed, when no split gains
-  /// enough (the constants in BlockCholesky.cxx).
-  bool renumberForTwoThreads();
-  /// Pushes the blocks of row k of L (block columns j < k), in topological order, onto
-  /// stack[top ..), and returns top.
-  int rowPattern(int k, std::vector<int>& stack);
 
   std::vector<int> slotOfUnknown;
   int blockCount = 0;

@@ -23,7 +23,7 @@ public:
   HelperThread& operator=(const HelperThread&) = delete;
 
   /// Runs here on this thread and there on the helper at once, and returns when both are done.
-  /// Neither may throw.
+  /// Neither may throw; one caller at a time.
   void runBoth(const std::function<void()>& here, const std::function<void()>& there);
 
 private:
