@@ -22,10 +22,10 @@ constexpr int maximumBisections = 6;
 /// 31 and 301 frames at 1k and 10k vertices.
 constexpr double blockStartSubstepCost = 3.0;
 /// Steps per thread below which two threads serve each factorization rather than a
-/// time-parallel block each (bent bar at 10k vertices on 2 threads: 31 frames 0.48 against
-/// 0.52 s, 61 frames 0.70 against 0.76 s, 101 frames 0.96 against 0.87 s; 100k vertices and
-/// 31 frames 11.5 against 14.3 s, sequentially 0.58, 1.00, 1.24 and 15.6 s).
-constexpr int timeParallelStepsPerThread = 40;
+/// time-parallel block each (bent bar at 10k vertices on 2 threads, fastest of 2-3: 61 frames
+/// 0.63 against 0.87 s, 101 frames 0.89 against 1.11 s, 151 frames 1.22-1.29 against 1.28 s,
+/// 301 frames 2.56 against 1.83 s; sequentially 1.67 s with 151 frames, 3.05 s with 301).
+constexpr int timeParallelStepsPerThread = 70;
 /// No frame may shrink a cell's corner below this fraction of its smaller endpoint one.
 constexpr double minimumCornerAreaFraction = 1e-4;
 /// Corners below this many times that minimum (a tenth of the smaller endpoint corner) feel the

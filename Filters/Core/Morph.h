@@ -63,7 +63,7 @@ struct MorphOptions
   int blockStartStep = 0;
   /// Threads that solve the steps; 0 = one per core. With more than one, on meshes of at least
   /// BlockCholesky::twoThreadBlocks vertices (and below the supernodal threshold) with fewer
-  /// than 40 steps per thread, each factorization and its solves take two threads (split along
+  /// than 70 steps per thread, each factorization and its solves take two threads (split along
   /// the elimination tree; the steps are solved in order, agreeing with a sequential run to
   /// rounding). Otherwise, and with the threads left, the first request for a step not yet
   /// solved solves all steps from there to the target, split into contiguous blocks of about

@@ -99,13 +99,13 @@ void applyStep(const Points& V, const Eigen::VectorXd& step, double alpha, const
     }
   }
 }
-} // namespace
 
 /// A fresh factorization for workspace (its dofs set), with a helper thread when threads
 /// allow one and the mesh is large enough for the factorization to use it.
 void attachFactorization(NewtonWorkspace& workspace, int threads)
 {
   const Eigen::Index vertexCount = static_cast<Eigen::Index>(workspace.dofs.reduced.size() / 2);
+  workspace.factorization.reset(); // before the helper it may use
   workspace.helper = threads >= 2 && vertexCount >= BlockCholesky::twoThreadBlocks
     ? std::make_unique<HelperThread>()
     : nullptr;
@@ -113,6 +113,7 @@ void attachFactorization(NewtonWorkspace& workspace, int threads)
     std::make_unique<SparseCholesky>(pairedSlots(workspace.dofs), workspace.helper.get());
   workspace.cellPartition = CellPartition();
 }
+} // namespace
 
 NewtonWorkspace makeNewtonWorkspace(const Cells& cells, Eigen::Index vertexCount,
   const std::vector<int>& fixedDofs, int threads)
