@@ -13,28 +13,38 @@ namespace
 {
 using Block = Eigen::Map<Eigen::Matrix2d>;
 using ConstBlock = Eigen::Map<const Eigen::Matrix2d>;
+/// The factorization's working arrays as plain pointers: with the vectors behind references,
+/// gcc reloads them in the inner loops (1.4 times slower). work: a block per block (x), fill:
+/// each column's next position, and L's columnStart, rows and values.
+struct FactorArrays
+{
+  Eigen::Matrix2d* work;
+  int* fill;
+  const int* columnStart;
+  int* rows;
+  double* values;
+};
+
 /// One block of row k of L in the up-looking factorization: y = L(k, j)^T from what is left of
 /// x_j (work[j], zeroed after), subtract(row, L(row, j) y) for the blocks of column j above row
-/// k, y^T y taken off d (the row's diagonal block), L(k, j) = y^T appended to column j (fill[j]
-/// its next position; columnStart, rows and values as L's).
+/// k, y^T y taken off d (the row's diagonal block), L(k, j) = y^T appended to column j.
 template <class Subtract>
-inline void eliminateBlock(int j, int k, Eigen::Matrix2d* work, Eigen::Matrix2d& d, int* fill,
-  const int* columnStart, int* rows, double* values, Subtract subtract)
+inline void eliminateBlock(int j, int k, const FactorArrays& a, Eigen::Matrix2d& d, Subtract subtract)
 {
-  const ConstBlock diagonal(values + 4 * columnStart[j]);
+  const ConstBlock diagonal(a.values + 4 * a.columnStart[j]);
   Eigen::Matrix2d y;
-  y.row(0) = work[j].row(0) / diagonal(0, 0);
-  y.row(1) = (work[j].row(1) - diagonal(1, 0) * y.row(0)) / diagonal(1, 1);
-  work[j].setZero();
-  const int filled = fill[j];
-  for (int p = columnStart[j] + 1; p < filled; ++p)
+  y.row(0) = a.work[j].row(0) / diagonal(0, 0);
+  y.row(1) = (a.work[j].row(1) - diagonal(1, 0) * y.row(0)) / diagonal(1, 1);
+  a.work[j].setZero();
+  const int filled = a.fill[j];
+  for (int p = a.columnStart[j] + 1; p < filled; ++p)
   {
-    subtract(rows[p], ConstBlock(values + 4 * p) * y);
+    subtract(a.rows[p], ConstBlock(a.values + 4 * p) * y);
   }
   d.noalias() -= y.transpose() * y;
-  const int p = fill[j]++;
-  rows[p] = k;
-  Block(values + 4 * p) = y.transpose();
+  const int p = a.fill[j]++;
+  a.rows[p] = k;
+  Block(a.values + 4 * p) = y.transpose();
 }
 
 /// The shared blocks may cost at most this fraction of a solve.
@@ -353,13 +363,8 @@ int BlockCholesky::rowPattern(int k, std::vector<int>& stack)
 void BlockCholesky::factorizeRows(
   int begin, int end, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots)
 {
-  // Plain pointers: with the vectors behind references, gcc reloads them in the inner loop
-  // (1.4 times slower).
-  Eigen::Matrix2d* const work = x.data();
-  int* const fill = next.data();
-  const int* const columnStart = factorStart.data();
-  int* const rows = factorRow.data();
-  double* const values = factorValues.data();
+  const FactorArrays a{ x.data(), next.data(), factorStart.data(), factorRow.data(), factorValues.data() };
+  Eigen::Matrix2d* const work = a.work;
   std::vector<int> stack(blockCount);
   for (int k = begin; k < end; ++k)
   {
@@ -371,10 +376,10 @@ void BlockCholesky::factorizeRows(
     work[k].setZero();
     for (int t = rowPattern(k, stack); t < blockCount; ++t)
     {
-      eliminateBlock(stack[t], k, work, d, fill, columnStart, rows, values,
+      eliminateBlock(stack[t], k, a, d,
         [work](int row, const Eigen::Matrix2d& product) { work[row] -= product; });
     }
-    if (!appendDiagonal(k, d, fill, rows, values, pivots))
+    if (!appendDiagonal(k, d, a.fill, a.rows, a.values, pivots))
     {
       return;
     }
@@ -412,14 +417,12 @@ void BlockCholesky::factorizeSharedRowsInPart(
 {
   const int begin = part == 0 ? 0 : partEnd[0], end = partEnd[part];
   const int sharedStart = partEnd[1];
-  Eigen::Matrix2d* const work = x.data();
-  int* const fill = next.data();
-  const int* const columnStart = factorStart.data();
-  int* const rows = factorRow.data();
-  double* const values = factorValues.data();
+  const FactorArrays a{ x.data(), next.data(), factorStart.data(), factorRow.data(), factorValues.data() };
+  Eigen::Matrix2d* const work = a.work;
   // Updates of the shared blocks of the row, then stored by its shared pattern (diagonal
   // block first).
   std::vector<Eigen::Matrix2d> shared(static_cast<size_t>(blockCount - sharedStart), Eigen::Matrix2d::Zero());
+  Eigen::Matrix2d* const sharedWork = shared.data();
   double* updates = sharedRowUpdates[part].data();
   std::vector<int> stack(blockCount);
   for (int k = sharedStart; k < blockCount; ++k)
@@ -447,19 +450,18 @@ void BlockCholesky::factorizeSharedRowsInPart(
       }
     }
     Eigen::Matrix2d d = Eigen::Matrix2d::Zero();
-    Eigen::Matrix2d* const sharedWork = shared.data() - sharedStart;
     for (int t = top; t < blockCount; ++t)
     {
-      eliminateBlock(stack[t], k, work, d, fill, columnStart, rows, values,
+      eliminateBlock(stack[t], k, a, d,
         [work, sharedWork, sharedStart](int row, const Eigen::Matrix2d& product) {
-          (row < sharedStart ? work[row] : sharedWork[row]) -= product;
+          (row < sharedStart ? work[row] : sharedWork[row - sharedStart]) -= product;
         });
     }
     Block{ updates } = d;
     updates += 4;
     for (int q = sharedPatternStart[k - sharedStart]; q < sharedPatternStart[k - sharedStart + 1]; ++q)
     {
-      Eigen::Matrix2d& update = shared[sharedPatternBlocks[q] - sharedStart];
+      Eigen::Matrix2d& update = sharedWork[sharedPatternBlocks[q] - sharedStart];
       Block{ updates } = update;
       updates += 4;
       update.setZero();
@@ -470,11 +472,8 @@ void BlockCholesky::factorizeSharedRowsInPart(
 void BlockCholesky::factorizeSharedRows(std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots)
 {
   const int sharedStart = partEnd[1];
-  Eigen::Matrix2d* const work = x.data();
-  int* const fill = next.data();
-  const int* const columnStart = factorStart.data();
-  int* const rows = factorRow.data();
-  double* const values = factorValues.data();
+  const FactorArrays a{ x.data(), next.data(), factorStart.data(), factorRow.data(), factorValues.data() };
+  Eigen::Matrix2d* const work = a.work;
   const double* updates[2] = { sharedRowUpdates[0].data(), sharedRowUpdates[1].data() };
   for (int k = sharedStart; k < blockCount; ++k)
   {
@@ -500,10 +499,10 @@ void BlockCholesky::factorizeSharedRows(std::vector<Eigen::Matrix2d>& x, std::ve
     // The shared blocks of the pattern, ascending: a topological order.
     for (int q = first; q < last; ++q)
     {
-      eliminateBlock(sharedPatternBlocks[q], k, work, d, fill, columnStart, rows, values,
+      eliminateBlock(sharedPatternBlocks[q], k, a, d,
         [work](int row, const Eigen::Matrix2d& product) { work[row] -= product; });
     }
-    if (!appendDiagonal(k, d, fill, rows, values, pivots))
+    if (!appendDiagonal(k, d, a.fill, a.rows, a.values, pivots))
     {
       return;
     }
