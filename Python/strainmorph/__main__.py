@@ -53,10 +53,11 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--tolerance", type=float, default=1e-6,
                         help="Newton tolerance (on the step, or on the error predicted after it) relative to the bounding-box diagonal (default 1e-6)")
     parser.add_argument("--threads", type=int, default=1,
-                        help="threads that solve the frames, in blocks of time steps (default 1: one "
-                        "after another; 0 = one per core; more than 1 gives frames within the "
-                        "tolerance of the sequential ones, faster for long series of small and "
-                        "medium meshes)")
+                        help="threads that solve the frames (default 1: one after another; 0 = one "
+                        "per core): two on each factorization for meshes of 2,000 vertices or more "
+                        "with fewer than 70 frames per thread (frames as sequentially, to "
+                        "rounding), else in blocks of time steps (frames within the tolerance of "
+                        "the sequential ones)")
     parser.add_argument("--png", metavar="DIR",
                         help="also draw every frame (cells coloured by --color-by, one colour range for "
                         "the whole sequence) and a contact sheet into DIR")
@@ -112,8 +113,10 @@ def main(argv: Optional[List[str]] = None) -> int:
 
         bar = ProgressBar(len(time_steps(alg)), "morph") if not args.quiet else None
         if bar is not None and args.threads != 1:
-            # The first frame solved has all frames solved at once: the bar follows that solve
-            # (every request also reports 0 and 1 around it, which would make the bar jump).
+            # In blocks of time steps, the first frame solved has all frames solved at once: the
+            # bar follows that solve (every request also reports 0 and 1 around it, which would
+            # make the bar jump). On two threads per factorization each request solves one
+            # frame, reporting only 0 and 1.
             def follow_solve(caller, _event) -> None:
                 if 0.0 < caller.GetProgress() < 1.0:
                     bar.update(round(caller.GetProgress() * bar.total), "solving the frames in blocks")
