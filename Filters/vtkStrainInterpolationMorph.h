@@ -127,7 +127,7 @@ public:
 
   ///@{
   /// Threads that solve the frames (default 1; 0 = one per core). With more than one, meshes of
-  /// 2,000 vertices or more with fewer than 70 frames per thread have each factorization and
+  /// 4,000 vertices or more with fewer than 70 frames per thread have each factorization and
   /// its solves split over two threads (frames solved in order, as sequentially). Otherwise,
   /// and with the threads left, the first request for a frame not yet solved solves every
   /// frame from there to the target at once, in contiguous blocks of time steps, each after

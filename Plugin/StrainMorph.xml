@@ -132,7 +132,7 @@
       <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads"
         number_of_elements="1" default_values="1">
         <IntRangeDomain name="range" min="0"/>
-        <Documentation>Threads that solve the frames; 0 = one per core. With more than one, meshes of 2,000 vertices or more with fewer than 70 frames per thread have each factorization and its solves split over two threads (frames solved in order, as sequentially). Otherwise, and with the threads left, the first frame requested that is not yet solved has every frame from there to the target solved at once, in contiguous blocks of time steps (each after the first started straight from the source, as a time-parallel block): the frames agree with a sequential run to the tolerance, and each block needs memory for a factorization of its own.</Documentation>
+        <Documentation>Threads that solve the frames; 0 = one per core. With more than one, meshes of 4,000 vertices or more with fewer than 70 frames per thread have each factorization and its solves split over two threads (frames solved in order, as sequentially). Otherwise, and with the threads left, the first frame requested that is not yet solved has every frame from there to the target solved at once, in contiguous blocks of time steps (each after the first started straight from the source, as a time-parallel block): the frames agree with a sequential run to the tolerance, and each block needs memory for a factorization of its own.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="TimestepValues" information_only="1" repeatable="1">
         <TimeStepsInformationHelper/>

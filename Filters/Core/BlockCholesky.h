@@ -46,8 +46,9 @@ public:
   BlockCholesky& operator=(const BlockCholesky&) = delete;
 
   /// The fewest blocks worth two threads: below, a solve takes tens of microseconds, and
-  /// waking the helper thread is a good part of that.
-  static constexpr int twoThreadBlocks = 2000;
+  /// waking the helper thread is a good part of that (the bent bar with 31 frames on two
+  /// threads against one: 1.0 at 2.6k vertices, 1.08 at 3.8k, 1.37 at 5k).
+  static constexpr int twoThreadBlocks = 4000;
 
   /// Factorizes the symmetric matrix whose lower triangle is lower (n by n, n the size of
   /// slotOfUnknown, compressed). The block pattern is analysed on the first call; later calls

@@ -54,7 +54,7 @@ def _parser() -> argparse.ArgumentParser:
                         help="Newton tolerance (on the step, or on the error predicted after it) relative to the bounding-box diagonal (default 1e-6)")
     parser.add_argument("--threads", type=int, default=1,
                         help="threads that solve the frames (default 1: one after another; 0 = one "
-                        "per core): two on each factorization for meshes of 2,000 vertices or more "
+                        "per core): two on each factorization for meshes of 4,000 vertices or more "
                         "with fewer than 70 frames per thread (frames as sequentially, to "
                         "rounding), else in blocks of time steps (frames within the tolerance of "
                         "the sequential ones)")

@@ -332,8 +332,8 @@ TEST_CASE("blocks started without the steps before them, alone or on threads, ag
 TEST_CASE("two threads on each factorization solve the steps in order, as sequentially",
   "[morph][block]")
 {
-  // 2,106 vertices, few steps: each factorization takes the two threads.
-  const MeshPair pair = bentBar(80, 25, CellKind::Triangles);
+  // 4,141 vertices, few steps: each factorization takes the two threads.
+  const MeshPair pair = bentBar(100, 40, CellKind::Triangles);
   MorphOptions options;
   options.numberOfTimeSteps = 11;
   Morph sequential = makeMorph(pair, options);

@@ -221,7 +221,7 @@ TEST_CASE("on two threads, the 2 x 2 block factorization solves as on one", "[ch
   // The x and y of each vertex of an n by n grid, coupled to each other and to the 8
   // neighbours: vertices in a fill-reducing order split along the elimination tree; in the
   // grid's own order the tree is a path, which does not split.
-  for (const int n : { 20, 50, 71 })
+  for (const int n : { 20, 64, 90 })
   {
     const int vertices = n * n;
     std::vector<Eigen::Triplet<double>> entries, graph;
