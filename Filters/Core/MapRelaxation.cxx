@@ -1,6 +1,5 @@
 #include "MapRelaxation.h"
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SparseCholesky>
 
@@ -85,12 +84,24 @@ double density(const Eigen::Vector4d& j, Eigen::Vector4d* gradient, Eigen::Matri
     Eigen::Matrix4d determinantHessian = Eigen::Matrix4d::Zero();
     determinantHessian(0, 3) = determinantHessian(3, 0) = 1.0;
     determinantHessian(1, 2) = determinantHessian(2, 1) = -1.0;
-    const Eigen::Matrix4d H = 2.0 * (1.0 + 1.0 / (d * d)) * Eigen::Matrix4d::Identity() -
+    *hessian = 2.0 * (1.0 + 1.0 / (d * d)) * Eigen::Matrix4d::Identity() -
       4.0 / (d * d * d) * (j * g.transpose() + g * j.transpose()) +
       6.0 * n / (d * d * d * d) * g * g.transpose() - 2.0 * n / (d * d * d) * determinantHessian;
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(H);
-    *hessian = eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() *
-      eigen.eigenvectors().transpose();
+    // Made positive semi-definite in closed form (Smith, De Goes and Kim, "Analytic
+    // Eigensystems for Isotropic Distortion Energies", 2019): of the density's four modes,
+    // J = U diag(s1, s2) V^T, only the twist U [0 -1; 1 0] V^T = R90 Q (Q the rotation of J's
+    // polar decomposition) can have a negative eigenvalue, 2 - 2 (s1^2 - s1 s2 + s2^2) /
+    // (s1 s2)^3; the scalings' are 2 + 6 / s^4, the flip's 2 + 2 (s1^2 + s1 s2 + s2^2) /
+    // (s1 s2)^3.
+    const double twistEigenvalue = 2.0 - 2.0 * (n - d) / (d * d * d);
+    if (twistEigenvalue < 0.0)
+    {
+      const double angle = std::atan2(j(2) - j(1), j(0) + j(3));
+      const Eigen::Vector4d twist =
+        Eigen::Vector4d(-std::sin(angle), -std::cos(angle), std::cos(angle), -std::sin(angle)) /
+        std::sqrt(2.0);
+      *hessian -= twistEigenvalue * twist * twist.transpose();
+    }
   }
   return value;
 }

@@ -3,7 +3,7 @@
  * @brief Moves one mesh's vertices so that the piecewise-linear map from another mesh of the same
  * connectivity is as close to a similarity as it can be: the symmetric Dirichlet energy
  * (Smith & Schaefer 2015), minimized by Newton steps with each triangle's Hessian made positive
- * semi-definite and a line search that keeps every triangle above a minimum area.
+ * semi-definite (in closed form) and a line search that keeps every triangle above a minimum area.
  *
  * With reference positions R and moving positions V (V scaled to R's total area), each triangle
  * t contributes area_R(t) (|J|^2 + |J^-1|^2), J being the triangle's affine map from R to V:
