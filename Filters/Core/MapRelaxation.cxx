@@ -64,48 +64,6 @@ Eigen::Matrix<double, 6, 1> cornerCoordinates(const Points& V, const Eigen::Vect
   return x;
 }
 
-/// The energy density |J|^2 (1 + det(J)^-2) at j = vec(J), infinite when J folds; with gradient
-/// and (made positive semi-definite) Hessian in j when asked.
-double density(const Eigen::Vector4d& j, Eigen::Vector4d* gradient, Eigen::Matrix4d* hessian)
-{
-  const double d = j(0) * j(3) - j(1) * j(2);
-  const double n = j.squaredNorm();
-  const double value = symmetricDirichletDensity(n, d);
-  if (gradient && !std::isfinite(value))
-  {
-    // No derivatives where J folds; the callers never ask there (every step keeps the areas).
-    gradient->setZero();
-    hessian->setZero();
-  }
-  else if (gradient)
-  {
-    const Eigen::Vector4d g(j(3), -j(2), -j(1), j(0)); // d det / d j
-    *gradient = 2.0 * (1.0 + 1.0 / (d * d)) * j - 2.0 * n / (d * d * d) * g;
-    Eigen::Matrix4d determinantHessian = Eigen::Matrix4d::Zero();
-    determinantHessian(0, 3) = determinantHessian(3, 0) = 1.0;
-    determinantHessian(1, 2) = determinantHessian(2, 1) = -1.0;
-    *hessian = 2.0 * (1.0 + 1.0 / (d * d)) * Eigen::Matrix4d::Identity() -
-      4.0 / (d * d * d) * (j * g.transpose() + g * j.transpose()) +
-      6.0 * n / (d * d * d * d) * g * g.transpose() - 2.0 * n / (d * d * d) * determinantHessian;
-    // Made positive semi-definite in closed form (Smith, De Goes and Kim, "Analytic
-    // Eigensystems for Isotropic Distortion Energies", 2019): of the density's four modes,
-    // J = U diag(s1, s2) V^T, only the twist U [0 -1; 1 0] V^T = R90 Q (Q the rotation of J's
-    // polar decomposition) can have a negative eigenvalue, 2 - 2 (s1^2 - s1 s2 + s2^2) /
-    // (s1 s2)^3; the scalings' are 2 + 6 / s^4, the flip's 2 + 2 (s1^2 + s1 s2 + s2^2) /
-    // (s1 s2)^3.
-    const double twistEigenvalue = 2.0 - 2.0 * (n - d) / (d * d * d);
-    if (twistEigenvalue < 0.0)
-    {
-      const double angle = std::atan2(j(2) - j(1), j(0) + j(3));
-      const Eigen::Vector4d twist =
-        Eigen::Vector4d(-std::sin(angle), -std::cos(angle), std::cos(angle), -std::sin(angle)) /
-        std::sqrt(2.0);
-      *hessian -= twistEigenvalue * twist * twist.transpose();
-    }
-  }
-  return value;
-}
-
 double totalEnergy(const std::vector<Element>& elements, const Points& V,
   const std::vector<Eigen::Vector3i>& triangles, double minimumArea)
 {
@@ -117,7 +75,8 @@ double totalEnergy(const std::vector<Element>& elements, const Points& V,
       return std::numeric_limits<double>::infinity();
     }
     sum += elements[t].area *
-      density(elements[t].jacobian * cornerCoordinates(V, triangles[t]), nullptr, nullptr);
+      symmetricDirichletTerms(
+        elements[t].jacobian * cornerCoordinates(V, triangles[t]), nullptr, nullptr);
   }
   return sum;
 }
@@ -161,6 +120,47 @@ double stepToMinimumArea(const Points& V, const Points& dV, const std::vector<Ei
   return largest;
 }
 } // namespace
+
+double symmetricDirichletTerms(
+  const Eigen::Vector4d& j, Eigen::Vector4d* gradient, Eigen::Matrix4d* hessian)
+{
+  const double d = j(0) * j(3) - j(1) * j(2);
+  const double n = j.squaredNorm();
+  const double value = symmetricDirichletDensity(n, d);
+  if (gradient && !std::isfinite(value))
+  {
+    // No derivatives where J folds; the callers never ask there (every step keeps the areas).
+    gradient->setZero();
+    hessian->setZero();
+  }
+  else if (gradient)
+  {
+    const Eigen::Vector4d g(j(3), -j(2), -j(1), j(0)); // d det / d j
+    *gradient = 2.0 * (1.0 + 1.0 / (d * d)) * j - 2.0 * n / (d * d * d) * g;
+    Eigen::Matrix4d determinantHessian = Eigen::Matrix4d::Zero();
+    determinantHessian(0, 3) = determinantHessian(3, 0) = 1.0;
+    determinantHessian(1, 2) = determinantHessian(2, 1) = -1.0;
+    *hessian = 2.0 * (1.0 + 1.0 / (d * d)) * Eigen::Matrix4d::Identity() -
+      4.0 / (d * d * d) * (j * g.transpose() + g * j.transpose()) +
+      6.0 * n / (d * d * d * d) * g * g.transpose() - 2.0 * n / (d * d * d) * determinantHessian;
+    // Made positive semi-definite in closed form (Smith, De Goes and Kim, "Analytic
+    // Eigensystems for Isotropic Distortion Energies", 2019): of the density's four modes,
+    // J = U diag(s1, s2) V^T, only the twist U [0 -1; 1 0] V^T = R90 Q (Q the rotation of J's
+    // polar decomposition) can have a negative eigenvalue, 2 - 2 (s1^2 - s1 s2 + s2^2) /
+    // (s1 s2)^3; the scalings' are 2 + 6 / s^4, the flip's 2 + 2 (s1^2 + s1 s2 + s2^2) /
+    // (s1 s2)^3.
+    const double twistEigenvalue = 2.0 - 2.0 * (n - d) / (d * d * d);
+    if (twistEigenvalue < 0.0)
+    {
+      const double angle = std::atan2(j(2) - j(1), j(0) + j(3));
+      const Eigen::Vector4d twist =
+        Eigen::Vector4d(-std::sin(angle), -std::cos(angle), std::cos(angle), -std::sin(angle)) /
+        std::sqrt(2.0);
+      *hessian -= twistEigenvalue * twist * twist.transpose();
+    }
+  }
+  return value;
+}
 
 MapRelaxationResult relaxMap(const Points& R, Points& V, const std::vector<Eigen::Vector3i>& triangles,
   const std::vector<char>& pinned, const std::vector<Eigen::Vector2d>& slideDirection,
@@ -216,7 +216,7 @@ MapRelaxationResult relaxMap(const Points& R, Points& V, const std::vector<Eigen
       const Element& e = elements[t];
       Eigen::Vector4d g;
       Eigen::Matrix4d H;
-      density(e.jacobian * cornerCoordinates(X, triangles[t]), &g, &H);
+      symmetricDirichletTerms(e.jacobian * cornerCoordinates(X, triangles[t]), &g, &H);
       const Eigen::Matrix<double, 6, 1> localGradient = e.area * e.jacobian.transpose() * g;
       const Eigen::Matrix<double, 6, 6> localHessian = e.area * e.jacobian.transpose() * H * e.jacobian;
       for (int a = 0; a < 3; ++a)

@@ -45,6 +45,12 @@ inline double symmetricDirichletDensity(double squaredNorm, double determinant)
                            : std::numeric_limits<double>::infinity();
 }
 
+/// The density at j = vec(J) = (J00, J01, J10, J11), infinite when J folds; with its gradient in
+/// j and its Hessian made positive semi-definite (the nearest such matrix: negative
+/// eigenvalues clamped to 0) when asked, both zero where J folds.
+double symmetricDirichletTerms(
+  const Eigen::Vector4d& j, Eigen::Vector4d* gradient, Eigen::Matrix4d* hessian);
+
 /// Relaxes V (#V by 2, every triangle counter-clockwise with area above minimumArea) against the
 /// reference R (#V by 2, every triangle counter-clockwise) over triangles (counter-clockwise
 /// vertex ids). Vertices not pinned move freely; a pinned vertex with a non-zero slideDirection

@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -163,4 +164,65 @@ TEST_CASE("relaxing a strongly bent mesh lowers its energy and keeps every trian
     CHECK(result.energy >= 1.0);
     CHECK(smallestTriangleArea(V, triangles) > minimumArea);
   }
+}
+
+TEST_CASE("the density's gradient matches differences and its Hessian is the nearest positive "
+          "semi-definite one", "[maprelaxation]")
+{
+  std::mt19937 random(17);
+  std::uniform_real_distribution<double> entry(-2.0, 2.0);
+  int twisted = 0;
+  for (int sample = 0; sample < 2000; ++sample)
+  {
+    const double scale = std::pow(10.0, static_cast<double>(sample % 5) - 2.0);
+    const Eigen::Vector4d j = scale * Eigen::Vector4d(entry(random), entry(random), entry(random), entry(random));
+    const double determinant = j(0) * j(3) - j(1) * j(2);
+    // Differences are accurate only away from a fold (1/det^2 varies fast there).
+    if (!(determinant > 0.05 * j.squaredNorm()))
+    {
+      // Folded or nearly so: infinite, with zero derivatives, when folded.
+      if (!(determinant > 0.0))
+      {
+        Eigen::Vector4d gradient;
+        Eigen::Matrix4d hessian;
+        CHECK(std::isinf(symmetricDirichletTerms(j, &gradient, &hessian)));
+        CHECK(gradient.isZero());
+        CHECK(hessian.isZero());
+      }
+      continue;
+    }
+    INFO("J = " << j.transpose());
+    Eigen::Vector4d gradient;
+    Eigen::Matrix4d hessian;
+    const double value = symmetricDirichletTerms(j, &gradient, &hessian);
+    CHECK(value == Approx(j.squaredNorm() * (1.0 + 1.0 / (determinant * determinant))));
+    // Central differences: of the value for the gradient, of the gradient for the Hessian.
+    const double h = 1e-6 * std::sqrt(j.squaredNorm());
+    Eigen::Vector4d differenceGradient;
+    Eigen::Matrix4d differenceHessian;
+    for (int k = 0; k < 4; ++k)
+    {
+      const Eigen::Vector4d step = h * Eigen::Vector4d::Unit(k);
+      Eigen::Vector4d plus, minus;
+      Eigen::Matrix4d unused;
+      differenceGradient(k) = (symmetricDirichletTerms(j + step, nullptr, nullptr) -
+                                symmetricDirichletTerms(j - step, nullptr, nullptr)) / (2.0 * h);
+      symmetricDirichletTerms(j + step, &plus, &unused);
+      symmetricDirichletTerms(j - step, &minus, &unused);
+      differenceHessian.col(k) = (plus - minus) / (2.0 * h);
+    }
+    CHECK((gradient - differenceGradient).norm() <= 1e-6 * gradient.norm() + 1e-9 * value / h);
+    // The nearest positive semi-definite matrix to the (symmetrized) exact Hessian.
+    const Eigen::Matrix4d exact = 0.5 * (differenceHessian + differenceHessian.transpose());
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(exact);
+    twisted += eigen.eigenvalues().minCoeff() < 0.0 ? 1 : 0;
+    const Eigen::Matrix4d nearest = eigen.eigenvectors() *
+      eigen.eigenvalues().cwiseMax(0.0).asDiagonal() * eigen.eigenvectors().transpose();
+    CHECK((hessian - nearest).norm() <= 1e-5 * nearest.norm());
+    CHECK(Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d>(hessian).eigenvalues().minCoeff() >=
+      -1e-12 * hessian.norm());
+  }
+  // Both kinds were met: exact Hessians indefinite and already positive semi-definite.
+  CHECK(twisted > 50);
+  CHECK(twisted < 1000);
 }
