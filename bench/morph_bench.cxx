@@ -203,7 +203,10 @@ void run(int nx, int ny, int frames)
       std::max(largestDifference, (threaded.steps[k]->local - morph.steps[k]->local).norm());
   }
   const int threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const std::vector<int> blocks = balancedBlockStarts(1, frames - 1, threads, false);
+  // Each block of steps takes a factorization's threads (one block when two serve each).
+  const int factorizationThreads = threaded.workspace.factorization->threads();
+  const std::vector<int> blocks =
+    balancedBlockStarts(1, frames - 1, std::max(1, threads / factorizationThreads), false);
   std::string blockList;
   for (const int b : blocks)
   {
@@ -232,7 +235,7 @@ void run(int nx, int ny, int frames)
     perVertexKilobytes);
   std::printf("           %d threads (blocks from steps %s; %d per factorization): %.4g s, "
               "speed-up %.2f, largest distance from the sequential frames %.3g; peak %.1f MB\n",
-    threads, blockList.c_str(), threaded.workspace.factorization->threads(), threadedTotal,
+    threads, blockList.c_str(), factorizationThreads, threadedTotal,
     total / threadedTotal, largestDifference, threadedPeak);
   std::fflush(stdout);
   (void)step;

@@ -129,7 +129,8 @@ double symmetricDirichletTerms(
   const double value = symmetricDirichletDensity(n, d);
   if (gradient && !std::isfinite(value))
   {
-    // No derivatives where J folds; the callers never ask there (every step keeps the areas).
+    // No derivatives where J folds; the relaxation never asks there (every step keeps the
+    // areas).
     gradient->setZero();
     hessian->setZero();
   }
