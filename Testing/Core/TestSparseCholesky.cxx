@@ -299,6 +299,19 @@ TEST_CASE("on two threads, the 2 x 2 block factorization solves as on one", "[ch
       indefinite.coeffRef(2 * v + 1, 2 * v + 1) = -1.0;
       CHECK_FALSE(two.factorize(indefinite, 1e-13));
     }
+    // And, on two threads, one unknown of each part and of the shared blocks for certain.
+    const std::vector<int> parts = two.unknownParts();
+    REQUIRE(parts.empty() == (vertices < BlockCholesky::twoThreadBlocks));
+    for (int part = 0; !parts.empty() && part < 3; ++part)
+    {
+      INFO("grid " << n << ", an unknown of part " << part << " made indefinite");
+      const auto unknown = std::find(parts.begin(), parts.end(), part);
+      REQUIRE(unknown != parts.end());
+      const int i = static_cast<int>(unknown - parts.begin());
+      Eigen::SparseMatrix<double> indefinite = lower;
+      indefinite.coeffRef(i, i) = -1.0;
+      CHECK_FALSE(two.factorize(indefinite, 1e-13));
+    }
     REQUIRE(two.factorize(lower, 1e-13));
     CHECK(relativeResidual(lower, two.solve(b), b) < 1e-12);
   }
