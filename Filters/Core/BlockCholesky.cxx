@@ -574,11 +574,28 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
   }
   const double smallest = std::min({ parts[0].smallest, parts[1].smallest, shared.smallest });
   const double largest = std::max({ parts[0].largest, parts[1].largest, shared.largest });
-  return shared.positive && (blockCount == 0 || smallest > smallestPivotRatio * largest);
+  const bool positiveDefinite = shared.positive && (blockCount == 0 || smallest > smallestPivotRatio * largest);
+  if (positiveDefinite)
+  {
+    singleValues.assign(factorValues.begin(), factorValues.end());
+  }
+  return positiveDefinite;
 }
 
 Eigen::VectorXd BlockCholesky::solve(const Eigen::VectorXd& rhs) const
 {
+  return solveWith(factorValues.data(), rhs);
+}
+
+Eigen::VectorXd BlockCholesky::solveApproximately(const Eigen::VectorXd& rhs) const
+{
+  return solveWith(singleValues.data(), rhs);
+}
+
+template <typename Scalar>
+Eigen::VectorXd BlockCholesky::solveWith(const Scalar* const values, const Eigen::VectorXd& rhs) const
+{
+  using Stored = Eigen::Map<const Eigen::Matrix<Scalar, 2, 2>>;
   Eigen::VectorXd y = Eigen::VectorXd::Zero(2 * blockCount);
   for (size_t i = 0; i < slotOfUnknown.size(); ++i)
   {
@@ -591,12 +608,11 @@ Eigen::VectorXd BlockCholesky::solve(const Eigen::VectorXd& rhs) const
   double* const solution = y.data();
   const int* const columnStart = factorStart.data();
   const int* const rows = factorRow.data();
-  const double* const values = factorValues.data();
   const int* const firstShared = firstSharedEntry.data();
   const auto forwards = [=](int begin, int end, double* sharedUpdates) {
     for (int j = begin; j < end; ++j)
     {
-      const ConstBlock diagonal(values + 4 * columnStart[j]);
+      const Eigen::Matrix2d diagonal = Stored(values + 4 * columnStart[j]).template cast<double>();
       double* const z = solution + 2 * j;
       z[0] /= diagonal(0, 0);
       z[1] = (z[1] - diagonal(1, 0) * z[0]) / diagonal(1, 1);
@@ -604,12 +620,12 @@ Eigen::VectorXd BlockCholesky::solve(const Eigen::VectorXd& rhs) const
       const int own = sharedUpdates ? firstShared[j] : columnStart[j + 1];
       for (int p = columnStart[j] + 1; p < own; ++p)
       {
-        Eigen::Map<Eigen::Vector2d>(solution + 2 * rows[p]).noalias() -= ConstBlock(values + 4 * p) * zj;
+        Eigen::Map<Eigen::Vector2d>(solution + 2 * rows[p]).noalias() -= Stored(values + 4 * p).template cast<double>() * zj;
       }
       for (int p = own; p < columnStart[j + 1]; ++p)
       {
         Eigen::Map<Eigen::Vector2d>(sharedUpdates + 2 * (rows[p] - sharedStart)).noalias() -=
-          ConstBlock(values + 4 * p) * zj;
+          Stored(values + 4 * p).template cast<double>() * zj;
       }
     }
   };
@@ -619,10 +635,10 @@ Eigen::VectorXd BlockCholesky::solve(const Eigen::VectorXd& rhs) const
       Eigen::Vector2d t(solution[2 * j], solution[2 * j + 1]);
       for (int p = columnStart[j] + 1; p < columnStart[j + 1]; ++p)
       {
-        t.noalias() -= ConstBlock(values + 4 * p).transpose() *
+        t.noalias() -= Stored(values + 4 * p).template cast<double>().transpose() *
           Eigen::Map<const Eigen::Vector2d>(solution + 2 * rows[p]);
       }
-      const ConstBlock diagonal(values + 4 * columnStart[j]);
+      const Eigen::Matrix2d diagonal = Stored(values + 4 * columnStart[j]).template cast<double>();
       solution[2 * j + 1] = t(1) / diagonal(1, 1);
       solution[2 * j] = (t(0) - diagonal(1, 0) * solution[2 * j + 1]) / diagonal(0, 0);
     }

@@ -60,6 +60,9 @@ public:
 
   /// The solution x of A x = rhs (n entries) with the last factorization.
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
+  /// The same from the factor rounded to single precision (relative error about 10^-7 times
+  /// the condition number), which halves the memory read: for a preconditioner.
+  Eigen::VectorXd solveApproximately(const Eigen::VectorXd& rhs) const;
 
   /// Whether factorizations and solves run on two threads (known after the first factorize).
   bool usesTwoThreads() const { return helper != nullptr; }
@@ -96,6 +99,9 @@ private:
   void factorizeSharedRows(std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots);
   /// Factorizes what is left, d, of row k's diagonal block and appends it to L (fill, rows and
   /// values as in factorizeRows); false when d is not positive definite.
+  /// solve with L's values (factorValues or singleValues).
+  template <typename Scalar>
+  Eigen::VectorXd solveWith(const Scalar* values, const Eigen::VectorXd& rhs) const;
   bool appendDiagonal(
     int k, const Eigen::Matrix2d& d, int* fill, int* rows, double* values, Pivots& pivots) const;
 
@@ -116,6 +122,8 @@ private:
   /// L by block columns: the diagonal block first, then the blocks below it, rows ascending.
   std::vector<int> factorStart, factorRow;
   std::vector<double> factorValues;
+  /// factorValues rounded to single precision, after each successful factorization.
+  std::vector<float> singleValues;
   /// Marks for rowPattern, and which of the 2 #blocks slots hold unknowns.
   std::vector<int> marks;
   std::vector<char> slotUsed;

@@ -11,7 +11,7 @@ ConjugateGradientResult solveConjugateGradient(const Eigen::SparseMatrix<double>
   ConjugateGradientResult result;
   x.setZero(b.size());
   Eigen::VectorXd r = b;
-  Eigen::VectorXd z = M.solve(r);
+  Eigen::VectorXd z = M.solveApproximately(r);
   Eigen::VectorXd p = z;
   Eigen::VectorXd q(b.size());
   double rz = r.dot(z);
@@ -35,7 +35,7 @@ ConjugateGradientResult solveConjugateGradient(const Eigen::SparseMatrix<double>
     const double alpha = rz / curvature;
     x += alpha * p;
     r -= alpha * q;
-    z = M.solve(r);
+    z = M.solveApproximately(r);
     ++result.iterations;
     result.errorEstimate = z.norm();
     const double norm = x.norm();

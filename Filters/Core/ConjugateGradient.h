@@ -83,8 +83,9 @@ struct ConjugateGradientResult
 };
 
 /// Solves A x = b from x = 0, A symmetric with lower triangle lower (n by n), preconditioned by
-/// the factorization M (of an n by n symmetric positive definite matrix). The error estimate is
-/// the preconditioned residual M^-1 (b - A x), which equals the error when M = A. x (n) receives
+/// the factorization M (of an n by n symmetric positive definite matrix), applied in single
+/// precision (SparseCholesky::solveApproximately). The error estimate is the preconditioned
+/// residual M^-1 (b - A x), which equals the error, to single precision, when M = A. x (n) receives
 /// the last iterate whatever the outcome.
 ConjugateGradientResult solveConjugateGradient(const Eigen::SparseMatrix<double>& lower,
   const SparseCholesky& M, const Eigen::VectorXd& b, const ConjugateGradientOptions& options,

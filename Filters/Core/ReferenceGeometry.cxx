@@ -52,7 +52,13 @@ ReferenceGeometry buildReferenceGeometry(const Points& X, const Cells& cells)
   ReferenceGeometry geometry;
   geometry.cells = cells;
   geometry.firstPoint.reserve(cells.rows() + 1);
-  geometry.points.reserve(cells.rows() * 4);
+  // One point per triangle, four per quad: reserved exactly, as they are kept for the whole morph.
+  Eigen::Index pointCount = 0;
+  for (Eigen::Index c = 0; c < cells.rows(); ++c)
+  {
+    pointCount += cellSize(cells, c) == 3 ? 1 : 4;
+  }
+  geometry.points.reserve(pointCount);
   const double g = 1.0 / std::sqrt(3.0);
   for (Eigen::Index c = 0; c < cells.rows(); ++c)
   {

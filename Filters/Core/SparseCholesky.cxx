@@ -130,6 +130,17 @@ Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& rhs) const
   return implementation->simplicial.solve(rhs);
 }
 
+Eigen::VectorXd SparseCholesky::solveApproximately(const Eigen::VectorXd& rhs) const
+{
+#ifdef STRAINMORPH_HAVE_CHOLMOD
+  if (implementation->supernodal)
+  {
+    return implementation->supernodal->solve(rhs);
+  }
+#endif
+  return implementation->block ? implementation->block->solveApproximately(rhs) : solve(rhs);
+}
+
 const char* SparseCholesky::backend() const
 {
 #ifdef STRAINMORPH_HAVE_CHOLMOD

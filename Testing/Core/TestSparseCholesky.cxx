@@ -10,10 +10,12 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace strainmorph;
@@ -204,6 +206,13 @@ TEST_CASE("the 2 x 2 block factorization solves random sparse systems paired at 
       const Eigen::VectorXd expected = dense.llt().solve(b);
       CHECK((paired.solve(b) - expected).cwiseAbs().maxCoeff() <=
         1e-12 * expected.cwiseAbs().maxCoeff());
+      // In single precision, to its rounding (these matrices are well conditioned), and from
+      // the latest factorization.
+      CHECK((paired.solveApproximately(b) - expected).cwiseAbs().maxCoeff() <=
+        1e-5 * expected.cwiseAbs().maxCoeff());
+      REQUIRE(paired.factorize(4.0 * lower));
+      CHECK((paired.solveApproximately(b) - 0.25 * expected).cwiseAbs().maxCoeff() <=
+        1e-5 * expected.cwiseAbs().maxCoeff());
       // Made indefinite by one negative diagonal entry: refused.
       Eigen::SparseMatrix<double> indefinite = lower;
       indefinite.coeffRef(n / 2, n / 2) = -1.0;
@@ -214,6 +223,32 @@ TEST_CASE("the 2 x 2 block factorization solves random sparse systems paired at 
       CHECK_FALSE(paired.factorize(larger));
     }
   }
+}
+
+TEST_CASE("the helper thread runs each task once, on its own thread, whatever the gaps",
+  "[cholesky]")
+{
+  // Calls close together (the helper spinning), and after gaps longer than its spin (asleep):
+  // a lost wake-up would hang here.
+  HelperThread helper;
+  const std::thread::id caller = std::this_thread::get_id();
+  int here = 0, there = 0;
+  bool elsewhere = true;
+  for (const int gapMicroseconds : { 0, 50, 5000 })
+  {
+    for (int call = 0; call < 40; ++call)
+    {
+      std::this_thread::sleep_for(std::chrono::microseconds(gapMicroseconds));
+      helper.runBoth([&] { ++here; },
+        [&] {
+          ++there;
+          elsewhere = elsewhere && std::this_thread::get_id() != caller;
+        });
+    }
+  }
+  CHECK(here == 120);
+  CHECK(there == 120);
+  CHECK(elsewhere);
 }
 
 TEST_CASE("on two threads, the 2 x 2 block factorization solves as on one", "[cholesky]")
@@ -285,6 +320,10 @@ TEST_CASE("on two threads, the 2 x 2 block factorization solves as on one", "[ch
       CHECK(relativeResidual(shifted, x, b) < 1e-12);
       CHECK((two.solve(b) - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
       CHECK((path.solve(b) - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
+      for (const BlockCholesky* factor : { &one, &two })
+      {
+        CHECK((factor->solveApproximately(b) - x).cwiseAbs().maxCoeff() <= 1e-5 * x.cwiseAbs().maxCoeff());
+      }
       // Refactorized on the same pattern after the split: still the same solutions.
       REQUIRE(two.factorize(shifted, 1e-13));
       CHECK((two.solve(b) - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
