@@ -750,6 +750,30 @@ TEST_CASE("meshing reports rising progress that ends at 1 and stops when told to
   }
 }
 
+TEST_CASE("a point given twice is triangulated once, under its smaller id", "[isomorphic]")
+{
+  // Points are inserted in a spatial order, not by id: whichever copy comes first, the vertex
+  // keeps the smaller id. The square's corners, its centre, then the centre and a corner again.
+  for (const int copies : { 1, 2, 3 })
+  {
+    INFO(copies << " copies");
+    Points V(5 + 2 * copies, 2);
+    V.topRows<5>() << 0, 0, 1, 0, 1, 1, 0, 1, 0.5, 0.5;
+    for (int k = 0; k < copies; ++k)
+    {
+      V.row(5 + 2 * k) = V.row(4);
+      V.row(6 + 2 * k) = V.row(2);
+    }
+    const std::vector<std::pair<int, int>> edges{ { 0, 1 }, { 1, 6 }, { 2, 3 }, { 3, 0 },
+      { 0, 5 }, { 5, 2 } };
+    const Triangles overlay = overlayTriangulation(V, edges);
+    CHECK(V.rows() == 5 + 2 * copies); // no crossing
+    REQUIRE(overlay.rows() == 4);
+    CHECK(overlay.maxCoeff() == 4);
+    CHECK(overlay.minCoeff() == 0);
+  }
+}
+
 TEST_CASE("the overlay of two triangulations lies inside a triangle of each", "[isomorphic]")
 {
   std::mt19937 random(31);
