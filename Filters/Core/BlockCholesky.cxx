@@ -331,6 +331,7 @@ void BlockCholesky::analysePattern(const Eigen::SparseMatrix<double>& lower)
   }
   factorRow.resize(factorStart[blockCount]);
   factorValues.resize(4 * static_cast<size_t>(factorStart[blockCount]));
+  singleValues.resize(factorValues.size());
   const size_t sharedCount = static_cast<size_t>(blockCount - sharedStart);
   for (std::vector<double>& updates : sharedRowUpdates)
   {
@@ -551,22 +552,29 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
   if (helper)
   {
     // Each part's rows, then its columns' share of the shared rows; the rest of those after.
+    // Each thread keeps its pivots locally: parts[0] and parts[1] share a cache line, which
+    // writing for every row would bounce between the threads.
     const auto factorizePart = [&](int part) {
-      factorizeRows(part == 0 ? 0 : partEnd[0], partEnd[part], x, next, parts[part]);
-      if (parts[part].positive)
+      Pivots pivots;
+      factorizeRows(part == 0 ? 0 : partEnd[0], partEnd[part], x, next, pivots);
+      if (pivots.positive)
       {
         factorizeSharedRowsInPart(part, x, next);
+        roundToSingle(part == 0 ? 0 : partEnd[0], partEnd[part]);
       }
+      parts[part] = pivots;
     };
     helper->runBoth([&] { factorizePart(0); }, [&] { factorizePart(1); });
     if (parts[0].positive && parts[1].positive)
     {
       factorizeSharedRows(x, next, shared);
+      roundToSingle(partEnd[1], blockCount);
     }
   }
   else
   {
     factorizeRows(0, blockCount, x, next, parts[0]);
+    roundToSingle(0, blockCount);
   }
   if (!parts[0].positive || !parts[1].positive)
   {
@@ -574,12 +582,16 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
   }
   const double smallest = std::min({ parts[0].smallest, parts[1].smallest, shared.smallest });
   const double largest = std::max({ parts[0].largest, parts[1].largest, shared.largest });
-  const bool positiveDefinite = shared.positive && (blockCount == 0 || smallest > smallestPivotRatio * largest);
-  if (positiveDefinite)
-  {
-    singleValues.assign(factorValues.begin(), factorValues.end());
-  }
-  return positiveDefinite;
+  return shared.positive && (blockCount == 0 || smallest > smallestPivotRatio * largest);
+}
+
+void BlockCholesky::roundToSingle(int firstColumn, int endColumn)
+{
+  const size_t begin = 4 * static_cast<size_t>(factorStart[firstColumn]);
+  const size_t end = 4 * static_cast<size_t>(factorStart[endColumn]);
+  std::copy(factorValues.begin() + static_cast<std::ptrdiff_t>(begin),
+    factorValues.begin() + static_cast<std::ptrdiff_t>(end),
+    singleValues.begin() + static_cast<std::ptrdiff_t>(begin));
 }
 
 Eigen::VectorXd BlockCholesky::solve(const Eigen::VectorXd& rhs) const

@@ -99,6 +99,9 @@ private:
   void factorizeSharedRows(std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots);
   /// Factorizes what is left, d, of row k's diagonal block and appends it to L (fill, rows and
   /// values as in factorizeRows); false when d is not positive definite.
+  /// Rounds L's block columns [firstColumn, endColumn) into singleValues (each thread its own
+  /// columns: on one thread, this copy took a tenth of a factorization).
+  void roundToSingle(int firstColumn, int endColumn);
   /// solve with L's values (factorValues or singleValues).
   template <typename Scalar>
   Eigen::VectorXd solveWith(const Scalar* values, const Eigen::VectorXd& rhs) const;
@@ -122,7 +125,7 @@ private:
   /// L by block columns: the diagonal block first, then the blocks below it, rows ascending.
   std::vector<int> factorStart, factorRow;
   std::vector<double> factorValues;
-  /// factorValues rounded to single precision, after each successful factorization.
+  /// factorValues rounded to single precision, by each factorization that completes.
   std::vector<float> singleValues;
   /// Marks for rowPattern, and which of the 2 #blocks slots hold unknowns.
   std::vector<int> marks;

@@ -340,11 +340,15 @@ double evaluateObjective(const StrainTarget& target, const Points& V, const DofM
   };
   if (partition && partition->helper)
   {
-    const auto sumOver = [&](const std::vector<Eigen::Index>& group, double& sum) {
+    // Summed locally: the two threads' sums share a cache line, and writing it for every cell
+    // made each thread wait on the other's (energy-only evaluations slower than on one).
+    const auto sumOver = [&](const std::vector<Eigen::Index>& group, double& result) {
+      double sum = 0.0;
       for (const Eigen::Index c : group)
       {
         sum += cellTerm(c);
       }
+      result = sum;
     };
     double sums[3] = { 0.0, 0.0, 0.0 };
     partition->helper->runBoth([&] { sumOver(partition->groups[0], sums[0]); },
