@@ -2,15 +2,10 @@
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Spatial_sort_traits_adapter_2.h>
-#include <CGAL/property_map.h>
-#include <CGAL/spatial_sort.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
-#include <algorithm>
 #include <list>
-#include <numeric>
 #include <set>
 
 namespace strainmorph
@@ -29,38 +24,27 @@ using Triangulation = CGAL::Constrained_Delaunay_triangulation_2<Kernel, DataStr
 using CrossingTriangulation =
   CGAL::Constrained_Delaunay_triangulation_2<Kernel, DataStructure, CGAL::Exact_predicates_tag>;
 
-/// Inserts the points V into triangulation in a spatial order (CGAL's spatial_sort: a Hilbert
-/// order on a fixed shuffle, as its range insertion does), each located from the last. In the
-/// order given (boundaries walked in order, then lattice rows), most of the time went to the
-/// flips that restore the Delaunay property: 1,000-point stars meshed 17 % faster in this order,
-/// 3 % with the hints alone. Returns each point's vertex; a point given twice keeps the smaller
-/// id as its info.
+/// Inserts the points V into triangulation in their order, each located from the last: the
+/// next point given is usually near it (boundaries are walked in order, lattices by rows).
+/// Returns each point's vertex; a point given twice keeps its first id as its info. (CGAL's
+/// spatial sort, which its range insertion uses, meshed the 1,000-point stars 17 % faster
+/// than this order, 3 % of it from the located hints alone, but it breaks the ties between
+/// cocircular points otherwise; on the letters, random shapes and other glyphs its meshes
+/// were slightly sharper on average and their morphs took 10-25 % longer, so it is not used.)
 template <class T>
-std::vector<typename T::Vertex_handle> insertSpatially(T& triangulation, const Points& V)
+std::vector<typename T::Vertex_handle> insertInOrder(T& triangulation, const Points& V)
 {
-  std::vector<Kernel::Point_2> points;
-  points.reserve(static_cast<size_t>(V.rows()));
+  std::vector<typename T::Vertex_handle> handles(static_cast<size_t>(V.rows()));
+  typename T::Face_handle hint;
   for (Eigen::Index v = 0; v < V.rows(); ++v)
   {
-    points.emplace_back(V(v, 0), V(v, 1));
-  }
-  std::vector<std::size_t> order(points.size());
-  std::iota(order.begin(), order.end(), 0);
-  const std::vector<Kernel::Point_2>& sorted = points;
-  const CGAL::Spatial_sort_traits_adapter_2<Kernel,
-    CGAL::Pointer_property_map<Kernel::Point_2>::const_type>
-    sortTraits(CGAL::make_property_map(sorted), Kernel());
-  CGAL::spatial_sort(order.begin(), order.end(), sortTraits);
-  std::vector<typename T::Vertex_handle> handles(points.size());
-  typename T::Face_handle hint;
-  for (const std::size_t v : order)
-  {
     const auto before = triangulation.number_of_vertices();
-    const auto vertex = triangulation.insert(points[v], hint);
-    const bool repeated = triangulation.number_of_vertices() == before;
-    vertex->info() = repeated ? std::min(vertex->info(), static_cast<int>(v)) : static_cast<int>(v);
-    handles[v] = vertex;
-    hint = vertex->face();
+    handles[v] = triangulation.insert(Kernel::Point_2(V(v, 0), V(v, 1)), hint);
+    if (triangulation.number_of_vertices() > before)
+    {
+      handles[v]->info() = static_cast<int>(v); // a point given again keeps its first id
+    }
+    hint = handles[v]->face();
   }
   return handles;
 }
@@ -137,7 +121,7 @@ Triangles constrainedDelaunay(
   const Points& V, const std::vector<std::pair<int, int>>& constraints, size_t boundingCount)
 {
   Triangulation triangulation;
-  const std::vector<Triangulation::Vertex_handle> handles = insertSpatially(triangulation, V);
+  const std::vector<Triangulation::Vertex_handle> handles = insertInOrder(triangulation, V);
   std::set<std::pair<int, int>> bounding;
   for (size_t c = 0; c < constraints.size(); ++c)
   {
@@ -154,7 +138,7 @@ Triangles constrainedDelaunay(
 Triangles overlayTriangulation(Points& V, const std::vector<std::pair<int, int>>& constraints)
 {
   CrossingTriangulation triangulation;
-  const std::vector<CrossingTriangulation::Vertex_handle> handles = insertSpatially(triangulation, V);
+  const std::vector<CrossingTriangulation::Vertex_handle> handles = insertInOrder(triangulation, V);
   const std::set<CrossingTriangulation::Vertex_handle> inserted(handles.begin(), handles.end());
   for (const auto& [a, b] : constraints)
   {

@@ -750,10 +750,10 @@ TEST_CASE("meshing reports rising progress that ends at 1 and stops when told to
   }
 }
 
-TEST_CASE("a point given twice is triangulated once, under its smaller id", "[isomorphic]")
+TEST_CASE("a point given twice is triangulated once, under its first id", "[isomorphic]")
 {
-  // Points are inserted in a spatial order, not by id: whichever copy comes first, the vertex
-  // keeps the smaller id. The square's corners, its centre, then the centre and a corner again.
+  // The square's corners, its centre, then the centre and a corner again, the edges naming
+  // either copy.
   for (const int copies : { 1, 2, 3 })
   {
     INFO(copies << " copies");
