@@ -99,14 +99,15 @@ private:
   void factorizeSharedRows(std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots);
   /// Factorizes what is left, d, of row k's diagonal block and appends it to L (fill, rows and
   /// values as in factorizeRows); false when d is not positive definite.
-  /// Rounds L's block columns [firstColumn, endColumn) into singleValues (each thread its own
-  /// columns: on one thread, this copy took a tenth of a factorization).
+  bool appendDiagonal(
+    int k, const Eigen::Matrix2d& d, int* fill, int* rows, double* values, Pivots& pivots) const;
+  /// Rounds L's block columns [firstColumn, endColumn) into singleValues. On two threads each
+  /// rounds its own part's columns: left to one thread after the factorization, the copy made a
+  /// two-thread factorization at 10k vertices 8.7 ms instead of 6.8.
   void roundToSingle(int firstColumn, int endColumn);
   /// solve with L's values (factorValues or singleValues).
   template <typename Scalar>
   Eigen::VectorXd solveWith(const Scalar* values, const Eigen::VectorXd& rhs) const;
-  bool appendDiagonal(
-    int k, const Eigen::Matrix2d& d, int* fill, int* rows, double* values, Pivots& pivots) const;
 
   std::vector<int> slotOfUnknown;
   int blockCount = 0;

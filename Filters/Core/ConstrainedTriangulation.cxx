@@ -26,11 +26,11 @@ using CrossingTriangulation =
 
 /// Inserts the points V into triangulation in their order, each located from the last: the
 /// next point given is usually near it (boundaries are walked in order, lattices by rows).
-/// Returns each point's vertex; a point given twice keeps its first id as its info. (CGAL's
-/// spatial sort, which its range insertion uses, meshed the 1,000-point stars 17 % faster
-/// than this order, 3 % of it from the located hints alone, but it breaks the ties between
-/// cocircular points otherwise; on the letters, random shapes and other glyphs its meshes
-/// were slightly sharper on average and their morphs took 10-25 % longer, so it is not used.)
+/// Returns each point's vertex; a point given twice keeps its first id as its info. (Located
+/// from the last, the 1,000-point stars mesh 3 % faster than located afresh. CGAL's spatial
+/// sort, which its range insertion uses, meshed them 14 % faster still, but it breaks the ties
+/// between cocircular points otherwise; on the letters, random shapes and other glyphs its
+/// meshes were no better and their morphs took about 20 % longer, so it is not used.)
 template <class T>
 std::vector<typename T::Vertex_handle> insertInOrder(T& triangulation, const Points& V)
 {
