@@ -574,7 +574,10 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
   else
   {
     factorizeRows(0, blockCount, x, next, parts[0]);
-    roundToSingle(0, blockCount);
+    if (parts[0].positive)
+    {
+      roundToSingle(0, blockCount);
+    }
   }
   if (!parts[0].positive || !parts[1].positive)
   {
