@@ -686,12 +686,23 @@ struct MeshPair
       triangleArea(target, a, b, c) > targetArea;
   }
   bool valid(const Eigen::Vector3i& t) const { return valid(t(0), t(1), t(2)); }
-  double quality(const Eigen::Vector3i& t) const
+  /// The sines of the triangle's smallest angle in the source and in the target.
+  Eigen::Vector2d qualities(const Eigen::Vector3i& t) const
   {
-    return std::min(smallestAngleSine(source, t(0), t(1), t(2)),
-      smallestAngleSine(target, t(0), t(1), t(2)));
+    return { smallestAngleSine(source, t(0), t(1), t(2)), smallestAngleSine(target, t(0), t(1), t(2)) };
   }
+  double quality(const Eigen::Vector3i& t) const { return qualities(t).minCoeff(); }
 };
+
+/// Whether vertex o lies strictly inside the circumcircle of the counter-clockwise triangle tri
+/// at positions V (the in-circle determinant, relative to o).
+bool insideCircumcircle(const Points& V, const Eigen::Vector3i& tri, int o)
+{
+  const Eigen::Vector2d a = (V.row(tri(0)) - V.row(o)).transpose();
+  const Eigen::Vector2d b = (V.row(tri(1)) - V.row(o)).transpose();
+  const Eigen::Vector2d c = (V.row(tri(2)) - V.row(o)).transpose();
+  return a.squaredNorm() * cross(b, c) + b.squaredNorm() * cross(c, a) + c.squaredNorm() * cross(a, b) > 0.0;
+}
 
 /// The two triangles made by flipping the edge shared by triangles s and t, or false.
 bool flipped(const Eigen::Vector3i& s, const Eigen::Vector3i& t, const EdgeKey& edge,
@@ -731,7 +742,7 @@ int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve, int m
     int passFlips = 0;
     const EdgeIndex edges(mesh.triangles);
     std::vector<char> touched(mesh.triangles.size(), 0);
-    std::vector<double> quality(mesh.triangles.size(), -1.0);
+    std::vector<Eigen::Vector2d> qualities(mesh.triangles.size(), Eigen::Vector2d::Constant(-1.0));
     edges.forEachEdge([&](const EdgeKey& edge, const EdgeIndex::Entry* first,
                         const EdgeIndex::Entry* last) {
       if (last - first != 2)
@@ -757,15 +768,30 @@ int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve, int m
       }
       if (wasValid)
       {
-        // Untouched triangles keep their quality through a pass: each is computed once.
+        // In the mesh holding the pair's smallest angle, a flip can raise that angle only if
+        // the edge is not Delaunay there (a convex quadrilateral's Delaunay diagonal maximizes
+        // the smallest angle; cocircular, both diagonals tie). The in-circle tests are cheaper
+        // than the angles.
+        const bool notDelaunay[2] = { insideCircumcircle(mesh.source, s, a(2)),
+          insideCircumcircle(mesh.target, s, a(2)) };
+        if (!notDelaunay[0] && !notDelaunay[1])
+        {
+          return;
+        }
+        // Untouched triangles keep their qualities through a pass: each is computed once.
         for (const int owner : owners)
         {
-          if (quality[owner] < 0.0)
+          if (qualities[owner](0) < 0.0)
           {
-            quality[owner] = mesh.quality(mesh.triangles[owner]);
+            qualities[owner] = mesh.qualities(mesh.triangles[owner]);
           }
         }
-        const double before = std::min(quality[owners[0]], quality[owners[1]]) + 1e-9;
+        const Eigen::Vector2d smallest = qualities[owners[0]].cwiseMin(qualities[owners[1]]);
+        if (!notDelaunay[smallest(0) <= smallest(1) ? 0 : 1])
+        {
+          return;
+        }
+        const double before = smallest.minCoeff() + 1e-9;
         if (mesh.quality(a) <= before || mesh.quality(b) <= before)
         {
           return;
@@ -2382,9 +2408,13 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
       }
       mesh.constraints.emplace_back(previous, cut.hole);
     }
-    // The loops bound the shape; cuts are edges inside it.
-    mesh.triangles =
-      constrainedDelaunay(mesh.vertices, mesh.constraints, initial[s].constraints.size());
+    // The loops bound the shape; cuts are edges inside it. Without cuts, the points and
+    // constraints are the initial ones, and so is their triangulation.
+    const bool uncut = mesh.constraints.size() == initial[s].constraints.size() &&
+      mesh.vertices.rows() == initial[s].vertices.rows() && mesh.vertices == initial[s].vertices;
+    mesh.triangles = uncut
+      ? initial[s].triangles
+      : constrainedDelaunay(mesh.vertices, mesh.constraints, initial[s].constraints.size());
     patchDisks[s] = splitIntoPatches(mesh);
     for (size_t p = 0; p < patchDisks[s].size(); ++p)
     {
