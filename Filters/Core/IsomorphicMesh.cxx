@@ -97,6 +97,67 @@ int longestEdge(const Points& V, const Eigen::Vector3i& tri)
   return longest;
 }
 
+/// Lists per vertex, stored one after another (compressed rows): the list of vertex v is the
+/// range lists[v]. Built once from the triangles, without an allocation per vertex.
+template <class Item>
+class VertexLists
+{
+public:
+  /// For each triangle t in order and each corner k, make(t, k) ends the list of vertex
+  /// triangles[t](k); vertexCount exceeds every vertex id.
+  template <class Make>
+  VertexLists(size_t vertexCount, const std::vector<Eigen::Vector3i>& triangles, Make make)
+    : start(vertexCount + 1, 0)
+  {
+    for (const Eigen::Vector3i& tri : triangles)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        ++start[tri(k) + 1];
+      }
+    }
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    items.resize(static_cast<size_t>(start.back()));
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (size_t t = 0; t < triangles.size(); ++t)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        items[fill[triangles[t](k)]++] = make(t, k);
+      }
+    }
+  }
+
+  struct Range
+  {
+    const Item* first;
+    const Item* last;
+    const Item* begin() const { return first; }
+    const Item* end() const { return last; }
+    bool empty() const { return first == last; }
+  };
+  Range operator[](int v) const { return { items.data() + start[v], items.data() + start[v + 1] }; }
+
+private:
+  std::vector<int> start;
+  std::vector<Item> items;
+};
+
+/// The triangles incident to each vertex, in triangle order.
+VertexLists<int> incidentTriangles(size_t vertexCount, const std::vector<Eigen::Vector3i>& triangles)
+{
+  return { vertexCount, triangles, [](size_t t, int) { return static_cast<int>(t); } };
+}
+
+/// Each vertex's incident triangles as their two other corners, in counter-clockwise order
+/// after it.
+VertexLists<std::pair<int, int>> starCorners(size_t vertexCount, const std::vector<Eigen::Vector3i>& triangles)
+{
+  return { vertexCount, triangles, [&](size_t t, int k) {
+            return std::pair{ triangles[t]((k + 1) % 3), triangles[t]((k + 2) % 3) };
+          } };
+}
+
 /// One shape prepared for meshing: vertices are the boundary points (loops one after the
 /// other), then the cut points, then interior points.
 struct ShapeMesh
@@ -852,14 +913,7 @@ struct NgonPoint
 void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& triangles,
   const std::vector<char>& pinned, bool repair = false)
 {
-  std::vector<std::vector<int>> incident(static_cast<size_t>(V.rows()));
-  for (size_t t = 0; t < triangles.size(); ++t)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      incident[triangles[t](k)].push_back(static_cast<int>(t));
-    }
-  }
+  const VertexLists<int> incident = incidentTriangles(static_cast<size_t>(V.rows()), triangles);
   for (int v = 0; v < V.rows(); ++v)
   {
     if (pinned[v])
@@ -911,19 +965,7 @@ void smooth(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& t
 std::vector<Eigen::Vector2d> slideDirections(
   const Points& V, const std::vector<Eigen::Vector3i>& triangles, const std::vector<char>& slidable)
 {
-  // Each incident triangle of a slidable vertex as the two other corners, in counter-clockwise
-  // order after it.
-  std::vector<std::vector<std::pair<int, int>>> star(slidable.size());
-  for (const Eigen::Vector3i& tri : triangles)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      if (static_cast<size_t>(tri(k)) < slidable.size() && slidable[tri(k)])
-      {
-        star[tri(k)].emplace_back(tri((k + 1) % 3), tri((k + 2) % 3));
-      }
-    }
-  }
+  const VertexLists<std::pair<int, int>> star = starCorners(static_cast<size_t>(V.rows()), triangles);
   std::vector<Eigen::Vector2d> slideDirection(static_cast<size_t>(V.rows()), Eigen::Vector2d::Zero());
   for (int v = 0; v < static_cast<int>(slidable.size()); ++v)
   {
@@ -998,18 +1040,18 @@ void relaxDistortion(Points& V, const Points& other, double minimumArea,
     int a, b;
     double otherArea;
   };
-  std::vector<std::vector<Corner>> star(static_cast<size_t>(V.rows()));
+  std::vector<double> otherAreas(triangles.size());
   double total = 0.0, otherTotal = 0.0;
-  for (const Eigen::Vector3i& tri : triangles)
+  for (size_t t = 0; t < triangles.size(); ++t)
   {
-    const double otherArea = triangleArea(other, tri(0), tri(1), tri(2));
-    for (int k = 0; k < 3; ++k)
-    {
-      star[tri(k)].push_back({ tri((k + 1) % 3), tri((k + 2) % 3), otherArea });
-    }
+    const Eigen::Vector3i& tri = triangles[t];
+    otherAreas[t] = triangleArea(other, tri(0), tri(1), tri(2));
     total += triangleArea(V, tri(0), tri(1), tri(2));
-    otherTotal += otherArea;
+    otherTotal += otherAreas[t];
   }
+  const VertexLists<Corner> star(static_cast<size_t>(V.rows()), triangles, [&](size_t t, int k) {
+    return Corner{ triangles[t]((k + 1) % 3), triangles[t]((k + 2) % 3), otherAreas[t] };
+  });
   // The other mesh's total area over that of V; interior moves keep both, and so do slides.
   const double areaRatio = otherTotal / total;
   const std::vector<Eigen::Vector2d> slideDirection = slideDirections(V, triangles, slidable);
@@ -1141,15 +1183,10 @@ int raiseSmallestAngles(Points& V, const Points& other, double minimumArea,
   constexpr int directions = 8;
   constexpr int halvings = 3;
   constexpr int maximumSteps = 12;
-  std::vector<std::vector<int>> incident(static_cast<size_t>(V.rows()));
+  const VertexLists<int> incident = incidentTriangles(static_cast<size_t>(V.rows()), triangles);
   double totalArea = 0.0, otherTotalArea = 0.0;
-  for (size_t t = 0; t < triangles.size(); ++t)
+  for (const Eigen::Vector3i& tri : triangles)
   {
-    const Eigen::Vector3i& tri = triangles[t];
-    for (int k = 0; k < 3; ++k)
-    {
-      incident[tri(k)].push_back(static_cast<int>(t));
-    }
     totalArea += triangleArea(V, tri(0), tri(1), tri(2));
     otherTotalArea += triangleArea(other, tri(0), tri(1), tri(2));
   }
@@ -1595,14 +1632,7 @@ void overlayPatchPair(const Disk (&disks)[2], const Points (&embeddings)[2],
 int untangle(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& triangles, int fixedCount)
 {
   constexpr int sweeps = 4;
-  std::vector<std::vector<std::pair<int, int>>> star(static_cast<size_t>(V.rows()));
-  for (const Eigen::Vector3i& tri : triangles)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      star[tri(k)].emplace_back(tri((k + 1) % 3), tri((k + 2) % 3));
-    }
-  }
+  const VertexLists<std::pair<int, int>> star = starCorners(static_cast<size_t>(V.rows()), triangles);
   int moved = 0;
   for (int sweep = 0; sweep < sweeps; ++sweep)
   {
