@@ -798,20 +798,45 @@ bool flipped(const Eigen::Vector3i& s, const Eigen::Vector3i& t, const EdgeKey& 
 int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve, int maximumPasses = 8)
 {
   int flips = 0;
+  // An edge refused for its two triangles alone is refused again while neither changes: a pass
+  // after the first looks only at the edges of triangles the last pass flipped, and at those
+  // refused for what else the last pass did (sorted, as the edges are visited).
+  std::vector<char> flippedLastPass(mesh.triangles.size(), 1);
+  std::vector<EdgeKey> deferred;
   for (int pass = 0; pass < maximumPasses; ++pass)
   {
     int passFlips = 0;
     const EdgeIndex edges(mesh.triangles);
     std::vector<char> touched(mesh.triangles.size(), 0);
     std::vector<Eigen::Vector2d> qualities(mesh.triangles.size(), Eigen::Vector2d::Constant(-1.0));
+    std::vector<EdgeKey> deferredNext;
+    auto nextDeferred = deferred.cbegin();
     edges.forEachEdge([&](const EdgeKey& edge, const EdgeIndex::Entry* first,
                         const EdgeIndex::Entry* last) {
       if (last - first != 2)
       {
+        if (last - first > 2)
+        {
+          deferredNext.push_back(edge); // may have two triangles once the others flip
+        }
         return;
       }
       const int owners[2] = { first[0].second, first[1].second };
-      if (touched[owners[0]] || touched[owners[1]] || fixed.count(edge))
+      while (nextDeferred != deferred.cend() && *nextDeferred < edge)
+      {
+        ++nextDeferred;
+      }
+      const bool wasDeferred = nextDeferred != deferred.cend() && *nextDeferred == edge;
+      if (!flippedLastPass[owners[0]] && !flippedLastPass[owners[1]] && !wasDeferred)
+      {
+        return;
+      }
+      if (touched[owners[0]] || touched[owners[1]])
+      {
+        deferredNext.push_back(edge);
+        return;
+      }
+      if (fixed.count(edge))
       {
         return;
       }
@@ -860,6 +885,7 @@ int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve, int m
       }
       if (edges.contains(edgeKey(a(0), a(2))))
       {
+        deferredNext.push_back(edge);
         return;
       }
       mesh.triangles[owners[0]] = a;
@@ -872,6 +898,8 @@ int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve, int m
     {
       break;
     }
+    flippedLastPass.swap(touched);
+    deferred.swap(deferredNext);
   }
   return flips;
 }
