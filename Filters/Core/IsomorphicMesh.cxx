@@ -64,22 +64,17 @@ double triangleArea(const Points& V, int a, int b, int c)
 /// the angle does, without a trigonometric call).
 double smallestAngleSine(const Points& V, int a, int b, int c)
 {
-  // The smallest angle is the one opposite the shortest edge (law of sines).
-  const int ids[3] = { a, b, c };
-  int corner = 0;
-  double shortest = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < 3; ++k)
-  {
-    const double opposite = (V.row(ids[(k + 2) % 3]) - V.row(ids[(k + 1) % 3])).squaredNorm();
-    if (opposite < shortest)
-    {
-      shortest = opposite;
-      corner = k;
-    }
-  }
-  const Eigen::Vector2d u = V.row(ids[(corner + 1) % 3]) - V.row(ids[corner]);
-  const Eigen::Vector2d v = V.row(ids[(corner + 2) % 3]) - V.row(ids[corner]);
-  return std::abs(cross(u, v)) / std::max(std::sqrt(u.squaredNorm() * v.squaredNorm()), 1e-300);
+  // The smallest angle is the one opposite the shortest edge (law of sines); its sides are the
+  // other two edges.
+  const Eigen::Vector2d ab = (V.row(b) - V.row(a)).transpose();
+  const Eigen::Vector2d bc = (V.row(c) - V.row(b)).transpose();
+  const Eigen::Vector2d ca = (V.row(a) - V.row(c)).transpose();
+  const double lengths[3] = { bc.squaredNorm(), ca.squaredNorm(), ab.squaredNorm() }; // opposite a, b, c
+  const int corner = lengths[1] < lengths[0] ? (lengths[2] < lengths[1] ? 2 : 1) : (lengths[2] < lengths[0] ? 2 : 0);
+  // Twice the area from the corner's two sides, as rounded at that corner.
+  const Eigen::Vector2d* sides[3][2] = { { &ab, &ca }, { &bc, &ab }, { &ca, &bc } };
+  return std::abs(cross(*sides[corner][0], *sides[corner][1])) /
+    std::max(std::sqrt(lengths[(corner + 1) % 3] * lengths[(corner + 2) % 3]), 1e-300);
 }
 
 /// The corner k of triangle tri whose edge to corner k + 1 is the longest at positions V.
