@@ -117,6 +117,7 @@ int vtkIsomorphicMeshFilter::RequestData(
   options.targetEdgeLength = this->TargetEdgeLength;
   options.mergeThreshold = this->MergeThreshold;
   options.optimize = this->Optimize != 0;
+  options.threads = this->NumberOfThreads;
   strainmorph::IsomorphicMeshes meshes;
   // Meshing takes 95% of the progress bar, making the output datasets the rest.
   const auto progress = [this](double fraction) {
@@ -161,5 +162,6 @@ void vtkIsomorphicMeshFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TargetEdgeLength: " << this->TargetEdgeLength << "\n";
   os << indent << "MergeThreshold: " << this->MergeThreshold << "\n";
   os << indent << "Optimize: " << this->Optimize << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
 }
 VTK_ABI_NAMESPACE_END

@@ -73,6 +73,13 @@ public:
   vtkBooleanMacro(Optimize, vtkTypeBool);
   ///@}
 
+  ///@{
+  /// Threads to mesh with (default 1; 0 = one per core). Two run the independent steps of the
+  /// two shapes, and two trial optimizations, at once; the meshes do not depend on it.
+  vtkSetClampMacro(NumberOfThreads, int, 0, VTK_INT_MAX);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
   vtkIsomorphicMeshFilter(const vtkIsomorphicMeshFilter&) = delete;
   void operator=(const vtkIsomorphicMeshFilter&) = delete;
 
@@ -85,6 +92,7 @@ protected:
   double TargetEdgeLength = 0.0;
   double MergeThreshold = 0.5;
   vtkTypeBool Optimize = 1;
+  int NumberOfThreads = 1;
 };
 VTK_ABI_NAMESPACE_END
 

@@ -45,6 +45,11 @@
         <BooleanDomain name="bool"/>
         <Documentation>Improve both meshes together by edge flips and interior vertex moves.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads"
+        number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>Threads to mesh with; 0 = one per core. Two run the independent steps of the two shapes (lattices, triangulations, paths, parameterizations) and two trial optimizations at once; the meshes are the same whatever the threads.</Documentation>
+      </IntVectorProperty>
       <OutputPort name="Source Mesh" index="0"/>
       <OutputPort name="Target Mesh" index="1"/>
       <Hints>

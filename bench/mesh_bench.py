@@ -8,7 +8,9 @@ Then a summary over all ordered pairs of the sample letters: the median and the 
 smaller minimum angle of the two meshes, the pairs reaching 15 degrees, the pairs over the
 point budget, and the slowest. With --inner-anchors, only that summary, each pair given two
 inner anchors: two interior vertices (chosen at random, seeded by the pair) of its own meshes
-without them, at their places in each mesh, so that the anchors correspond as a map does.
+without them, at their places in each mesh, so that the anchors correspond as a map does. With
+--threads N, the filter meshes on N threads (default 1; the meshes are the same). The stars'
+times are the fastest of 3 runs (this machine's timings vary from run to run).
 Run with /usr/bin/python3 and the build's package on PYTHONPATH.
 """
 import itertools
@@ -26,6 +28,7 @@ from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 from strainmorph import read_mesh, vtkIsomorphicMeshFilter, with_inner_anchors
 
 DATA = pathlib.Path(__file__).resolve().parents[1] / "Data"
+THREADS = 1
 PAIRS = ["OD", "DO", "CS", "SC", "PO", "PD", "AD", "AP", "BB", "ZC", "SZ", "OC", "AB", "BA", "CB", "ZA"]
 
 
@@ -50,6 +53,7 @@ def mesh(source, target):
     alg = vtkIsomorphicMeshFilter()
     alg.SetInputData(0, source)
     alg.SetInputData(1, target)
+    alg.SetNumberOfThreads(THREADS)
     start = time.perf_counter()
     alg.Update()
     return alg, time.perf_counter() - start
@@ -59,8 +63,10 @@ def smaller_minimum_angle(alg):
     return min(alg.GetOutput(k).GetFieldData().GetArray("MinimumAngle").GetValue(0) for k in (0, 1))
 
 
-def measure(name, source, target):
+def measure(name, source, target, runs=1):
     alg, elapsed = mesh(source, target)
+    for _ in range(runs - 1):
+        elapsed = min(elapsed, mesh(source, target)[1])
     mesh_s, mesh_t = alg.GetOutput(0), alg.GetOutput(1)
     ns, nt = source.GetNumberOfPoints(), target.GetNumberOfPoints()
     if mesh_s.GetNumberOfPoints() == 0:
@@ -84,7 +90,7 @@ def main():
     for pair in PAIRS:
         measure(f"{pair[0]} -> {pair[1]}", read_mesh(DATA / f"letter_{pair[0]}.vtp"), read_mesh(DATA / f"letter_{pair[1]}.vtp"))
     for seed in range(3):
-        measure(f"star1000 {seed}", star(1000, 2 * seed), star(1000, 2 * seed + 1))
+        measure(f"star1000 {seed}", star(1000, 2 * seed), star(1000, 2 * seed + 1), runs=3)
     summarize_letter_pairs()
 
 
@@ -130,6 +136,8 @@ def summarize_letter_pairs(inner_anchors=False):
 
 
 if __name__ == "__main__":
+    if "--threads" in sys.argv[1:]:
+        THREADS = int(sys.argv[sys.argv.index("--threads") + 1])
     if "--inner-anchors" in sys.argv[1:]:
         summarize_letter_pairs(inner_anchors=True)
     else:

@@ -1,6 +1,7 @@
 #include "IsomorphicMesh.h"
 
 #include "BoundaryCorrespondence.h"
+#include "HelperThread.h"
 #include "MapRelaxation.h"
 #include "MeanValueEmbedding.h"
 
@@ -10,6 +11,7 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <queue>
 #include <set>
@@ -53,6 +55,28 @@ constexpr double bottleneckRatio = 0.35;
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
 {
   return a(0) * b(1) - a(1) * b(0);
+}
+
+/// Runs first and second: at once, on this thread and on helper, when there is a helper;
+/// else one after the other. The meshing's parallel parts are pairs of independent tasks (a
+/// step for each shape, or two trial optimizations), so the results do not depend on threads.
+void inParallel(HelperThread* helper, const std::function<void()>& first, const std::function<void()>& second)
+{
+  if (helper)
+  {
+    helper->runBoth(first, second);
+  }
+  else
+  {
+    first();
+    second();
+  }
+}
+
+/// Runs task(0) and task(1), for the source and the target shape, as inParallel does.
+void forBothShapes(HelperThread* helper, const std::function<void(int)>& task)
+{
+  inParallel(helper, [&]() { task(0); }, [&]() { task(1); });
 }
 
 double triangleArea(const Points& V, int a, int b, int c)
@@ -367,7 +391,7 @@ void tracePaths(const ShapeMesh* meshes[2], const std::vector<int> (&parents)[2]
 bool chooseCut(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2],
   const std::vector<int>& holeCandidates, const std::vector<char>& ends,
   const std::vector<std::vector<int>> neighbours[2], Points paths[2], int& outerId, int& holeId,
-  std::vector<int> pathIds[2])
+  std::vector<int> pathIds[2], HelperThread* helper)
 {
   double best = std::numeric_limits<double>::infinity();
   std::vector<double> distance[2];
@@ -379,11 +403,10 @@ bool chooseCut(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2],
     {
       continue;
     }
-    for (int s = 0; s < 2; ++s)
-    {
+    forBothShapes(helper, [&](int s) {
       shortestPaths(meshes[s]->vertices, neighbours[s], b, meshes[s]->boundaryCount, *blocked[s],
         distance[s], parent[s]);
-    }
+    });
     const double scale[2] = { boundingBoxDiagonal(meshes[0]->vertices),
       boundingBoxDiagonal(meshes[1]->vertices) };
     for (int a = 0; a < static_cast<int>(ends.size()); ++a)
@@ -434,7 +457,7 @@ std::vector<double> outerArcLengths(const ShapeMesh& mesh, double& perimeter)
 /// the boundary it separates in both shapes.
 bool chooseChord(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2],
   const std::vector<std::vector<int>> neighbours[2], double maximumRatio, Points paths[2],
-  int& fromId, int& toId, std::vector<int> pathIds[2])
+  int& fromId, int& toId, std::vector<int> pathIds[2], HelperThread* helper)
 {
   constexpr int candidateCount = 24;
   constexpr double minimumSeparation = 0.15; // of the perimeter, on both sides
@@ -454,11 +477,10 @@ bool chooseChord(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2]
     {
       continue;
     }
-    for (int s = 0; s < 2; ++s)
-    {
+    forBothShapes(helper, [&](int s) {
       shortestPaths(meshes[s]->vertices, neighbours[s], a, meshes[s]->boundaryCount, *blocked[s],
         distance[s], parent[s]);
-    }
+    });
     for (int b = 0; b < n; ++b)
     {
       if (b == a || (*blocked[0])[b] || (*blocked[1])[b])
@@ -1742,13 +1764,15 @@ int untangle(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& 
 /// whether refinement failed and the patch pair was overlaid instead.
 Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& options,
   const double (&areaScale)[2], std::vector<Eigen::Vector2d> (&positions)[2],
-  std::vector<Eigen::Vector3i>& triangles, bool& overlaid)
+  std::vector<Eigen::Vector3i>& triangles, bool& overlaid, HelperThread* helper)
 {
   overlaid = false;
   Points embeddings[2];
+  forBothShapes(helper, [&](int s) {
+    embeddings[s] = meanValueEmbedding(disks[s].vertices, disks[s].triangles, disks[s].walk);
+  });
   for (int s = 0; s < 2; ++s)
   {
-    embeddings[s] = meanValueEmbedding(disks[s].vertices, disks[s].triangles, disks[s].walk);
     int folded = 0;
     for (Eigen::Index t = 0; t < disks[s].triangles.rows(); ++t)
     {
@@ -2028,7 +2052,7 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
 /// of the count patch pairs, false to abort.
 Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence& correspondence,
   const IsomorphicMeshOptions& options, double spacingScale, Eigen::Index pointBudget,
-  IsomorphicMeshes& meshes, const std::function<bool(int, int)>& patchDone)
+  IsomorphicMeshes& meshes, const std::function<bool(int, int)>& patchDone, HelperThread* helper)
 {
   // Boundary vertices: the corresponding loops one after the other, the same ids in both.
   ShapeMesh initial[2];
@@ -2074,14 +2098,12 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
   // Interior lattice points, and a first triangulation of each shape to trace cuts in.
   std::vector<Eigen::Vector2d> lattice[2];
   std::vector<std::vector<int>> neighbours[2];
-  for (int s = 0; s < 2; ++s)
-  {
+  forBothShapes(helper, [&](int s) {
     lattice[s] = latticePoints(
       shapes[s], spacingScale * interiorSpacing(shapes[s], options.targetEdgeLength));
-  }
+  });
   const auto triangulateInitial = [&]() {
-    for (int s = 0; s < 2; ++s)
-    {
+    forBothShapes(helper, [&](int s) {
       ShapeMesh& mesh = initial[s];
       mesh.vertices.conservativeResize(
         boundaryCount + static_cast<Eigen::Index>(lattice[s].size()), 2);
@@ -2091,7 +2113,7 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
       }
       mesh.triangles = constrainedDelaunay(mesh.vertices, mesh.constraints);
       neighbours[s] = adjacency(mesh.vertices.rows(), mesh.triangles);
-    }
+    });
   };
 
   // Cuts: each hole joined to the outer loop by corresponding interior paths.
@@ -2192,9 +2214,9 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
         for (size_t e = 0; e < endChoices.size() && !found; ++e)
         {
           found = chooseCut(pair, block, candidates, endChoices[e], neighbours, paths, cut.outer,
-                    cut.hole, pathIds) ||
+                    cut.hole, pathIds, helper) ||
             chooseCut(pair, block, everyPoint, endChoices[e], neighbours, paths, cut.outer,
-              cut.hole, pathIds);
+              cut.hole, pathIds, helper);
         }
         if (!found)
         {
@@ -2307,9 +2329,9 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
       for (size_t e = 0; e < endChoices.size() && !found; ++e)
       {
         found = chooseCut(pair, block, sources[0], endChoices[e], neighbours, paths, cut.outer,
-                  cut.hole, pathIds) ||
+                  cut.hole, pathIds, helper) ||
           chooseCut(pair, block, sources[1], endChoices[e], neighbours, paths, cut.outer, cut.hole,
-            pathIds);
+            pathIds, helper);
       }
       if (!found)
       {
@@ -2413,7 +2435,8 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     Points paths[2];
     std::vector<int> pathIds[2];
     Cut cut;
-    if (!chooseChord(pair, block, neighbours, bottleneckRatio, paths, cut.outer, cut.hole, pathIds))
+    if (!chooseChord(
+          pair, block, neighbours, bottleneckRatio, paths, cut.outer, cut.hole, pathIds, helper))
     {
       break;
     }
@@ -2427,8 +2450,7 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
   ShapeMesh meshesOf[2];
   std::map<std::vector<int>, int> patchKeys[2];
   std::vector<Disk> patchDisks[2];
-  for (int s = 0; s < 2; ++s)
-  {
+  forBothShapes(helper, [&](int s) {
     ShapeMesh& mesh = meshesOf[s];
     mesh.loopStart = initial[s].loopStart;
     mesh.boundaryCount = boundaryCount;
@@ -2469,6 +2491,9 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
       ? initial[s].triangles
       : constrainedDelaunay(mesh.vertices, mesh.constraints, initial[s].constraints.size());
     patchDisks[s] = splitIntoPatches(mesh);
+  });
+  for (int s = 0; s < 2; ++s)
+  {
     for (size_t p = 0; p < patchDisks[s].size(); ++p)
     {
       if (patchDisks[s][p].walk.empty())
@@ -2518,7 +2543,7 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     const Disk disks[2] = { patchDisks[0][sourcePatch], patchDisks[1][match->second] };
     bool overlaid = false;
     const Status status =
-      meshPatchPair(disks, options, areaScale, positions, result.triangles, overlaid);
+      meshPatchPair(disks, options, areaScale, positions, result.triangles, overlaid, helper);
     spare.resize(positions[0].size(), overlaid ? 1 : 0);
     if (!status.ok)
     {
@@ -2629,28 +2654,28 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     }
     constexpr int optimizationPasses = 4;
     // passes passes of flips and vertex moves; with finish, a last flip pass.
-    const auto optimizePasses = [&](int passes, bool finish) {
+    const auto optimizePasses = [&](MeshPair& mesh, int passes, bool finish) {
       for (int pass = 0; pass < passes; ++pass)
       {
-        flipPass(result, patchBorders, true);
-        relaxDistortion(result.source, result.target, areaScale[0], result.triangles, pinned, slidable[0], 4);
-        relaxDistortion(result.target, result.source, areaScale[1], result.triangles, pinned, slidable[1], 4);
+        flipPass(mesh, patchBorders, true);
+        relaxDistortion(mesh.source, mesh.target, areaScale[0], mesh.triangles, pinned, slidable[0], 4);
+        relaxDistortion(mesh.target, mesh.source, areaScale[1], mesh.triangles, pinned, slidable[1], 4);
         raiseSmallestAngles(
-          result.source, result.target, areaScale[0], result.triangles, pinned, targetMinimumAngleSine);
+          mesh.source, mesh.target, areaScale[0], mesh.triangles, pinned, targetMinimumAngleSine);
         raiseSmallestAngles(
-          result.target, result.source, areaScale[1], result.triangles, pinned, targetMinimumAngleSine);
+          mesh.target, mesh.source, areaScale[1], mesh.triangles, pinned, targetMinimumAngleSine);
       }
       if (finish)
       {
-        flipPass(result, patchBorders, true);
+        flipPass(mesh, patchBorders, true);
       }
     };
-    const auto optimizeTogether = [&]() { optimizePasses(optimizationPasses, true); };
-    const auto smallestAngle = [&]() {
+    const auto optimizeTogether = [&]() { optimizePasses(result, optimizationPasses, true); };
+    const auto smallestAngle = [](const MeshPair& mesh) {
       double smallest = 1.0;
-      for (const Eigen::Vector3i& t : result.triangles)
+      for (const Eigen::Vector3i& t : mesh.triangles)
       {
-        smallest = std::min(smallest, result.quality(t));
+        smallest = std::min(smallest, mesh.quality(t));
       }
       return smallest;
     };
@@ -2659,26 +2684,27 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     // be (MapRelaxation.h), so that a triangle shaped well in one mesh is shaped well in the
     // other; once without. The relaxation copies the source's slivers into the target too, so
     // the larger smallest angle after that pass decides which goes on (flips keep each
-    // triangle's index and patch).
-    const MeshPair unrelaxed = result;
-    relaxMap(result.source, result.target, result.triangles, pinned,
-      slideDirections(result.target, result.triangles, slidable[1]), areaScale[1],
-      mapRelaxationSteps);
-    optimizePasses(1, false);
-    const MeshPair relaxed = result;
-    const double relaxedAngle = smallestAngle();
-    result = unrelaxed;
-    optimizePasses(1, false);
-    if (relaxedAngle >= smallestAngle())
+    // triangle's index and patch). The two trials are independent.
+    MeshPair relaxed = result;
+    inParallel(
+      helper,
+      [&]() {
+        relaxMap(relaxed.source, relaxed.target, relaxed.triangles, pinned,
+          slideDirections(relaxed.target, relaxed.triangles, slidable[1]), areaScale[1],
+          mapRelaxationSteps);
+        optimizePasses(relaxed, 1, false);
+      },
+      [&]() { optimizePasses(result, 1, false); });
+    if (smallestAngle(relaxed) >= smallestAngle(result))
     {
-      result = relaxed;
+      result = std::move(relaxed);
     }
-    optimizePasses(optimizationPasses - 1, true);
+    optimizePasses(result, optimizationPasses - 1, true);
     // Triangles still sharper than the target angle in either mesh get their longest edge
     // split (there), in both meshes alike, then a flip and a smoothing pass; the points may
     // grow by half at most, and at the automatic density not beyond the point budget.
     // Kept only when the smallest angle improves.
-    const double before = smallestAngle();
+    const double before = smallestAngle(result);
     const MeshPair unrefined = result;
     const std::vector<int> unrefinedPatchIds = patchIds;
     const std::set<EdgeKey> unrefinedBorders = patchBorders;
@@ -2700,7 +2726,7 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     if (splits > 0)
     {
       optimizeTogether();
-      if (smallestAngle() <= before)
+      if (smallestAngle(result) <= before)
       {
         result = unrefined;
         patchIds = unrefinedPatchIds;
@@ -2827,6 +2853,13 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   {
     return failureOf("the merge threshold must lie in [0, 1], not ", options.mergeThreshold);
   }
+  if (options.threads < 0)
+  {
+    return failureOf("the number of threads must be 0 (one per core) or positive, not ", options.threads);
+  }
+  const unsigned threads =
+    options.threads == 0 ? std::thread::hardware_concurrency() : static_cast<unsigned>(options.threads);
+  const std::unique_ptr<HelperThread> helper = threads >= 2 ? std::make_unique<HelperThread>() : nullptr;
   Shape shapes[2] = { sourceShape, targetShape };
   for (int s = 0; s < 2; ++s)
   {
@@ -2948,7 +2981,8 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
         };
         const Status tried =
           meshCorresponding(meshedShapes, correspondence, options, scale,
-            automatic ? budget : std::numeric_limits<Eigen::Index>::max(), attempt, patchDone);
+            automatic ? budget : std::numeric_limits<Eigen::Index>::max(), attempt, patchDone,
+            helper.get());
         if (!tried.ok && tried.message == meshingAborted)
         {
           return tried;

@@ -40,6 +40,10 @@ struct IsomorphicMeshOptions
   double mergeThreshold = 0.5;
   /// Improve both meshes together after meshing.
   bool optimize = true;
+  /// Threads to mesh with; 0 = one per core. Two (or more) run the independent steps of the
+  /// two shapes (lattices, triangulations, paths, parameterizations) and the two trial
+  /// optimizations at once; the meshes are the same whatever the threads.
+  int threads = 1;
 };
 
 /// The two meshes and what they are made of.

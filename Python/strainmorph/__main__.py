@@ -53,8 +53,9 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--tolerance", type=float, default=1e-6,
                         help="Newton tolerance (on the step, or on the error predicted after it) relative to the bounding-box diagonal (default 1e-6)")
     parser.add_argument("--threads", type=int, default=1,
-                        help="threads that solve the frames (default 1: one after another; 0 = one "
-                        "per core): two on each factorization for meshes of 4,000 vertices or more "
+                        help="threads that mesh outlines and solve the frames (default 1: one after "
+                        "another; 0 = one per core); meshes are the same whatever the threads; "
+                        "frames: two on each factorization for meshes of 4,000 vertices or more "
                         "with fewer than 70 frames per thread (frames as sequentially, to "
                         "rounding), else in blocks of time steps (frames within the tolerance of "
                         "the sequential ones)")
@@ -96,7 +97,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             mesh_warnings: List[str] = []  # printed once the bar is done
             try:
                 source, target = isomorphic_meshes(
-                    source, target, edge_length=args.edge_length,
+                    source, target, edge_length=args.edge_length, threads=args.threads,
                     progress=(lambda f: mesh_bar.update(round(100 * f), "")) if mesh_bar else None,
                     warn=mesh_warnings.append)
             finally:

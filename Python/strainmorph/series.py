@@ -93,17 +93,21 @@ def isomorphic_meshes(
     edge_length: float = 0.0,
     merge_threshold: float = 0.5,
     optimize: bool = True,
+    threads: int = 1,
     progress: Optional[Callable[[float], None]] = None,
     warn: Optional[Callable[[str], None]] = None,
 ) -> Tuple[vtkPolyData, vtkPolyData]:
     """Meshes two outlines (polydata loops) with identical connectivity.
 
-    ``edge_length``, ``merge_threshold`` and ``optimize`` are the filter's options (0 = automatic
-    density); ``progress(fraction)`` is called as the meshing advances, and ``warn(text)`` once
+    ``edge_length``, ``merge_threshold``, ``optimize`` and ``threads`` are the filter's options
+    (0 = automatic density; 0 threads = one per core, the meshes the same whatever the threads);
+    ``progress(fraction)`` is called as the meshing advances, and ``warn(text)`` once
     for each warning of the filter when it is done (such as meshes over the point budget; without
     ``warn`` they go to VTK's output window). Returns the (source mesh, target mesh) pair of
     vtkPolyData; raises MorphError with the filter's message when the shapes cannot be meshed.
     """
+    if threads < 0:
+        raise MorphError(f"threads must be 0 (one per core) or more, not {threads}")
     for name, shape in (("source", source), ("target", target)):
         if not shape.IsA("vtkPolyData"):
             raise MorphError(f"the {name} outline must be polydata (polygons or closed polylines), "
@@ -116,6 +120,7 @@ def isomorphic_meshes(
     alg.SetTargetEdgeLength(edge_length)
     alg.SetMergeThreshold(merge_threshold)
     alg.SetOptimize(optimize)
+    alg.SetNumberOfThreads(threads)
     if progress:
         alg.AddObserver(vtkCommand.ProgressEvent, lambda caller, _event: progress(caller.GetProgress()))
     alg.Update()

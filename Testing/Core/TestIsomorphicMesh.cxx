@@ -750,6 +750,43 @@ TEST_CASE("meshing reports rising progress that ends at 1 and stops when told to
   }
 }
 
+TEST_CASE("meshes are the same on one thread and on two", "[isomorphic]")
+{
+  // Pairs without holes, with holes on both sides (cuts) and with a hole on one side (a slit),
+  // with chords across combs' bottlenecks; the two-thread steps are independent, so the meshes
+  // must agree to the bit.
+  const auto shapes = sampleShapes();
+  const Shape ring = shapeOf(circle(40, 2.0), { circle(18, 0.6, Eigen::Vector2d(0.3, -0.2)) });
+  const Shape twoHoles =
+    shapeOf(circle(50, 3.0), { circle(16, 0.6, Eigen::Vector2d(-1.2, 0.0)), circle(16, 0.6, Eigen::Vector2d(1.2, 0.2)) });
+  std::vector<std::tuple<Shape, Shape, std::string>> pairs = { { shapes[2].second, shapes[3].second, "star -> comb" },
+    { shapes[7].second, shapes[6].second, "comb -> star" }, { ring, twoHoles, "ring -> two holes" },
+    { shapes[4].second, ring, "star -> ring" } };
+  for (const auto& [source, target, name] : pairs)
+  {
+    INFO(name);
+    IsomorphicMeshes meshes[2];
+    for (const int threads : { 1, 2 })
+    {
+      IsomorphicMeshOptions options;
+      options.threads = threads;
+      REQUIRE(buildIsomorphicMeshes(source, target, options, meshes[threads - 1]).ok);
+    }
+    REQUIRE(meshes[0].source.rows() == meshes[1].source.rows());
+    REQUIRE(meshes[0].triangles.rows() == meshes[1].triangles.rows());
+    CHECK(meshes[0].source == meshes[1].source);
+    CHECK(meshes[0].target == meshes[1].target);
+    CHECK(meshes[0].triangles == meshes[1].triangles);
+    CHECK(meshes[0].patchIds == meshes[1].patchIds);
+  }
+  IsomorphicMeshOptions negative;
+  negative.threads = -1;
+  IsomorphicMeshes meshes;
+  const Status refused = buildIsomorphicMeshes(shapes[0].second, shapes[1].second, negative, meshes);
+  CHECK_FALSE(refused.ok);
+  CHECK_THAT(refused.message, Contains("number of threads must be 0 (one per core) or positive"));
+}
+
 TEST_CASE("a point given twice is triangulated once, under its first id", "[isomorphic]")
 {
   // The square's corners, its centre, then the centre and a corner again, the edges naming

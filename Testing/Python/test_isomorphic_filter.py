@@ -406,3 +406,17 @@ def test_meshes_over_the_point_budget_are_reported(data, messages):
             over += 1
             assert f"have {points} points" in warned[0] and f"target of {budget}" in warned[0]
     assert over >= 1  # else pick pairs that still exceed the budget
+
+
+@pytest.mark.parametrize("a,b", [("A", "B"), ("S", "C")])
+def test_meshes_do_not_depend_on_the_threads(data, a, b):
+    """A slit pair and a pair without holes: bit-identical meshes on 1 and 2 threads."""
+    from strainmorph import MorphError, isomorphic_meshes
+
+    source, target = read_mesh(data / f"letter_{a}.vtp"), read_mesh(data / f"letter_{b}.vtp")
+    one, two = isomorphic_meshes(source, target), isomorphic_meshes(source, target, threads=2)
+    for m1, m2 in zip(one, two):
+        assert np.array_equal(vtk_to_numpy(m1.GetPoints().GetData()), vtk_to_numpy(m2.GetPoints().GetData()))
+        assert np.array_equal(triangles_of(m1), triangles_of(m2))
+    with pytest.raises(MorphError, match="threads must be 0"):
+        isomorphic_meshes(source, target, threads=-1)
