@@ -6,6 +6,7 @@
 #include "MeanValueEmbedding.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <iterator>
@@ -17,6 +18,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <utility>
 
 namespace strainmorph
@@ -2875,8 +2877,6 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   // clearly less distorted (and no slit is needed). The best pair of meshes is kept: within the
   // point budget first, then the less distorted (the attempts after the first report no further
   // progress, only check for an abort).
-  Status status = Status::failure("no meshing attempt was made");
-  bool found = false;
   const bool automatic = options.targetEdgeLength == 0.0;
   // At the automatic density, coarsen the interior lattice until the meshes have at most twice
   // as many points as the two boundaries together (the paper's economy), keeping the smallest.
@@ -2909,23 +2909,28 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     }
     return distortion[0] < distortion[1];
   };
+  // The correspondences to mesh, in order of preference; each is meshed at a range of lattice
+  // scales (meshCandidate), independently of the others.
+  struct Candidate
+  {
+    BoundaryCorrespondence correspondence;
+    Shape meshedShapes[2];
+    bool retry = false; // reports no progress of its own
+  };
+  std::vector<Candidate> candidates;
   bool slitsPlaced = false;
-  // Coarser first (fewer points); finer only if no coarser attempt succeeds.
-  const double scales[] = { 1.0, 1.4, 2.0, 2.8, 4.0, 0.7, 0.5 };
-  const int attempts = static_cast<int>(std::size(scales));
   for (const ShiftChoice shiftChoice : { ShiftChoice::Aligned, ShiftChoice::LeastDistorted })
   {
     for (const auto& [placement, withCorners] :
       { std::pair{ SlitPlacement::NearestRoomy, false }, std::pair{ SlitPlacement::Roomiest, false },
         std::pair{ SlitPlacement::NearestRoomy, true }, std::pair{ SlitPlacement::Roomiest, true } })
     {
-      const bool retry =
-        shiftChoice != ShiftChoice::Aligned || placement != SlitPlacement::NearestRoomy || withCorners;
       if (placement != SlitPlacement::NearestRoomy && !slitsPlaced)
       {
         continue; // no slit: the placement changes nothing
       }
-      BoundaryCorrespondence correspondence;
+      Candidate candidate;
+      BoundaryCorrespondence& correspondence = candidate.correspondence;
       if (const Status corresponded = correspondBoundaries(
             shapes[0], shapes[1], correspondence, placement, withCorners, shiftChoice);
           !corresponded.ok)
@@ -2942,9 +2947,12 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
         break; // no corner matched: the same correspondence again
       }
       slitsPlaced = !correspondence.slits.empty();
+      candidate.retry = !candidates.empty();
       // Slits are meshed around as thin holes of their shape, inner anchors kept clear of the
       // lattice like boundary points.
-      Shape meshedShapes[2] = { shapes[0], shapes[1] };
+      Shape* meshedShapes = candidate.meshedShapes;
+      meshedShapes[0] = shapes[0];
+      meshedShapes[1] = shapes[1];
       for (int s = 0; s < 2; ++s)
       {
         for (Eigen::Index a = 0; a < shapes[s].innerAnchors.rows(); ++a)
@@ -2962,66 +2970,119 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
           shape.anchors.emplace_back(static_cast<size_t>(pairing.slit.open.rows()), -1);
         }
       }
-
-      IsomorphicMeshes attempt;
-      IsomorphicMeshes placed;
-      bool placedFound = false;
-      Status placedStatus = Status::failure("no meshing attempt was made");
-      // Each attempt has its share of the progress; the last one ends at 1 however many ran.
-      for (int attemptIndex = 0; attemptIndex < attempts; ++attemptIndex)
-      {
-        const double scale = scales[attemptIndex];
-        if (placedFound && scale < 1.0)
-        {
-          break;
-        }
-        const auto patchDone = [&](int done, int count) {
-          return !progress ||
-            progress(retry ? 1.0 - 1.0 / attempts : (attemptIndex + static_cast<double>(done) / count) / attempts);
-        };
-        const Status tried =
-          meshCorresponding(meshedShapes, correspondence, options, scale,
-            automatic ? budget : std::numeric_limits<Eigen::Index>::max(), attempt, patchDone,
-            helper.get());
-        if (!tried.ok && tried.message == meshingAborted)
-        {
-          return tried;
-        }
-        // Fewer points first; among attempts within the budget, a clearly larger smallest angle
-        // (the finer lattice, tried first, otherwise stays: it resolves the strain field better).
-        if (tried.ok &&
-          (!placedFound ||
-            (withinBudget(placed)
-                ? withinBudget(attempt) && smallerAngle(attempt) > clearAngleGain * smallerAngle(placed)
-                : attempt.source.rows() < placed.source.rows())))
-        {
-          placed = attempt;
-          placedFound = true;
-        }
-        placedStatus = placedFound ? Status::success() : tried;
-        // Within the budget but sharper than the angle target, a coarser lattice leaves the
-        // angle splitting more of the budget: it is tried up to maximumAngleScale.
-        if (placedFound &&
-          (!automatic ||
-            (withinBudget(placed) &&
-              (smallerAngle(placed) >= targetMinimumAngle || scale >= maximumAngleScale))))
-        {
-          break;
-        }
-        if (!automatic && !placedFound && scale == 1.0)
-        {
-          break;
-        }
-      }
-      if (placedFound &&
-        (!found || (withinBudget(placed) && !withinBudget(meshes)) ||
-          (withinBudget(placed) == withinBudget(meshes) && betterMeshes(placed, meshes))))
-      {
-        meshes = std::move(placed);
-        found = true;
-      }
-      status = found ? Status::success() : placedStatus;
+      candidates.push_back(std::move(candidate));
     }
+  }
+
+  // Coarser first (fewer points); finer only if no coarser attempt succeeds.
+  const double scales[] = { 1.0, 1.4, 2.0, 2.8, 4.0, 0.7, 0.5 };
+  const int attempts = static_cast<int>(std::size(scales));
+  struct Placed
+  {
+    IsomorphicMeshes meshes;
+    bool found = false;
+    Status status = Status::failure("no meshing attempt was made");
+  };
+  // One candidate meshed at the scales in turn; patchDone(attemptIndex, done, count) is told of
+  // each patch meshed and says whether to go on.
+  const auto meshCandidate = [&](const Candidate& candidate, HelperThread* innerHelper,
+                               const std::function<bool(int, int, int)>& patchDone) {
+    Placed placed;
+    IsomorphicMeshes attempt;
+    for (int attemptIndex = 0; attemptIndex < attempts; ++attemptIndex)
+    {
+      const double scale = scales[attemptIndex];
+      if (placed.found && scale < 1.0)
+      {
+        break;
+      }
+      const Status tried = meshCorresponding(candidate.meshedShapes, candidate.correspondence,
+        options, scale, automatic ? budget : std::numeric_limits<Eigen::Index>::max(), attempt,
+        [&](int done, int count) { return patchDone(attemptIndex, done, count); }, innerHelper);
+      if (!tried.ok && tried.message == meshingAborted)
+      {
+        placed.status = tried;
+        placed.found = false;
+        return placed;
+      }
+      // Fewer points first; among attempts within the budget, a clearly larger smallest angle
+      // (the finer lattice, tried first, otherwise stays: it resolves the strain field better).
+      if (tried.ok &&
+        (!placed.found ||
+          (withinBudget(placed.meshes)
+              ? withinBudget(attempt) && smallerAngle(attempt) > clearAngleGain * smallerAngle(placed.meshes)
+              : attempt.source.rows() < placed.meshes.source.rows())))
+      {
+        placed.meshes = attempt;
+        placed.found = true;
+      }
+      placed.status = placed.found ? Status::success() : tried;
+      // Within the budget but sharper than the angle target, a coarser lattice leaves the
+      // angle splitting more of the budget: it is tried up to maximumAngleScale.
+      if (placed.found &&
+        (!automatic ||
+          (withinBudget(placed.meshes) &&
+            (smallerAngle(placed.meshes) >= targetMinimumAngle || scale >= maximumAngleScale))))
+      {
+        break;
+      }
+      if (!automatic && !placed.found && scale == 1.0)
+      {
+        break;
+      }
+    }
+    return placed;
+  };
+  // Each attempt of the first candidate has its share of the progress; the others only check
+  // for an abort. Several candidates are meshed two at a time when there is a helper thread
+  // (the helper's only check the abort flag: progress is reported from the calling thread);
+  // a single one uses the helper within each attempt instead.
+  std::atomic<bool> aborted{ false };
+  const auto reportedPatchDone = [&](bool retry) {
+    return [&, retry](int attemptIndex, int done, int count) {
+      const bool goOn = !progress ||
+        progress(retry ? 1.0 - 1.0 / attempts : (attemptIndex + static_cast<double>(done) / count) / attempts);
+      aborted = aborted || !goOn;
+      return goOn;
+    };
+  };
+  std::vector<Placed> placements(candidates.size());
+  if (helper && candidates.size() > 1)
+  {
+    std::atomic<size_t> next{ 1 }; // the calling thread takes the first candidate
+    const auto work = [&](bool reporting) {
+      for (size_t c = reporting ? 0 : next++; c < candidates.size() && !aborted; c = next++)
+      {
+        placements[c] = reporting
+          ? meshCandidate(candidates[c], nullptr, reportedPatchDone(candidates[c].retry))
+          : meshCandidate(candidates[c], nullptr, [&](int, int, int) { return !aborted; });
+      }
+    };
+    helper->runBoth([&]() { work(true); }, [&]() { work(false); });
+  }
+  else
+  {
+    for (size_t c = 0; c < candidates.size() && !aborted; ++c)
+    {
+      placements[c] = meshCandidate(candidates[c], helper.get(), reportedPatchDone(candidates[c].retry));
+    }
+  }
+  if (aborted)
+  {
+    return Status::failure(meshingAborted);
+  }
+  Status status = Status::failure("no meshing attempt was made");
+  bool found = false;
+  for (Placed& placed : placements)
+  {
+    if (placed.found &&
+      (!found || (withinBudget(placed.meshes) && !withinBudget(meshes)) ||
+        (withinBudget(placed.meshes) == withinBudget(meshes) && betterMeshes(placed.meshes, meshes))))
+    {
+      meshes = std::move(placed.meshes);
+      found = true;
+    }
+    status = found ? Status::success() : placed.status;
   }
   if (!found && !automatic && status.message != meshingAborted)
   {

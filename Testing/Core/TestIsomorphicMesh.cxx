@@ -13,6 +13,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <thread>
 #include <tuple>
 
 using namespace strainmorph;
@@ -779,6 +780,28 @@ TEST_CASE("meshes are the same on one thread and on two", "[isomorphic]")
     CHECK(meshes[0].triangles == meshes[1].triangles);
     CHECK(meshes[0].patchIds == meshes[1].patchIds);
   }
+  // Several candidate correspondences (a slit pair) meshed two at a time: progress still rises
+  // to 1 from the calling thread, and an abort stops both threads.
+  IsomorphicMeshOptions two;
+  two.threads = 2;
+  std::vector<double> fractions;
+  const std::thread::id caller = std::this_thread::get_id();
+  bool elsewhere = false;
+  IsomorphicMeshes slit;
+  REQUIRE(buildIsomorphicMeshes(ring, shapes[4].second, two, slit, [&](double fraction) {
+    fractions.push_back(fraction);
+    elsewhere = elsewhere || std::this_thread::get_id() != caller;
+    return true;
+  }).ok);
+  CHECK_FALSE(elsewhere);
+  CHECK(std::is_sorted(fractions.begin(), fractions.end()));
+  CHECK(fractions.back() == 1.0);
+  int calls = 0;
+  const Status stopped = buildIsomorphicMeshes(ring, shapes[4].second, two, slit, [&](double) { return ++calls < 2; });
+  CHECK_FALSE(stopped.ok);
+  CHECK(stopped.message == "meshing was aborted");
+  CHECK(calls == 2);
+
   IsomorphicMeshOptions negative;
   negative.threads = -1;
   IsomorphicMeshes meshes;
