@@ -60,8 +60,9 @@ double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
 }
 
 /// Runs first and second: at once, on this thread and on helper, when there is a helper;
-/// else one after the other. The meshing's parallel parts are pairs of independent tasks (a
-/// step for each shape, or two trial optimizations), so the results do not depend on threads.
+/// else one after the other. The meshing's parallel parts are independent tasks (a step for
+/// each shape, two trial optimizations, candidate correspondences), so the meshes do not depend
+/// on the threads.
 void inParallel(HelperThread* helper, const std::function<void()>& first, const std::function<void()>& second)
 {
   if (helper)
@@ -96,7 +97,9 @@ double smallestAngleSine(const Points& V, int a, int b, int c)
   const Eigen::Vector2d bc = (V.row(c) - V.row(b)).transpose();
   const Eigen::Vector2d ca = (V.row(a) - V.row(c)).transpose();
   const double lengths[3] = { bc.squaredNorm(), ca.squaredNorm(), ab.squaredNorm() }; // opposite a, b, c
-  const int corner = lengths[1] < lengths[0] ? (lengths[2] < lengths[1] ? 2 : 1) : (lengths[2] < lengths[0] ? 2 : 0);
+  // The first shortest, as a scan of corners 0, 1, 2 finds it.
+  const int corner = lengths[1] < lengths[0] ? (lengths[2] < lengths[1] ? 2 : 1)
+                                             : (lengths[2] < lengths[0] ? 2 : 0);
   // Twice the area from the corner's two sides, as rounded at that corner.
   const Eigen::Vector2d* sides[3][2] = { { &ab, &ca }, { &bc, &ab }, { &ca, &bc } };
   return std::abs(cross(*sides[corner][0], *sides[corner][1])) /
@@ -172,7 +175,8 @@ VertexLists<int> incidentTriangles(size_t vertexCount, const std::vector<Eigen::
 
 /// Each vertex's incident triangles as their two other corners, in counter-clockwise order
 /// after it.
-VertexLists<std::pair<int, int>> starCorners(size_t vertexCount, const std::vector<Eigen::Vector3i>& triangles)
+VertexLists<std::pair<int, int>> starCorners(
+  size_t vertexCount, const std::vector<Eigen::Vector3i>& triangles)
 {
   return { vertexCount, triangles, [&](size_t t, int k) {
             return std::pair{ triangles[t]((k + 1) % 3), triangles[t]((k + 2) % 3) };
