@@ -2768,6 +2768,25 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
 /// How unevenly the meshes' triangles change area between source and target: the root mean
 /// square, weighted by source area, of log((target area share) / (source area share)); 0 when
 /// every triangle keeps its share.
+/// Whether two correspondences give the meshing the same input: the same loop pairs (points,
+/// anchors, which points are input ones) and the same slits.
+bool sameMeshingInput(const BoundaryCorrespondence& a, const BoundaryCorrespondence& b)
+{
+  const auto samePoints = [](const Points& p, const Points& q) {
+    return p.rows() == q.rows() && p == q;
+  };
+  const auto sameLoops = [&](const LoopPair& p, const LoopPair& q) {
+    return samePoints(p.source, q.source) && samePoints(p.target, q.target) &&
+      p.anchors == q.anchors && p.sourceInput == q.sourceInput && p.targetInput == q.targetInput;
+  };
+  const auto sameSlits = [&](const SlitPairing& p, const SlitPairing& q) {
+    return p.loop == q.loop && p.shape == q.shape && samePoints(p.slit.closed, q.slit.closed) &&
+      samePoints(p.slit.open, q.slit.open);
+  };
+  return std::equal(a.loops.begin(), a.loops.end(), b.loops.begin(), b.loops.end(), sameLoops) &&
+    std::equal(a.slits.begin(), a.slits.end(), b.slits.begin(), b.slits.end(), sameSlits);
+}
+
 double areaDistortion(const IsomorphicMeshes& meshes)
 {
   const Triangles& T = meshes.triangles;
@@ -2951,6 +2970,14 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
         break; // no corner matched: the same correspondence again
       }
       slitsPlaced = !correspondence.slits.empty();
+      // The same correspondence again (the roomiest place is the nearest roomy one, or the
+      // corners matched are those arc length pairs anyway) meshes the same: it could not win.
+      if (std::any_of(candidates.begin(), candidates.end(), [&](const Candidate& earlier) {
+            return sameMeshingInput(earlier.correspondence, correspondence);
+          }))
+      {
+        continue;
+      }
       candidate.retry = !candidates.empty();
       // Slits are meshed around as thin holes of their shape, inner anchors kept clear of the
       // lattice like boundary points.
