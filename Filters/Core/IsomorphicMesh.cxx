@@ -2765,9 +2765,6 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
   return Status::success();
 }
 
-/// How unevenly the meshes' triangles change area between source and target: the root mean
-/// square, weighted by source area, of log((target area share) / (source area share)); 0 when
-/// every triangle keeps its share.
 /// Whether two correspondences give the meshing the same input: the same loop pairs (points,
 /// anchors, which points are input ones) and the same slits.
 bool sameMeshingInput(const BoundaryCorrespondence& a, const BoundaryCorrespondence& b)
@@ -2787,6 +2784,9 @@ bool sameMeshingInput(const BoundaryCorrespondence& a, const BoundaryCorresponde
     std::equal(a.slits.begin(), a.slits.end(), b.slits.begin(), b.slits.end(), sameSlits);
 }
 
+/// How unevenly the meshes' triangles change area between source and target: the root mean
+/// square, weighted by source area, of log((target area share) / (source area share)); 0 when
+/// every triangle keeps its share.
 double areaDistortion(const IsomorphicMeshes& meshes)
 {
   const Triangles& T = meshes.triangles;
