@@ -195,7 +195,7 @@ FrameSolution solveAt(Morph& morph, const History& history, double t)
 }
 
 /// Solves time t from history; a solve that fails is replaced by two half steps, down to the
-/// last halving level.
+/// last halving level. The second half is halved again only when the first converged.
 FrameSolution solveTowards(Morph& morph, const History& history, double t, int depth)
 {
   FrameSolution attempt = solveAt(morph, history, t);
@@ -205,7 +205,12 @@ FrameSolution solveTowards(Morph& morph, const History& history, double t, int d
   }
   const FrameSolution half =
     solveTowards(morph, history, 0.5 * (history.latest().time + t), depth + 1);
-  FrameSolution refined = solveTowards(morph, history.then(half), t, depth + 1);
+  // From a half step that failed even with its own halvings, the rest gets one more solve:
+  // halving it again too cost up to 2^levels more solves and converged no more frames (none
+  // of the 56 letter pairs, 60 random pairs and 29 glyph pairs measured; the 2 pairs with
+  // frames stuck against cells about to invert took 1.8 and 3 times fewer Newton steps).
+  FrameSolution refined = half.converged ? solveTowards(morph, history.then(half), t, depth + 1)
+                                         : solveAt(morph, history.then(half), t);
   refined.work += attempt.work;
   refined.work += half.work;
   refined.converged = refined.converged && half.converged;

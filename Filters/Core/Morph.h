@@ -54,7 +54,8 @@ struct MorphOptions
   /// NewtonOptions::predictConvergence); false waits for a step below the tolerance.
   bool predictConvergence = true;
   /// Sub-steps each frame interval is split into (a homotopy in time, in place of Eq. 12);
-  /// a sub-step that does not converge is halved again, up to 6 times.
+  /// a sub-step that does not converge is halved again, up to 6 times (its second half only
+  /// when the first converged).
   int continuationSteps = 1;
   /// First step of a block solved without the steps before it (time-parallel runs: each
   /// process solves one contiguous block). This step is solved straight from the source in

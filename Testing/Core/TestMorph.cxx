@@ -189,6 +189,29 @@ TEST_CASE("a strong shear in three frames converges by refining the time step", 
   }
 }
 
+TEST_CASE("a frame that cannot converge costs a bounded number of solves", "[morph]")
+{
+  // One Newton step per solve and a tolerance no step meets: every solve fails. A failed solve
+  // is halved, and the rest of the way from a half step that failed even with its own
+  // halvings gets one more solve: 2 x 6 + 1 = 13 solves of one step for the frame, from the
+  // source and again back from the target, where halving the rest again too would take up to
+  // 2^7 - 1 = 127 each.
+  const Grid grid = makeGrid(6, 6, 1.0, 1.0, CellKind::Mixed);
+  Eigen::Matrix2d shear;
+  shear << 1.0, 2.5, 0.0, 1.0;
+  MorphOptions options;
+  options.numberOfTimeSteps = 3;
+  options.reference = { 0, 6 };
+  options.maximumIterations = 1;
+  options.tolerance = 1e-15;
+  Morph morph = makeMorph(
+    { "shear", grid.points, affine(grid.points, shear, Eigen::Vector2d::Zero()), grid.cells }, options);
+  const Frame middle = morphFrame(morph, 0.5);
+  CHECK_FALSE(middle.converged);
+  CHECK(middle.invalidCells == 0);
+  CHECK(middle.work.iterations <= 2 * 13);
+}
+
 TEST_CASE("scaling and translating both inputs scales and translates the frames", "[morph]")
 {
   for (const MeshPair& pair : samplePairs())
