@@ -205,10 +205,10 @@ FrameSolution solveTowards(Morph& morph, const History& history, double t, int d
   }
   const FrameSolution half =
     solveTowards(morph, history, 0.5 * (history.latest().time + t), depth + 1);
-  // From a half step that failed even with its own halvings, the rest gets one more solve:
-  // halving it again too cost up to 2^levels more solves and converged no more frames (none
-  // of the 56 letter pairs, 60 random pairs and 29 glyph pairs measured; the 2 pairs with
-  // frames stuck against cells about to invert took 1.8 and 3 times fewer Newton steps).
+  // From a half step that failed even with its own halvings, the rest gets one more solve.
+  // Halving it again too cost up to 2^levels more solves and converged no more frames on the
+  // 56 letter, 60 random and 29 glyph pairs measured; without it, the 2 of them with frames
+  // stuck against cells about to invert took 1.8 and 3 times fewer Newton steps.
   FrameSolution refined = half.converged ? solveTowards(morph, history.then(half), t, depth + 1)
                                          : solveAt(morph, history.then(half), t);
   refined.work += attempt.work;

@@ -193,9 +193,9 @@ TEST_CASE("a frame that cannot converge costs a bounded number of solves", "[mor
 {
   // One Newton step per solve and a tolerance no step meets: every solve fails. A failed solve
   // is halved, and the rest of the way from a half step that failed even with its own
-  // halvings gets one more solve: 2 x 6 + 1 = 13 solves of one step for the frame, from the
-  // source and again back from the target, where halving the rest again too would take up to
-  // 2^7 - 1 = 127 each.
+  // halvings gets one more solve: at most 2 x 6 + 1 = 13 solves of one step for the frame
+  // from the source, and as many back from the target, where halving the rest again too
+  // took 2^7 - 1 = 127 each.
   const Grid grid = makeGrid(6, 6, 1.0, 1.0, CellKind::Mixed);
   Eigen::Matrix2d shear;
   shear << 1.0, 2.5, 0.0, 1.0;
