@@ -74,8 +74,9 @@ public:
   ///@}
 
   ///@{
-  /// Threads to mesh with (default 1; 0 = one per core). Two run the independent steps of the
-  /// two shapes, and two trial optimizations, at once; the meshes do not depend on it.
+  /// Threads to mesh with (default 1; 0 = one per core; at most two are used). Two mesh the
+  /// candidate correspondences two at a time, or, for a single one, the independent steps of
+  /// the two shapes and two trial optimizations at once; the meshes do not depend on it.
   vtkSetClampMacro(NumberOfThreads, int, 0, VTK_INT_MAX);
   vtkGetMacro(NumberOfThreads, int);
   ///@}

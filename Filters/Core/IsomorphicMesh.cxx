@@ -3066,7 +3066,7 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   };
   // Each attempt of the first candidate has its share of the progress; the others only check
   // for an abort. Several candidates are meshed two at a time when there is a helper thread
-  // (the helper's only check the abort flag: progress is reported from the calling thread);
+  // (the helper only checks the abort flag: progress is reported from the calling thread);
   // a single one uses the helper within each attempt instead.
   std::atomic<bool> aborted{ false };
   const auto reportedPatchDone = [&](bool retry) {

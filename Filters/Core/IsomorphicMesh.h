@@ -40,8 +40,9 @@ struct IsomorphicMeshOptions
   double mergeThreshold = 0.5;
   /// Improve both meshes together after meshing.
   bool optimize = true;
-  /// Threads to mesh with; 0 = one per core. Two (or more) run the independent steps of the
-  /// two shapes (lattices, triangulations, paths, parameterizations) and the two trial
+  /// Threads to mesh with; 0 = one per core (at most two are used). Two mesh the candidate
+  /// correspondences two at a time, or, for a single candidate, run the independent steps of
+  /// the two shapes (lattices, triangulations, paths, parameterizations) and the two trial
   /// optimizations at once; the meshes are the same whatever the threads.
   int threads = 1;
 };
