@@ -7,6 +7,9 @@
 
 #include "SymmetricEigen.h"
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -159,6 +162,64 @@ TEST_CASE("W is zero exactly at a configuration with the target strain", "[energ
     CHECK(evaluateObjective(target, Y, dofs, &gradient) < 1e-28);
     CHECK(gradient.norm() < 1e-13);
   }
+}
+
+/// Checks that jacobiEigenDecomposition of A gives A's eigenvalues (against Eigen's solver) and an
+/// orthogonal eigenbasis that rebuilds A.
+template <typename Matrix>
+void checkEigenDecomposition(const Matrix& A)
+{
+  Matrix diagonalized = A, vectors;
+  jacobiEigenDecomposition(diagonalized, vectors);
+  const double scale = std::max(A.norm(), 1e-300);
+  const Eigen::Index n = A.rows();
+  CHECK((vectors.transpose() * vectors - Matrix::Identity(n, n)).norm() < 1e-13);
+  CHECK((diagonalized - Matrix(diagonalized.diagonal().asDiagonal())).norm() <= 1e-15 * scale);
+  CHECK((vectors * diagonalized.diagonal().asDiagonal() * vectors.transpose() - A).norm() <
+    1e-13 * scale);
+  Eigen::VectorXd values = diagonalized.diagonal();
+  std::sort(values.data(), values.data() + n);
+  const Eigen::VectorXd expected = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A).eigenvalues();
+  CHECK((values - expected).norm() < 1e-13 * scale);
+}
+
+template <int N>
+void checkEigenDecompositions(std::mt19937& random)
+{
+  using Fixed = Eigen::Matrix<double, N, N>;
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial)
+  {
+    Fixed A = Fixed::NullaryExpr([&] { return unit(random); });
+    A = (A + A.transpose()).eval();
+    // Alternately also a repeated eigenvalue (a multiple of the identity plus rank one) and an
+    // ill-conditioned scale.
+    if (trial % 2 == 1)
+    {
+      const Eigen::Matrix<double, N, 1> u = Eigen::Matrix<double, N, 1>::NullaryExpr([&] { return unit(random); });
+      A = 3.0 * Fixed::Identity() + u * u.transpose();
+    }
+    A *= std::pow(10.0, 8.0 * unit(random));
+    checkEigenDecomposition(A);
+    checkEigenDecomposition(Eigen::MatrixXd(A));
+  }
+  checkEigenDecomposition(Fixed(Fixed::Zero()));
+  checkEigenDecomposition(Fixed(Eigen::Matrix<double, N, 1>::LinSpaced(-1.0, 2.0).asDiagonal()));
+}
+
+TEST_CASE("Jacobi rotations in the round-robin order diagonalize symmetric matrices of any size",
+  "[energy]")
+{
+  std::mt19937 random(7);
+  checkEigenDecompositions<1>(random);
+  checkEigenDecompositions<2>(random);
+  checkEigenDecompositions<3>(random);
+  checkEigenDecompositions<4>(random);
+  checkEigenDecompositions<5>(random);
+  checkEigenDecompositions<6>(random);
+  checkEigenDecompositions<7>(random);
+  checkEigenDecompositions<8>(random);
+  checkEigenDecompositions<11>(random);
 }
 
 TEST_CASE("each cell's projected tangent is its exact one with negative eigenvalues reflected",
