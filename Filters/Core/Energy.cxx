@@ -13,8 +13,8 @@ namespace strainmorph
 namespace
 {
 /// W, gradient and tangent of one cell with N vertices. elementTerms sets them all (the
-/// tangent only when asked for): zeroing them first, a memset of 42 or 72 doubles, had been a
-/// seventh of the assembly's time.
+/// tangent only when asked for): zeroing the tangent first, a memset of 36 or 64 doubles, had
+/// been a seventh of the assembly's time.
 template <int N>
 struct ElementTerms
 {
@@ -30,13 +30,8 @@ void elementTerms(const StrainTarget& target, const Points& V, Eigen::Index c, b
   const ReferenceGeometry& geometry = *target.geometry;
   const double s = target.shearWeight;
   const int first = geometry.firstPoint[c];
-  const bool onePoint = first + 1 == geometry.firstPoint[c + 1]; // a triangle
   terms.energy = 0.0;
   terms.gradient.setZero();
-  if (withTangent && !onePoint)
-  {
-    terms.tangent.setZero(); // else the one point's terms are assigned
-  }
   for (int p = first; p < geometry.firstPoint[c + 1]; ++p)
   {
     const QuadraturePoint& q = geometry.points[p];
@@ -45,41 +40,53 @@ void elementTerms(const StrainTarget& target, const Points& V, Eigen::Index c, b
     const Eigen::Vector3d weightedResidual(r(0), r(1), s * r(2));
     terms.energy += 0.5 * q.weight * r.dot(weightedResidual);
 
-    // Strain matrix B (Eq. 8): rows d(ex), d(ey), d(gxy) with respect to (x_j, y_j).
-    Eigen::Matrix<double, 3, 2 * N> B;
+    // With f0, f1 the columns of F and (gx_j, gy_j) vertex j's shape gradient, the strain
+    // matrix of Eq. 8 has for vertex j the rows gx_j f0^T, gy_j f1^T and gx_j f1^T + gy_j f0^T.
+    // Its products are taken in closed form, 2 x 2 block by block: as dense products of the
+    // 3 x 2N matrix they were most of the assembly's time.
+    const Eigen::Vector2d f0 = F.col(0), f1 = F.col(1);
+    const Eigen::Vector2d alongX = q.weight * (weightedResidual(0) * f0 + weightedResidual(2) * f1);
+    const Eigen::Vector2d alongY = q.weight * (weightedResidual(1) * f1 + weightedResidual(2) * f0);
+    const auto gx = q.shapeGradients.col(0), gy = q.shapeGradients.col(1);
     for (int j = 0; j < N; ++j)
     {
-      const double gx = q.shapeGradients(j, 0);
-      const double gy = q.shapeGradients(j, 1);
-      B.template block<1, 2>(0, 2 * j) = gx * F.col(0).transpose();
-      B.template block<1, 2>(1, 2 * j) = gy * F.col(1).transpose();
-      B.template block<1, 2>(2, 2 * j) = gx * F.col(1).transpose() + gy * F.col(0).transpose();
+      terms.gradient.template segment<2>(2 * j) += gx(j) * alongX + gy(j) * alongY;
     }
-    terms.gradient.noalias() += q.weight * B.transpose() * weightedResidual;
     if (!withTangent)
     {
       continue;
     }
-    const Eigen::Vector3d shear(1.0, 1.0, s);
-    if (onePoint)
-    {
-      terms.tangent.noalias() = q.weight * B.transpose() * shear.asDiagonal() * B;
-    }
-    else
-    {
-      terms.tangent.noalias() += q.weight * B.transpose() * shear.asDiagonal() * B;
-    }
-    // Geometric term G^T (S' - S) G: the residual-weighted second derivatives of the strain.
+    // Block (i, j) of B^T diag(1, 1, s) B: gx_i gx_j xx + gy_i gy_j yy + gx_i gy_j xy +
+    // gy_i gx_j xy^T; plus the geometric term g_i^T S g_j I, S the weighted residual as a
+    // symmetric 2 x 2 stress (the residual-weighted second derivatives of the strain).
+    const Eigen::Matrix2d xx = q.weight * (f0 * f0.transpose() + s * f1 * f1.transpose());
+    const Eigen::Matrix2d yy = q.weight * (f1 * f1.transpose() + s * f0 * f0.transpose());
+    const Eigen::Matrix2d xy = q.weight * s * f1 * f0.transpose();
     Eigen::Matrix2d stress;
     stress << weightedResidual(0), weightedResidual(2), weightedResidual(2), weightedResidual(1);
-    const Eigen::Matrix<double, N, 2> g = q.shapeGradients.template topRows<N>();
-    const Eigen::Matrix<double, N, N> geometric = q.weight * g * stress * g.transpose();
+    stress *= q.weight;
     for (int i = 0; i < N; ++i)
     {
-      for (int j = 0; j < N; ++j)
+      const Eigen::Vector2d stressG = stress * q.shapeGradients.row(i).transpose();
+      for (int j = 0; j <= i; ++j)
       {
-        terms.tangent(2 * i, 2 * j) += geometric(i, j);
-        terms.tangent(2 * i + 1, 2 * j + 1) += geometric(i, j);
+        Eigen::Matrix2d block = (gx(i) * gx(j)) * xx + (gy(i) * gy(j)) * yy +
+          (gx(i) * gy(j)) * xy + (gy(i) * gx(j)) * xy.transpose();
+        block.diagonal().array() += q.shapeGradients.row(j).dot(stressG);
+        // Assigned at the first point (a triangle has only that one), added at the others.
+        if (p == first)
+        {
+          terms.tangent.template block<2, 2>(2 * i, 2 * j) = block;
+          terms.tangent.template block<2, 2>(2 * j, 2 * i) = block.transpose();
+        }
+        else
+        {
+          terms.tangent.template block<2, 2>(2 * i, 2 * j) += block;
+          if (i != j)
+          {
+            terms.tangent.template block<2, 2>(2 * j, 2 * i) += block.transpose();
+          }
+        }
       }
     }
   }
