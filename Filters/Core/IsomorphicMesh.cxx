@@ -6,6 +6,7 @@
 #include "MeanValueEmbedding.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <functional>
@@ -193,6 +194,9 @@ struct ShapeMesh
   Triangles triangles;
   std::vector<std::pair<int, int>> constraints;
 };
+
+/// Interior points of the source and the target shape.
+using InteriorLattices = std::array<std::vector<Eigen::Vector2d>, 2>;
 
 /// Hexagonal lattice points of spacing h inside shape, at least h/2 from its boundary.
 std::vector<Eigen::Vector2d> latticePoints(const Shape& shape, double h)
@@ -2052,13 +2056,26 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
   return Status::success();
 }
 
-/// Meshes two normalized shapes with corresponding boundaries; lattice spacings are the
-/// automatic (or requested) ones times spacingScale.
-/// Meshes both shapes at spacingScale times the interior spacing; patchDone(k, count) after each
-/// of the count patch pairs, false to abort.
-Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence& correspondence,
-  const IsomorphicMeshOptions& options, double spacingScale, Eigen::Index pointBudget,
-  IsomorphicMeshes& meshes, const std::function<bool(int, int)>& patchDone, HelperThread* helper)
+/// The interior lattice points of both shapes (latticePoints) at spacingScale times the
+/// automatic (or requested) interior spacing.
+InteriorLattices interiorLattices(const Shape (&shapes)[2], const IsomorphicMeshOptions& options,
+  double spacingScale, HelperThread* helper)
+{
+  InteriorLattices lattice;
+  forBothShapes(helper, [&](int s) {
+    lattice[s] = latticePoints(
+      shapes[s], spacingScale * interiorSpacing(shapes[s], options.targetEdgeLength));
+  });
+  return lattice;
+}
+
+/// Meshes two normalized shapes, given by their corresponding boundaries and their interior
+/// lattice points made at spacingScale times the interior spacing (interiorLattices);
+/// patchDone(k, count) after each of the count patch pairs, false to abort.
+Status meshCorresponding(const BoundaryCorrespondence& correspondence,
+  const IsomorphicMeshOptions& options, double spacingScale, InteriorLattices lattice,
+  Eigen::Index pointBudget, IsomorphicMeshes& meshes, const std::function<bool(int, int)>& patchDone,
+  HelperThread* helper)
 {
   // Boundary vertices: the corresponding loops one after the other, the same ids in both.
   ShapeMesh initial[2];
@@ -2101,13 +2118,8 @@ Status meshCorresponding(const Shape (&shapes)[2], const BoundaryCorrespondence&
     }
   }
 
-  // Interior lattice points, and a first triangulation of each shape to trace cuts in.
-  std::vector<Eigen::Vector2d> lattice[2];
+  // A first triangulation of each shape, with its lattice points, to trace cuts in.
   std::vector<std::vector<int>> neighbours[2];
-  forBothShapes(helper, [&](int s) {
-    lattice[s] = latticePoints(
-      shapes[s], spacingScale * interiorSpacing(shapes[s], options.targetEdgeLength));
-  });
   const auto triangulateInitial = [&]() {
     forBothShapes(helper, [&](int s) {
       ShapeMesh& mesh = initial[s];
@@ -3020,6 +3032,7 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
                                const std::function<bool(int, int, int)>& patchDone) {
     Placed placed;
     IsomorphicMeshes attempt;
+    InteriorLattices previousLattice;
     for (int attemptIndex = 0; attemptIndex < attempts; ++attemptIndex)
     {
       const double scale = scales[attemptIndex];
@@ -3027,27 +3040,35 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       {
         break;
       }
-      const Status tried = meshCorresponding(candidate.meshedShapes, candidate.correspondence,
-        options, scale, automatic ? budget : std::numeric_limits<Eigen::Index>::max(), attempt,
-        [&](int done, int count) { return patchDone(attemptIndex, done, count); }, innerHelper);
-      if (!tried.ok && tried.message == meshingAborted)
+      InteriorLattices lattice = interiorLattices(candidate.meshedShapes, options, scale, innerHelper);
+      // At the automatic density a scale changes only the lattice: an attempt with the lattice
+      // of the attempt before would mesh the same, and is skipped (small shapes run out of
+      // lattice points early, leaving only those at their concave corners).
+      if (!automatic || attemptIndex == 0 || lattice != previousLattice)
       {
-        placed.status = tried;
-        placed.found = false;
-        return placed;
+        previousLattice = lattice;
+        const Status tried = meshCorresponding(candidate.correspondence, options, scale,
+          std::move(lattice), automatic ? budget : std::numeric_limits<Eigen::Index>::max(), attempt,
+          [&](int done, int count) { return patchDone(attemptIndex, done, count); }, innerHelper);
+        if (!tried.ok && tried.message == meshingAborted)
+        {
+          placed.status = tried;
+          placed.found = false;
+          return placed;
+        }
+        // Fewer points first; among attempts within the budget, a clearly larger smallest angle
+        // (the finer lattice, tried first, otherwise stays: it resolves the strain field better).
+        if (tried.ok &&
+          (!placed.found ||
+            (withinBudget(placed.meshes)
+                ? withinBudget(attempt) && smallerAngle(attempt) > clearAngleGain * smallerAngle(placed.meshes)
+                : attempt.source.rows() < placed.meshes.source.rows())))
+        {
+          placed.meshes = attempt;
+          placed.found = true;
+        }
+        placed.status = placed.found ? Status::success() : tried;
       }
-      // Fewer points first; among attempts within the budget, a clearly larger smallest angle
-      // (the finer lattice, tried first, otherwise stays: it resolves the strain field better).
-      if (tried.ok &&
-        (!placed.found ||
-          (withinBudget(placed.meshes)
-              ? withinBudget(attempt) && smallerAngle(attempt) > clearAngleGain * smallerAngle(placed.meshes)
-              : attempt.source.rows() < placed.meshes.source.rows())))
-      {
-        placed.meshes = attempt;
-        placed.found = true;
-      }
-      placed.status = placed.found ? Status::success() : tried;
       // Within the budget but sharper than the angle target, a coarser lattice leaves the
       // angle splitting more of the budget: it is tried up to maximumAngleScale.
       if (placed.found &&
