@@ -42,8 +42,8 @@ void elementTerms(const StrainTarget& target, const Points& V, Eigen::Index c, b
 
     // With f0, f1 the columns of F and (gx_j, gy_j) vertex j's shape gradient, the strain
     // matrix of Eq. 8 has for vertex j the rows gx_j f0^T, gy_j f1^T and gx_j f1^T + gy_j f0^T.
-    // Its products are taken in closed form, 2 x 2 block by block: as dense products of the
-    // 3 x 2N matrix they were most of the assembly's time.
+    // Its products are taken in closed form, 2 x 2 block by block, rather than as dense
+    // products of the 3 x 2N matrix (a tenth of the exact assembly's time saved).
     const Eigen::Vector2d f0 = F.col(0), f1 = F.col(1);
     const Eigen::Vector2d alongX = q.weight * (weightedResidual(0) * f0 + weightedResidual(2) * f1);
     const Eigen::Vector2d alongY = q.weight * (weightedResidual(1) * f1 + weightedResidual(2) * f0);

@@ -30,8 +30,8 @@ constexpr int roundRobinIndex(int position, int round, int players)
 /// rotations commute, and each one's angle depends only on its own pair's entries, so the
 /// angles of a round are computed together and their square roots and divisions overlap; for a
 /// fixed size the loops unroll and every index is a constant. Taken one after another, the
-/// cyclic order's rotations waited on each other: a 4 x 4 element tangent took 1.0 us, now
-/// 0.43 us, in 3.8 sweeps on average either way (a 6 x 6 one 3.4 us, now 1.8).
+/// cyclic order's rotations waited on each other: a random symmetric 4 x 4 matrix took 1.0 us,
+/// now 0.44 us, in 3.8 sweeps on average either way (a 6 x 6 one 3.4 us, now 1.8).
 template <typename Matrix>
 void jacobiEigenDecomposition(Matrix& A, Matrix& vectors)
 {
