@@ -14,9 +14,9 @@
 
 namespace strainmorph
 {
-/// The index at position of the round-robin order for players indices after round rounds: the
-/// first stays, the others move one place on each round. Round r pairs positions k and
-/// players - 1 - k.
+/// The index at a position of the round-robin order of players indices, after round rounds:
+/// position 0 keeps index 0, and the other indices move one position on each round. A round
+/// pairs the indices at positions k and players - 1 - k.
 constexpr int roundRobinIndex(int position, int round, int players)
 {
   return position == 0 ? 0 : (position - 1 + (players - 1) * round - round) % (players - 1) + 1;

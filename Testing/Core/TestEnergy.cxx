@@ -192,8 +192,8 @@ void checkEigenDecompositions(std::mt19937& random)
   {
     Fixed A = Fixed::NullaryExpr([&] { return unit(random); });
     A = (A + A.transpose()).eval();
-    // Alternately also a repeated eigenvalue (a multiple of the identity plus rank one) and an
-    // ill-conditioned scale.
+    // Every other one with a repeated eigenvalue (a multiple of the identity plus rank one);
+    // each scaled by 10^-8 to 10^8.
     if (trial % 2 == 1)
     {
       const Eigen::Matrix<double, N, 1> u = Eigen::Matrix<double, N, 1>::NullaryExpr([&] { return unit(random); });
