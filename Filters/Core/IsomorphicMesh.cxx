@@ -1240,16 +1240,19 @@ int raiseSmallestAngles(Points& V, const Points& other, double minimumArea,
   constexpr int maximumSteps = 12;
   const VertexLists<int> incident = incidentTriangles(static_cast<size_t>(V.rows()), triangles);
   double totalArea = 0.0, otherTotalArea = 0.0;
-  for (const Eigen::Vector3i& tri : triangles)
+  // The other mesh does not move: its triangles' areas once.
+  std::vector<double> otherAreas(triangles.size());
+  for (size_t t = 0; t < triangles.size(); ++t)
   {
+    const Eigen::Vector3i& tri = triangles[t];
     totalArea += triangleArea(V, tri(0), tri(1), tri(2));
-    otherTotalArea += triangleArea(other, tri(0), tri(1), tri(2));
+    otherAreas[t] = triangleArea(other, tri(0), tri(1), tri(2));
+    otherTotalArea += otherAreas[t];
   }
-  // The factor (at least 1, either way) between a triangle's area share in V and its share in
+  // The factor (at least 1, either way) between triangle t's area share in V and its share in
   // the other mesh.
-  const auto shareChange = [&](const Eigen::Vector3i& tri, double area) {
-    const double ratio = area * otherTotalArea /
-      (totalArea * std::max(triangleArea(other, tri(0), tri(1), tri(2)), 1e-300));
+  const auto shareChange = [&](int t, double area) {
+    const double ratio = area * otherTotalArea / (totalArea * std::max(otherAreas[t], 1e-300));
     return std::max(ratio, 1.0 / ratio);
   };
   Eigen::Vector2d unit[directions];
@@ -1267,7 +1270,7 @@ int raiseSmallestAngles(Points& V, const Points& other, double minimumArea,
     {
       const Eigen::Vector3i& tri = triangles[t];
       const double area = triangleArea(V, tri(0), tri(1), tri(2));
-      if (area <= minimumArea || shareChange(tri, area) > allowedChange)
+      if (area <= minimumArea || shareChange(t, area) > allowedChange)
       {
         return -1.0;
       }
@@ -1291,7 +1294,7 @@ int raiseSmallestAngles(Points& V, const Points& other, double minimumArea,
     for (const int t : incident[v])
     {
       const Eigen::Vector3i& tri = triangles[t];
-      allowedChange = std::max(allowedChange, shareChange(tri, std::max(triangleArea(V, tri(0), tri(1), tri(2)), 1e-300)));
+      allowedChange = std::max(allowedChange, shareChange(t, std::max(triangleArea(V, tri(0), tri(1), tri(2)), 1e-300)));
     }
     double best = starQuality(v, position, -1.0, allowedChange);
     if (best < 0.0 || best >= goal)
