@@ -1452,8 +1452,10 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
   };
   std::vector<char> removed(mesh.triangles.size(), 0), gone(static_cast<size_t>(vertexCount), 0);
   int collapses = 0;
-  // Per vertex, reused: its star, its link's vertices (sorted, once each), a neighbour's link.
+  // Per vertex, reused: its star, its link's vertices (sorted, once each), a neighbour's link,
+  // and each link vertex's length from it (for the sort, computed once).
   std::vector<int> star, neighbours, uLink;
+  std::vector<double> lengthFromV(static_cast<size_t>(vertexCount));
   for (int v = 0; v < vertexCount; ++v)
   {
     if (!spare[v])
@@ -1484,8 +1486,12 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
     std::sort(neighbours.begin(), neighbours.end());
     neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
     const size_t linkSize = neighbours.size();
+    for (const int u : neighbours)
+    {
+      lengthFromV[u] = length(v, u);
+    }
     std::sort(neighbours.begin(), neighbours.end(),
-      [&](int a, int b) { return length(v, a) < length(v, b); });
+      [&](int a, int b) { return lengthFromV[a] < lengthFromV[b]; });
     for (const int u : neighbours)
     {
       if ((mesh.source.row(u) - mesh.source.row(v)).norm() >= maximumLength ||
