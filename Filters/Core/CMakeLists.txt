@@ -12,6 +12,7 @@ set(strainmorph_core_sources
   MeanValueEmbedding.cxx
   Shape.cxx
   Energy.cxx
+  Extrapolation.cxx
   Interpolation.cxx
   HelperThread.cxx
   Mesh.cxx

@@ -38,14 +38,19 @@ struct ConvergenceModel
     constant = known() ? std::max(constant, ratio) : ratio;
     scale = std::min(scale, step);
   }
-  /// The error left by a step of norm s: constant s^2 for steps down to a hundredth of the
-  /// scale, and below that constant s scale, the contraction seen at the scale. (A constant seen
-  /// on long steps only, before convergence is quadratic, can be much too small for far
+  /// How far below the scale the quadratic law is trusted (see errorAfter).
+  static constexpr double quadraticRange = 300.0;
+  /// The error left by a step of norm s: constant s^2 for steps down to 1/quadraticRange of
+  /// the scale, and below that constant s scale, the contraction seen at the scale. (A constant
+  /// seen on long steps only, before convergence is quadratic, can be much too small for far
   /// shorter ones: on the bent bar at 10k vertices, 0.0035 from a step of 5.8 against 0.54 at a
-  /// step of 0.005; closer in, Newton only contracts faster.) Infinite before any ratio.
+  /// step of 0.005; closer in, Newton only contracts faster. A range of 1,000 left a frame of a
+  /// 115-vertex bar with 11 frames, solved without the path's slope, 23 times above the
+  /// tolerance. A range of 100 was too short once the first frame starts along the slope: its
+  /// constant then comes from a step of 0.11, and on the 10k bar with 31 frames each later step
+  /// of 4.8e-4 needed a confirming one, 59 Newton steps against 32.) Infinite before any ratio.
   double errorAfter(double s) const
   {
-    constexpr double quadraticRange = 100.0;
     return known() ? constant * s * (quadraticRange * s >= scale ? s : scale)
                    : std::numeric_limits<double>::infinity();
   }

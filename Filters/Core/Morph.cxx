@@ -1,6 +1,7 @@
 #include "Morph.h"
 
 #include "BlockCholesky.h"
+#include "Extrapolation.h"
 #include "MeshValidation.h"
 
 #include <algorithm>
@@ -92,7 +93,7 @@ Status checkReference(const ReferencePoints& requested, const ReferencePoints& c
   return Status::success();
 }
 
-/// Most solutions a warm start extrapolates from (4: a cubic).
+/// Most data (solutions, and slopes where known) a warm start extrapolates from (4: a cubic).
 constexpr int historyLength = 4;
 /// Times a warm start along the line through the last two solutions is halved towards the
 /// latest one while it inverts a cell.
@@ -115,47 +116,61 @@ struct History
   }
 };
 
-/// The configuration to start a solve at time t from: the history's solutions extrapolated to t
-/// by the polynomial through the last n of them (either way in time), from the largest n the
-/// history allows down to 2, the first guess that keeps every cell valid, else the line's guess
-/// moved halfway to the latest solution, up to maximumWarmStartHalvings times, until it does
-/// (the letter morphs take 3 % fewer Newton steps than when restarting at the latest solution),
-/// else the latest solution. A frame of a smooth path thus starts within O(h^n) of its solution
-/// for steps h.
+/// The configuration to start a solve at time t from: the polynomial through the history's
+/// latest solutions and the slopes known there (either way in time; a cubic at most; the
+/// oldest datum dropped first, a slope before its solution), extrapolated to t, from the
+/// highest degree the history allows down to a line, the first guess that keeps every cell
+/// valid; else the line's guess moved halfway to the latest solution, up to
+/// maximumWarmStartHalvings times, until it does (the letter morphs take 3 % fewer Newton steps
+/// than when restarting at the latest solution); else the latest solution. A frame of a smooth
+/// path thus starts within O(h^n) of its solution for steps h and n data; the first frames
+/// from an end of the path gain an order from its slope.
 Points warmStart(const Morph& morph, const History& history, double t)
 {
   const auto& solutions = history.solutions;
-  int available = solutions[1] ? 2 : 1;
-  // Beyond a line, only through converged solutions: unconverged ones are off the smooth path,
-  // and a higher degree amplifies their scatter.
-  if (available == 2 && solutions[0]->converged && solutions[1]->converged)
+  std::vector<double> times;
+  std::vector<bool> isSlope;
+  std::vector<const Points*> data;
+  std::vector<bool> converged;
+  for (int i = 0; i < historyLength && solutions[i]; ++i)
   {
-    while (available < historyLength && solutions[available] && solutions[available]->converged)
+    times.push_back(solutions[i]->time);
+    isSlope.push_back(false);
+    data.push_back(&solutions[i]->local);
+    converged.push_back(solutions[i]->converged);
+    if (solutions[i]->slope.size() > 0)
     {
-      ++available;
+      times.push_back(solutions[i]->time);
+      isSlope.push_back(true);
+      data.push_back(&solutions[i]->slope);
+      converged.push_back(solutions[i]->converged);
     }
   }
-  for (int n = available; n >= 2; --n)
+  // Beyond a line, only through converged solutions: unconverged ones are off the smooth path,
+  // and a higher degree amplifies their scatter.
+  int count = std::min(static_cast<int>(data.size()), historyLength);
+  for (int i = 0; i < count; ++i)
   {
-    // Lagrange weights of the n nearest solutions at t; their times must be distinct.
-    Points guess = Points::Zero(history.latest().local.rows(), 2);
-    bool distinct = true;
-    for (int i = 0; i < n && distinct; ++i)
+    count = converged[i] ? count : std::max(2, i);
+  }
+  for (; count >= 2; --count)
+  {
+    const Eigen::VectorXd weights = hermiteWeights(
+      { times.begin(), times.begin() + count }, { isSlope.begin(), isSlope.begin() + count }, t);
+    if (weights.size() == 0)
     {
-      double weight = 1.0;
-      for (int j = 0; j < n; ++j)
-      {
-        const double ti = solutions[i]->time, tj = solutions[j]->time;
-        distinct = distinct && (i == j || ti != tj);
-        weight *= i == j || ti == tj ? 1.0 : (t - tj) / (ti - tj);
-      }
-      guess += weight * solutions[i]->local;
+      continue;
     }
-    if (distinct && countInvalidCells(guess, morph.cells, &morph.minimumCornerArea) == 0)
+    Points guess = Points::Zero(history.latest().local.rows(), 2);
+    for (int i = 0; i < count; ++i)
+    {
+      guess += weights(i) * *data[i];
+    }
+    if (countInvalidCells(guess, morph.cells, &morph.minimumCornerArea) == 0)
     {
       return guess;
     }
-    if (n == 2 && distinct)
+    if (count == 2)
     {
       // Even the line inverts a cell: part of the way along it. From the latest solution
       // itself, Newton would have to cover the whole change of the frame, whose W there can be
@@ -217,6 +232,33 @@ FrameSolution solveTowards(Morph& morph, const History& history, double t, int d
   return refined;
 }
 
+/// Gives end, step 0 or the last (exact solutions, W = 0), its slope along the path unless it
+/// has one, for the warm starts of the steps next to it. Returns the work (a factorization, or
+/// none). The first solve from the end then factorizes its own tangent: its steps measure
+/// Newton's convergence for the predicted stops, which steps preconditioned by the end's
+/// tangent did not (the 1k-vertex bar took 45 Newton steps for 31 frames against 30).
+SolverWork giveEndSlope(Morph& morph, FrameSolution& end)
+{
+  if (end.slope.size() > 0)
+  {
+    return {};
+  }
+  // W's gradient is linear in the target strain: the difference quotient errs only by the
+  // strain interpolation's curvature, O(dt), and by rounding, about 1e-16 / dt relative.
+  constexpr double slopeTimeStep = 1e-6;
+  const double dt = end.time == 0.0 ? slopeTimeStep : -slopeTimeStep;
+  const Interpolation mode = morph.options.interpolation;
+  const StrainField here = interpolateStrains(mode, morph.targetStrain, end.time);
+  const StrainField ahead = interpolateStrains(mode, morph.targetStrain, end.time + dt);
+  forgetEarlierSolves(morph.workspace);
+  pathSlope(frameObjective(morph, here), frameObjective(morph, ahead), dt, morph.workspace,
+    end.local, end.slope);
+  forgetEarlierSolves(morph.workspace);
+  SolverWork work;
+  work.factorizations = 1;
+  return work;
+}
+
 /// Solves time t from history in substeps sub-steps.
 FrameSolution advance(Morph& morph, const History& history, double t, int substeps)
 {
@@ -263,6 +305,7 @@ void preferBetterBranch(Morph& morph, int k)
   if (backward.empty())
   {
     backward.resize(morph.steps.size());
+    forward.work += giveEndSlope(morph, *morph.steps[last]);
     backward[last] = morph.steps[last];
   }
   for (int j = last - 1; j >= k; --j)
@@ -341,8 +384,10 @@ const FrameSolution* solvedStepInOrder(
     // Straight from the source: sub-steps that grow with the distance, far fewer than steps.
     const int substeps = morph.options.continuationSteps *
       static_cast<int>(std::ceil(std::sqrt(static_cast<double>(blockStart))));
+    const SolverWork slopeWork = giveEndSlope(morph, *morph.steps[0]);
     morph.steps[blockStart] =
       advance(morph, History{ { &*morph.steps[0] } }, stepTime(morph, blockStart), substeps);
+    morph.steps[blockStart]->work += slopeWork;
     preferBetterBranch(morph, blockStart);
     ++done;
   }
@@ -354,8 +399,10 @@ const FrameSolution* solvedStepInOrder(
       {
         return nullptr;
       }
+      const SolverWork slopeWork = k == 1 ? giveEndSlope(morph, *morph.steps[0]) : SolverWork();
       morph.steps[k] =
         advance(morph, historyBefore(morph, k), stepTime(morph, k), morph.options.continuationSteps);
+      morph.steps[k]->work += slopeWork;
       preferBetterBranch(morph, k);
       ++done;
     }
@@ -603,8 +650,8 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
 
   const int last = options.numberOfTimeSteps - 1;
   morph.steps.resize(options.numberOfTimeSteps);
-  morph.steps[0] = FrameSolution{ 0.0, sourceLocal, {}, 0.0, 0.0, true };
-  morph.steps[last] = FrameSolution{ 1.0, targetLocal, {}, 0.0, 0.0, true };
+  morph.steps[0] = FrameSolution{ 0.0, sourceLocal, {}, 0.0, 0.0, true, {} };
+  morph.steps[last] = FrameSolution{ 1.0, targetLocal, {}, 0.0, 0.0, true, {} };
   return Status::success();
 }
 

@@ -110,6 +110,9 @@ struct FrameSolution
   /// predicted remaining error below half of it).
   double lastStep = 0.0;
   bool converged = true;
+  /// d local / dt, where known (the ends of the path, once a solve has started from them);
+  /// else empty.
+  Points slope;
 };
 
 /// One frame as users see it.

@@ -370,4 +370,27 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
   result.residual = energy;
   return result;
 }
+
+bool pathSlope(const StrainTarget& target, const StrainTarget& ahead, double dt,
+  NewtonWorkspace& workspace, const Points& V, Points& slope)
+{
+  const CellPartition* partition = &workspace.cellPartition;
+  Eigen::VectorXd gradient;
+  Eigen::VectorXd aheadGradient;
+  evaluateObjective(
+    target, V, workspace.dofs, &gradient, TangentKind::Exact, &workspace.pattern, partition);
+  if (factorizeTangent(target, V, workspace) || !workspace.factorizationValid)
+  {
+    workspace.factorizationValid = false; // projected or shifted: not the tangent at V
+    return false;
+  }
+  workspace.stepsSinceFactorization = 1;
+  workspace.solvesSinceFactorization = 1;
+  workspace.lastStepSolves = 1;
+  evaluateObjective(
+    ahead, V, workspace.dofs, &aheadGradient, TangentKind::None, nullptr, partition);
+  applyStep(Points::Zero(V.rows(), 2), workspace.factorization->solve(aheadGradient - gradient),
+    -1.0 / dt, workspace.dofs, slope);
+  return true;
+}
 } // namespace strainmorph

@@ -127,6 +127,15 @@ NewtonWorkspace workspaceLike(const NewtonWorkspace& like, int threads);
 /// valid whatever the outcome.
 NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& options,
   NewtonWorkspace& workspace, Points& V);
+
+/// The slope dV/dt of the path of minimizers at V, a minimizer of W for target (its gradient
+/// zero there), given the target ahead at a time dt later (or earlier, dt < 0): by the implicit
+/// function theorem, the solve of H slope = -(gradient for ahead - gradient for target) / dt
+/// with H the exact tangent at V, to first order in dt (W's gradient is linear in the target
+/// strain). slope is #V by 2, zero at the fixed dofs. H's factorization replaces the one kept
+/// in workspace. False, slope unchanged, when H is not positive definite.
+bool pathSlope(const StrainTarget& target, const StrainTarget& ahead, double dt,
+  NewtonWorkspace& workspace, const Points& V, Points& slope);
 } // namespace strainmorph
 
 #endif

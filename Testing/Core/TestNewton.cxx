@@ -201,12 +201,69 @@ TEST_CASE("the convergence model predicts quadratic errors near its scale, and t
   REQUIRE(model.known());
   CHECK(model.constant == Approx(0.01));
   CHECK(model.scale == 0.5);
-  for (const double s : { 2.0, 0.5, 0.1, 0.005 })
+  const double lowest = 0.5 / ConvergenceModel::quadraticRange;
+  for (const double s : { 2.0, 0.5, 0.1, lowest })
   {
     CHECK(model.errorAfter(s) == Approx(0.01 * s * s));
   }
-  for (const double s : { 0.004, 1e-6 })
+  for (const double s : { 0.8 * lowest, 1e-6 })
   {
     CHECK(model.errorAfter(s) == Approx(0.01 * s * 0.5));
+  }
+}
+
+TEST_CASE("the path's slope at either end predicts the solutions next to it to second order",
+  "[newton]")
+{
+  // x(t0 + h) = x(t0) + h x'(t0) + O(h^2): halving h quarters what the line misses, and the
+  // line misses a small part of the change.
+  for (const CellKind kind : { CellKind::Triangles, CellKind::Quads, CellKind::Mixed })
+  {
+    for (const int nx : { 16, 40 })
+    {
+      const MeshPair pair = bentBar(nx, nx / 8, kind);
+      const BarProblem problem = barProblem(pair, nx);
+      for (const Interpolation mode : { Interpolation::PrincipalStretch, Interpolation::Modified })
+      {
+        for (const double end : { 0.0, 1.0 })
+        {
+          const double direction = end == 0.0 ? 1.0 : -1.0;
+          const Points& atEnd = end == 0.0 ? problem.source : problem.target;
+          auto targetAt = [&](double t) {
+            return interpolateStrains(mode, problem.targetStrain, t);
+          };
+          const StrainField here = targetAt(end);
+          const StrainField ahead = targetAt(end + direction * 1e-6);
+          NewtonWorkspace workspace =
+            makeNewtonWorkspace(pair.cells, pair.source.rows(), problem.fixedDofs);
+          Points slope;
+          REQUIRE(pathSlope({ &problem.geometry, &here, shearWeight(mode) },
+            { &problem.geometry, &ahead, shearWeight(mode) }, direction * 1e-6, workspace, atEnd,
+            slope));
+          REQUIRE(slope.rows() == atEnd.rows());
+          CHECK(slope.row(0).norm() == 0.0); // A, and B's y: the fixed dofs
+          CHECK(slope(nx, 1) == 0.0);
+          double missed[2];
+          for (int level = 0; level < 2; ++level)
+          {
+            const double h = direction * (level == 0 ? 0.02 : 0.01);
+            const StrainField strain = targetAt(end + h);
+            NewtonOptions options;
+            options.stepTolerance = 1e-12;
+            options.predictConvergence = false;
+            Points V = atEnd;
+            const NewtonResult result =
+              solveNewton({ &problem.geometry, &strain, shearWeight(mode) }, options, workspace, V);
+            REQUIRE(result.status == NewtonStatus::Converged);
+            missed[level] = (V - atEnd - h * slope).norm();
+            INFO(pair.name << ", end " << end << ", h " << h);
+            CHECK(missed[level] < 0.05 * (V - atEnd).norm());
+          }
+          INFO(pair.name << ", end " << end << ": misses " << missed[0] << " and " << missed[1]);
+          CHECK(missed[1] < 0.3 * missed[0]);
+          CHECK(missed[1] > 0.2 * missed[0]);
+        }
+      }
+    }
   }
 }
