@@ -258,8 +258,12 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     // A Newton step below tolerance leaves an error of its square; so does one whose predicted
     // error (ConvergenceModel) is well below it. A full step that would end the solve needs no
     // gradient at its end, unless the noise-level rule has to look at it; any other full step
-    // brings the tangent along for the next step.
-    const bool predictedConverged = options.predictConvergence && !projected &&
+    // brings the tangent along for the next step. The prediction is trusted only in a solve
+    // that took no projected step: where the tangent was indefinite, W is far from quadratic
+    // and a constant from convex frames predicts too little (letter frames so stopped moved up
+    // to 2 x 10^4 times the tolerance when solved on; 320 times at most without them).
+    const bool predictedConverged = options.predictConvergence &&
+      result.projectedIterations == 0 &&
       workspace.convergence.errorAfter(stepNorm) + solveError < 0.5 * options.stepTolerance;
     const bool wouldConverge = stepNorm < options.stepTolerance || predictedConverged;
     double alpha = 1.0;

@@ -107,6 +107,41 @@ TEST_CASE("Newton falls back to a projected tangent and never inverts a cell", "
   }
 }
 
+TEST_CASE("a solve that took projected steps ends on a step below the tolerance", "[newton]")
+{
+  // The predicted stop assumes Newton's quadratic convergence, which an indefinite tangent
+  // breaks: such solves confirm their end with a step below the tolerance.
+  int projectedSolves = 0;
+  for (const int n : { 6, 10 })
+  {
+    const Grid grid = makeGrid(n, n, 1.0, 1.0, CellKind::Triangles);
+    const ReferenceGeometry geometry = buildReferenceGeometry(grid.points, grid.cells);
+    NewtonWorkspace workspace =
+      makeNewtonWorkspace(grid.cells, grid.points.rows(), { 0, 1, 2 * n + 1 });
+    for (const double amount : { 0.5, 1.0, 1.5, 2.5 })
+    {
+      for (const double tolerance : { 1e-4, 1e-6, 1e-8 })
+      {
+        Eigen::Matrix2d shear;
+        shear << 1.0, amount, 0.0, 1.0;
+        const Points target = affine(grid.points, shear, Eigen::Vector2d::Zero());
+        const StrainField strain = quadratureStrains(geometry, target);
+        NewtonOptions options;
+        options.stepTolerance = tolerance;
+        Points V = grid.points;
+        const NewtonResult result = solveNewton({ &geometry, &strain, 1.0 }, options, workspace, V);
+        if (result.status == NewtonStatus::Converged && result.projectedIterations > 0)
+        {
+          ++projectedSolves;
+          INFO(n << " x " << n << ", shear " << amount << ", tolerance " << tolerance);
+          CHECK(result.stepNorms.back() < tolerance);
+        }
+      }
+    }
+  }
+  CHECK(projectedSolves >= 6);
+}
+
 namespace
 {
 /// Runs 20 nearby solves on the 24 x 3 bar of each cell kind (as the frames of a morph, each
