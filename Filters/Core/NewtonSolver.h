@@ -48,11 +48,11 @@ struct NewtonOptions
   /// refactorize.
   double factorizationCost = 8.0;
   /// Also stop after a full step on the exact tangent, in a solve that took no projected step,
-  /// whose predicted remaining error is below half the step tolerance: the error the convergence seen so far predicts for the step
-  /// (NewtonWorkspace::convergence, a ConvergenceModel), plus the iterative solve's error
-  /// estimate; conjugate gradients go on to reach that when it is near. This saves the
-  /// confirming step (an assembly and a solve) that a step just above the tolerance otherwise
-  /// needs.
+  /// whose predicted remaining error is below half the step tolerance: the error the
+  /// convergence seen so far predicts for the step (NewtonWorkspace::convergence, a
+  /// ConvergenceModel), plus the iterative solve's error estimate; conjugate gradients go on to
+  /// reach that when it is near. This saves the confirming step (an assembly and a solve) that
+  /// a step just above the tolerance otherwise needs.
   bool predictConvergence = true;
 };
 
