@@ -261,7 +261,7 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
     // brings the tangent along for the next step. The prediction is trusted only in a solve
     // that took no projected step: where the tangent was indefinite, W is far from quadratic
     // and a constant from convex frames predicts too little (letter frames so stopped moved up
-    // to 2 x 10^4 times the tolerance when solved on; 320 times at most without them).
+    // to 2 x 10^4 times the tolerance when solved on; 324 times at most without them).
     const bool predictedConverged = options.predictConvergence &&
       result.projectedIterations == 0 &&
       workspace.convergence.errorAfter(stepNorm) + solveError < 0.5 * options.stepTolerance;
