@@ -30,6 +30,7 @@
 namespace strainmorph
 {
 class HelperThread;
+struct FactorArrays;
 
 class BlockCholesky
 {
@@ -97,10 +98,10 @@ private:
   void factorizeSharedRowsInPart(int part, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next);
   /// On two threads, after both parts: the rest of the shared rows.
   void factorizeSharedRows(std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots);
-  /// Factorizes what is left, d, of row k's diagonal block and appends it to L (fill, rows and
-  /// values as in factorizeRows); false when d is not positive definite.
-  bool appendDiagonal(
-    int k, const Eigen::Matrix2d& d, int* fill, int* rows, double* values, Pivots& pivots) const;
+  /// Factorizes what is left, d, of row k's diagonal block and appends it to L (and the
+  /// reciprocals of its diagonal to pivotReciprocals), through a; false when d is not
+  /// positive definite.
+  bool appendDiagonal(int k, const Eigen::Matrix2d& d, const FactorArrays& a, Pivots& pivots) const;
   /// Rounds L's block columns [firstColumn, endColumn) into singleValues. On two threads each
   /// rounds its own part's columns: left to one thread after the factorization, the copy made a
   /// two-thread factorization at 10k vertices 8.7 ms instead of 6.8.
@@ -128,6 +129,9 @@ private:
   std::vector<double> factorValues;
   /// factorValues rounded to single precision, by each factorization that completes.
   std::vector<float> singleValues;
+  /// 1 / each diagonal entry of L's diagonal blocks (2 per block), for the factorization and
+  /// the solves.
+  std::vector<double> pivotReciprocals;
   /// Marks for rowPattern, and which of the 2 #blocks slots hold unknowns.
   std::vector<int> marks;
   std::vector<char> slotUsed;
