@@ -308,6 +308,9 @@ void preferBetterBranch(Morph& morph, int k)
     forward.work += giveEndSlope(morph, *morph.steps[last]);
     backward[last] = morph.steps[last];
   }
+  // The steps solved back from the target here are work done for step k, whichever branch is
+  // kept (steps solved for an earlier step are not counted again).
+  SolverWork backwardWork;
   for (int j = last - 1; j >= k; --j)
   {
     if (!backward[j])
@@ -318,16 +321,17 @@ void preferBetterBranch(Morph& morph, int k)
         history.solutions[i] = &*backward[j + 1 + i];
       }
       backward[j] = advance(morph, history, stepTime(morph, j), morph.options.continuationSteps);
+      backwardWork += backward[j]->work;
     }
   }
   const FrameSolution& other = *backward[k];
   if (other.converged || other.residual < forward.residual)
   {
-    SolverWork work = forward.work;
-    work += other.work;
+    const SolverWork work = forward.work;
     forward = other;
     forward.work = work;
   }
+  forward.work += backwardWork;
 }
 
 /// Step k's solution if it is cached, else null.

@@ -75,7 +75,8 @@ struct MorphOptions
   int threads = 1;
 };
 
-/// Solver work spent on a frame, over all its sub-steps.
+/// Solver work spent on a frame, over all its sub-steps; for a frame the continuation from the
+/// source left unconverged, also the steps continued back from the target to it for its sake.
 struct SolverWork
 {
   /// Newton steps.

@@ -212,6 +212,31 @@ TEST_CASE("a frame that cannot converge costs a bounded number of solves", "[mor
   CHECK(middle.work.iterations <= 2 * 13);
 }
 
+TEST_CASE("a frame's work counts the steps solved back from the target for it, once", "[morph]")
+{
+  // As above, every solve fails, and a frame solved either way takes exactly 13 one-step
+  // solves. Step 1 is left unconverged from the source, so steps 3, 2 and 1 are solved back
+  // from the target; steps 2 and 3, unconverged too, find theirs already solved.
+  const Grid grid = makeGrid(6, 6, 1.0, 1.0, CellKind::Mixed);
+  Eigen::Matrix2d shear;
+  shear << 1.0, 2.5, 0.0, 1.0;
+  MorphOptions options;
+  options.numberOfTimeSteps = 5;
+  options.reference = { 0, 6 };
+  options.maximumIterations = 1;
+  options.tolerance = 1e-15;
+  Morph morph = makeMorph(
+    { "shear", grid.points, affine(grid.points, shear, Eigen::Vector2d::Zero()), grid.cells }, options);
+  const std::vector<Frame> frames = allFrames(morph);
+  CHECK(frames[1].work.iterations == 13 * 4);
+  CHECK(frames[2].work.iterations == 13);
+  CHECK(frames[3].work.iterations == 13);
+  for (const Frame& frame : frames)
+  {
+    CHECK(frame.invalidCells == 0);
+  }
+}
+
 TEST_CASE("scaling and translating both inputs scales and translates the frames", "[morph]")
 {
   for (const MeshPair& pair : samplePairs())
