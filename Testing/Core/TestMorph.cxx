@@ -189,23 +189,32 @@ TEST_CASE("a strong shear in three frames converges by refining the time step", 
   }
 }
 
-TEST_CASE("a frame that cannot converge costs a bounded number of solves", "[morph]")
+namespace
 {
-  // One Newton step per solve and a tolerance no step meets: every solve fails. A failed solve
-  // is halved, and the rest of the way from a half step that failed even with its own
-  // halvings gets one more solve: at most 2 x 6 + 1 = 13 solves of one step for the frame
-  // from the source, and as many back from the target, where halving the rest again too
-  // took 2^7 - 1 = 127 each.
+/// A strongly sheared square with timeSteps steps whose every solve fails: one Newton step per
+/// solve and a tolerance no step meets.
+Morph failingShearMorph(int timeSteps)
+{
   const Grid grid = makeGrid(6, 6, 1.0, 1.0, CellKind::Mixed);
   Eigen::Matrix2d shear;
   shear << 1.0, 2.5, 0.0, 1.0;
   MorphOptions options;
-  options.numberOfTimeSteps = 3;
+  options.numberOfTimeSteps = timeSteps;
   options.reference = { 0, 6 };
   options.maximumIterations = 1;
   options.tolerance = 1e-15;
-  Morph morph = makeMorph(
+  return makeMorph(
     { "shear", grid.points, affine(grid.points, shear, Eigen::Vector2d::Zero()), grid.cells }, options);
+}
+} // namespace
+
+TEST_CASE("a frame that cannot converge costs a bounded number of solves", "[morph]")
+{
+  // Every solve fails. A failed solve is halved, and the rest of the way from a half step that
+  // failed even with its own halvings gets one more solve: at most 2 x 6 + 1 = 13 solves of one
+  // step for the frame from the source, and as many back from the target, where halving the
+  // rest again too took 2^7 - 1 = 127 each.
+  Morph morph = failingShearMorph(3);
   const Frame middle = morphFrame(morph, 0.5);
   CHECK_FALSE(middle.converged);
   CHECK(middle.invalidCells == 0);
@@ -214,19 +223,10 @@ TEST_CASE("a frame that cannot converge costs a bounded number of solves", "[mor
 
 TEST_CASE("a frame's work counts the steps solved back from the target for it, once", "[morph]")
 {
-  // As above, every solve fails, and a frame solved either way takes exactly 13 one-step
-  // solves. Step 1 is left unconverged from the source, so steps 3, 2 and 1 are solved back
+  // Every solve fails, and a frame solved either way takes exactly 13 one-step solves (see
+  // above). Step 1 is left unconverged from the source, so steps 3, 2 and 1 are solved back
   // from the target; steps 2 and 3, unconverged too, find theirs already solved.
-  const Grid grid = makeGrid(6, 6, 1.0, 1.0, CellKind::Mixed);
-  Eigen::Matrix2d shear;
-  shear << 1.0, 2.5, 0.0, 1.0;
-  MorphOptions options;
-  options.numberOfTimeSteps = 5;
-  options.reference = { 0, 6 };
-  options.maximumIterations = 1;
-  options.tolerance = 1e-15;
-  Morph morph = makeMorph(
-    { "shear", grid.points, affine(grid.points, shear, Eigen::Vector2d::Zero()), grid.cells }, options);
+  Morph morph = failingShearMorph(5);
   const std::vector<Frame> frames = allFrames(morph);
   CHECK(frames[1].work.iterations == 13 * 4);
   CHECK(frames[2].work.iterations == 13);
