@@ -13,7 +13,8 @@ namespace strainmorph
 /// gcc reloads them in the inner loops (1.4 times slower). work: a block per block (x), fill:
 /// each column's next position, L's columnStart, rows and values, and the reciprocals of the
 /// diagonal of L's diagonal blocks (2 per block: multiplications in place of divisions, whose
-/// latency held up the inner loops; the bent bar at 10k vertices with 31 frames 7 % faster).
+/// latency held up the inner loops: the bent bar at 10k vertices with 31 frames 10 % faster,
+/// at the paper's size 15 %).
 struct FactorArrays
 {
   Eigen::Matrix2d* work;
