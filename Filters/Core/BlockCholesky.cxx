@@ -370,8 +370,7 @@ int BlockCholesky::rowPattern(int k, std::vector<int>& stack)
 void BlockCholesky::factorizeRows(
   int begin, int end, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots)
 {
-  const FactorArrays a{ x.data(), next.data(), factorStart.data(), factorRow.data(), factorValues.data(),
-    pivotReciprocals.data() };
+  const FactorArrays a = arrays(x, next);
   Eigen::Matrix2d* const work = a.work;
   std::vector<int> stack(blockCount);
   for (int k = begin; k < end; ++k)
@@ -392,6 +391,12 @@ void BlockCholesky::factorizeRows(
       return;
     }
   }
+}
+
+FactorArrays BlockCholesky::arrays(std::vector<Eigen::Matrix2d>& x, std::vector<int>& next)
+{
+  return { x.data(), next.data(), factorStart.data(), factorRow.data(), factorValues.data(),
+    pivotReciprocals.data() };
 }
 
 bool BlockCholesky::appendDiagonal(
@@ -428,8 +433,7 @@ void BlockCholesky::factorizeSharedRowsInPart(
 {
   const int begin = part == 0 ? 0 : partEnd[0], end = partEnd[part];
   const int sharedStart = partEnd[1];
-  const FactorArrays a{ x.data(), next.data(), factorStart.data(), factorRow.data(), factorValues.data(),
-    pivotReciprocals.data() };
+  const FactorArrays a = arrays(x, next);
   Eigen::Matrix2d* const work = a.work;
   // Updates of the shared blocks of the row, then stored by its shared pattern (diagonal
   // block first).
@@ -484,8 +488,7 @@ void BlockCholesky::factorizeSharedRowsInPart(
 void BlockCholesky::factorizeSharedRows(std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots)
 {
   const int sharedStart = partEnd[1];
-  const FactorArrays a{ x.data(), next.data(), factorStart.data(), factorRow.data(), factorValues.data(),
-    pivotReciprocals.data() };
+  const FactorArrays a = arrays(x, next);
   Eigen::Matrix2d* const work = a.work;
   const double* updates[2] = { sharedRowUpdates[0].data(), sharedRowUpdates[1].data() };
   for (int k = sharedStart; k < blockCount; ++k)

@@ -98,6 +98,8 @@ private:
   void factorizeSharedRowsInPart(int part, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next);
   /// On two threads, after both parts: the rest of the shared rows.
   void factorizeSharedRows(std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots);
+  /// The factorization's working arrays: work blocks x, fill positions next, and L's.
+  FactorArrays arrays(std::vector<Eigen::Matrix2d>& x, std::vector<int>& next);
   /// Factorizes what is left, d, of row k's diagonal block and appends it to L (and the
   /// reciprocals of its diagonal to pivotReciprocals), through a; false when d is not
   /// positive definite.
