@@ -65,7 +65,7 @@ void elementTerms(const StrainTarget& target, const Points& V, Eigen::Index c, b
     Eigen::Matrix2d stress;
     stress << weightedResidual(0), weightedResidual(2), weightedResidual(2), weightedResidual(1);
     stress *= q.weight;
-    for (int i = 0; i < N; ++i)
+    for (int i = 0; i < N - 1; ++i)
     {
       const Eigen::Vector2d stressG = stress * q.shapeGradients.row(i).transpose();
       for (int j = 0; j <= i; ++j)
@@ -90,6 +90,25 @@ void elementTerms(const StrainTarget& target, const Points& V, Eigen::Index c, b
       }
     }
   }
+  if (!withTangent)
+  {
+    return;
+  }
+  // Strains do not see translations: every block row and column of the tangent sums to zero,
+  // so the last vertex's blocks follow from the others'.
+  Eigen::Matrix2d last = Eigen::Matrix2d::Zero();
+  for (int j = 0; j < N - 1; ++j)
+  {
+    Eigen::Matrix2d column = Eigen::Matrix2d::Zero();
+    for (int i = 0; i < N - 1; ++i)
+    {
+      column -= terms.tangent.template block<2, 2>(2 * i, 2 * j);
+    }
+    terms.tangent.template block<2, 2>(2 * (N - 1), 2 * j) = column;
+    terms.tangent.template block<2, 2>(2 * j, 2 * (N - 1)) = column.transpose();
+    last -= column;
+  }
+  terms.tangent.template block<2, 2>(2 * (N - 1), 2 * (N - 1)) = last;
 }
 
 /// The barrier of a cell's corners (see Energy.h), added to its terms when any corner is in the
