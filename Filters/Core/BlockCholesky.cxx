@@ -249,7 +249,6 @@ void BlockCholesky::analysePattern(const Eigen::SparseMatrix<double>& lower)
   // block (block of r, block of c), stored as its transpose when that block is below the
   // diagonal.
   entryTarget.resize(lower.nonZeros());
-  entryMirror.resize(lower.nonZeros());
   for (int c = 0; c < n; ++c)
   {
     for (int p = outer[c]; p < outer[c + 1]; ++p)
@@ -266,8 +265,6 @@ void BlockCholesky::analysePattern(const Eigen::SparseMatrix<double>& lower)
                                        columnRows + matrixStart[column + 1], row) -
         columnRows);
       entryTarget[p] = 4 * q + rowSlot % 2 + 2 * (columnSlot % 2);
-      entryMirror[p] =
-        row == column && r != c ? 4 * q + columnSlot % 2 + 2 * (rowSlot % 2) : -1;
     }
   }
 
@@ -541,15 +538,13 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
   for (size_t e = 0; e < entryTarget.size(); ++e)
   {
     matrixValues[entryTarget[e]] = values[e];
-    if (entryMirror[e] >= 0)
-    {
-      matrixValues[entryMirror[e]] = values[e];
-    }
   }
   for (int b = 0; b < blockCount; ++b)
   {
-    // The diagonal block is last in its column; a missing unknown gets an identity row.
+    // The diagonal block is last in its column; lower gave one of its two off-diagonal
+    // entries (the other is still zero), and a missing unknown gets an identity row.
     double* diagonal = matrixValues.data() + 4 * (matrixStart[b + 1] - 1);
+    diagonal[1] = diagonal[2] = diagonal[1] + diagonal[2];
     for (int c = 0; c < 2; ++c)
     {
       diagonal[3 * c] = slotUsed[2 * b + c] ? diagonal[3 * c] : 1.0;

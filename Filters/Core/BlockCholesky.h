@@ -121,9 +121,10 @@ private:
   /// (i, k), i <= k, rows ascending; values 4 per block, column-major 2 x 2.
   std::vector<int> matrixStart, matrixRow;
   std::vector<double> matrixValues;
-  /// For each stored entry of lower (in its value order), where it goes in matrixValues; for an
-  /// entry off the diagonal of a diagonal block also its mirror (else -1).
-  std::vector<int> entryTarget, entryMirror;
+  /// For each stored entry of lower (in its value order), where it goes in matrixValues (an
+  /// entry off the diagonal of a diagonal block goes to one of its two places; factorize
+  /// mirrors it).
+  std::vector<int> entryTarget;
   /// The elimination tree of the blocks.
   std::vector<int> parent;
   /// L by block columns: the diagonal block first, then the blocks below it, rows ascending.
