@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <malloc.h>
 #include <string>
 #include <thread>
 #include <vector>
@@ -56,18 +57,29 @@ void bentBar(int nx, int ny, Points& source, Points& target, Cells& cells)
   }
 }
 
-double peakMegabytes()
+/// A field of /proc/self/status in megabytes: VmRSS, resident now, or VmHWM, the peak.
+double statusMegabytes(const std::string& field)
 {
   std::ifstream status("/proc/self/status");
   std::string line;
   while (std::getline(status, line))
   {
-    if (line.rfind("VmHWM:", 0) == 0)
+    if (line.rfind(field + ":", 0) == 0)
     {
-      return std::atof(line.c_str() + 6) / 1024.0;
+      return std::atof(line.c_str() + field.size() + 1) / 1024.0;
     }
   }
   return 0.0;
+}
+
+/// Starts a case's memory count: gives the heap that earlier cases freed back to the system
+/// (else this case could reuse it unseen) and restarts the peak there (Linux's clear_refs).
+/// Returns the resident memory the case starts from, in megabytes.
+double startMemoryCount()
+{
+  malloc_trim(0);
+  std::ofstream("/proc/self/clear_refs") << "5";
+  return statusMegabytes("VmRSS");
 }
 
 /// Small cases take milliseconds, where the machine's noise is as large: they are run again for
@@ -99,14 +111,12 @@ double fastestRun(const Points& source, const Points& target, const Cells& cells
   return fastest;
 }
 
-/// Peak memory of the process before any morph (libraries, the program itself).
-double baselineMegabytes = 0.0;
-
 void run(int nx, int ny, int frames)
 {
   Points source, target;
   Cells cells;
   bentBar(nx, ny, source, target, cells);
+  const double startMegabytes = startMemoryCount();
   MorphOptions options;
   options.numberOfTimeSteps = frames;
   Morph morph;
@@ -182,13 +192,12 @@ void run(int nx, int ny, int frames)
     const double error = stepError(morph, k); // NaN (kept) when the solve fails
     largestError = std::isnan(error) ? error : std::max(largestError, error);
   }
-  // Peak memory of the strain-field morph (before the baseline below adds its own), and per
-  // vertex beyond the process at start and the frames it keeps (#V x 2 doubles each). The peak
-  // is the process's high-water mark: a smaller case run after a larger one shows the larger.
-  const double peak = peakMegabytes();
+  // Peak memory of the strain-field morph (before the runs below add their own), and per vertex
+  // beyond the memory the case started from and the frames it keeps (#V x 2 doubles each).
+  const double peak = statusMegabytes("VmHWM");
   const double keptMegabytes = frames * source.rows() * 2.0 * sizeof(double) / (1024.0 * 1024.0);
   const double perVertexKilobytes =
-    (peak - baselineMegabytes - keptMegabytes) * 1024.0 / static_cast<double>(source.rows());
+    (peak - startMegabytes - keptMegabytes) * 1024.0 / static_cast<double>(source.rows());
 
   // The same morph on all cores (MorphOptions::threads = 0): time, the blocks, and how far its
   // frames lie from the sequential ones (Frobenius norm, as the tolerance).
@@ -212,7 +221,7 @@ void run(int nx, int ny, int frames)
   {
     blockList += (blockList.empty() ? "" : ", ") + std::to_string(b);
   }
-  const double threadedPeak = peakMegabytes();
+  const double threadedPeak = statusMegabytes("VmHWM");
 
   options.method = MorphMethod::LinearVertex;
   Morph linear;
@@ -244,7 +253,6 @@ void run(int nx, int ny, int frames)
 
 int main(int argc, char** argv)
 {
-  baselineMegabytes = peakMegabytes();
   const long largest = argc > 1 ? std::atol(argv[1]) : 20000;
   const long largestLong = argc > 2 ? std::atol(argv[2]) : 20000;
   std::printf("bent bar 1 x 8 into a half ring, PrincipalStretch interpolation (the default), tolerance 1e-6 x diagonal\n");
