@@ -14,43 +14,42 @@ ConjugateGradientResult solveConjugateGradient(const Eigen::SparseMatrix<double>
   Eigen::VectorXd z = M.solveApproximately(r);
   Eigen::VectorXd p = z;
   Eigen::VectorXd q(b.size());
+  q.noalias() = lower.selfadjointView<Eigen::Lower>() * p;
   double rz = r.dot(z);
-  result.errorEstimate = z.norm();
-  if (result.errorEstimate <= options.absoluteTolerance)
+  for (;;)
   {
-    // The whole solution is below the floor: M^-1 b is as good as any iterate would be.
-    x = z;
-    result.converged = true;
-    return result;
-  }
-  while (result.iterations < options.maximumIterations)
-  {
-    q.noalias() = lower.selfadjointView<Eigen::Lower>() * p;
     const double curvature = p.dot(q);
     if (!(curvature > 0.0))
     {
       result.negativeCurvature = true;
       break;
     }
+    // The error of x is estimated by the step about to be taken, alpha p, whose length the
+    // curvature of A along p sets: M^-1 r alone, from a preconditioner factorized some steps
+    // before, can be many times too short where A has softened since (12-14 times against a
+    // factorization of A with 30 times its shift, in the tests; the step's length 1.5-2 times
+    // too long there).
     const double alpha = rz / curvature;
+    result.errorEstimate = std::abs(alpha) * p.norm();
     x += alpha * p;
-    r -= alpha * q;
-    z = M.solveApproximately(r);
-    ++result.iterations;
-    result.errorEstimate = z.norm();
     const double norm = x.norm();
     result.converged =
       result.errorEstimate <= std::max(options.relativeTolerance * norm, options.absoluteTolerance);
     const double finishMargin = options.finishTolerance - options.finishModel.errorAfter(norm);
     const bool finishing =
       options.finishTolerance > 0.0 && finishMargin > 0.5 * options.finishTolerance;
-    if (result.converged && (!finishing || result.errorEstimate < finishMargin))
+    if ((result.converged && (!finishing || result.errorEstimate < finishMargin)) ||
+      result.iterations == options.maximumIterations)
     {
       break;
     }
+    r -= alpha * q;
+    z = M.solveApproximately(r);
+    ++result.iterations;
     const double rzNext = r.dot(z);
     p = z + (rzNext / rz) * p;
     rz = rzNext;
+    q.noalias() = lower.selfadjointView<Eigen::Lower>() * p;
   }
   return result;
 }

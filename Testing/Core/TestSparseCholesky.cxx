@@ -399,14 +399,49 @@ TEST_CASE("conjugate gradients preconditioned by a nearby factorization", "[chol
       CHECK_FALSE(result.converged);
       CHECK(result.iterations == 1);
 
-      // A right-hand side below the absolute floor: the preconditioner's solution, no iteration.
+      // A right-hand side below the absolute floor: one step along the preconditioner's
+      // solution z, of the length A's curvature along it gives, and no iteration.
       options.absoluteTolerance = 1.0;
       const Eigen::VectorXd small = 1e-12 * b;
       result = solveConjugateGradient(lower, nearby, small, options, x);
       CHECK(result.converged);
       CHECK(result.iterations == 0);
-      CHECK((x - nearby.solve(small)).norm() == 0.0);
+      const Eigen::VectorXd z = nearby.solveApproximately(small);
+      const Eigen::VectorXd Az = lower.selfadjointView<Eigen::Lower>() * z;
+      const Eigen::VectorXd step = (small.dot(z) / z.dot(Az)) * z;
+      CHECK((x - step).norm() <= 1e-12 * step.norm());
+      CHECK(result.errorEstimate == Approx(step.norm()).epsilon(1e-12));
     }
+  }
+  // A preconditioner stiffer than A (the factorization of a matrix with 30 times A's shift, as
+  // an older tangent can be where A has softened since): M^-1 r at the returned iterate is far
+  // below its true error, and the estimate, the last step's length, is not.
+  for (const int n : { 10, 20 })
+  {
+    INFO("grid " << n);
+    const Eigen::SparseMatrix<double> lower = gridLaplacian(n, 1.0);
+    SparseCholesky stiffer;
+    REQUIRE(stiffer.factorize(gridLaplacian(n, 30.0)));
+    SparseCholesky exact;
+    REQUIRE(exact.factorize(lower));
+    Eigen::VectorXd b(n * n);
+    for (int i = 0; i < b.size(); ++i)
+    {
+      b(i) = std::sin(1.0 + 0.37 * i);
+    }
+    ConjugateGradientOptions options;
+    options.relativeTolerance = 1e-3;
+    options.maximumIterations = 100;
+    Eigen::VectorXd x;
+    const ConjugateGradientResult result = solveConjugateGradient(lower, stiffer, b, options, x);
+    REQUIRE(result.converged);
+    const Eigen::VectorXd residual = b - lower.selfadjointView<Eigen::Lower>() * x;
+    const double trueError = (exact.solve(b) - x).norm();
+    const double residualEstimate = stiffer.solve(residual).norm();
+    CAPTURE(trueError, residualEstimate, result.errorEstimate);
+    CHECK(residualEstimate < 0.2 * trueError);
+    CHECK(result.errorEstimate > trueError);
+    CHECK(trueError < options.relativeTolerance * x.norm());
   }
   // A stop the caller predicts: iterations go on past the usual tolerance until the estimate
   // plus the predicted error of the step is below the finish tolerance, unless that predicted
