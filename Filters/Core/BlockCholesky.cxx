@@ -215,58 +215,75 @@ void BlockCholesky::analysePattern(const Eigen::SparseMatrix<double>& lower)
   const int* inner = lower.innerIndexPtr();
   const int n = static_cast<int>(lower.cols());
 
-  // The upper block triangle's pattern: (column, row) pairs, every diagonal block included.
-  std::vector<std::pair<int, int>> blocks;
-  blocks.reserve(static_cast<size_t>(lower.nonZeros() + blockCount));
-  for (int b = 0; b < blockCount; ++b)
-  {
-    blocks.emplace_back(b, b);
-  }
+  // The upper block triangle's pattern and where each entry of lower goes. The entries are
+  // bucketed by the block column they go to (a counting sort: sorting all (column, row) pairs
+  // had taken the analysis 7 ms at 10k vertices, about a factorization's time), then each
+  // column's rows are collected once each, the diagonal included, and sorted.
+  const auto columnOf = [&](int r, int c) {
+    return std::max(slotOfUnknown[r] / 2, slotOfUnknown[c] / 2);
+  };
+  std::vector<int> bucketStart(blockCount + 2, 0);
   for (int c = 0; c < n; ++c)
   {
     for (int p = outer[c]; p < outer[c + 1]; ++p)
     {
-      const int bi = slotOfUnknown[inner[p]] / 2, bj = slotOfUnknown[c] / 2;
-      blocks.emplace_back(std::max(bi, bj), std::min(bi, bj));
+      ++bucketStart[columnOf(inner[p], c) + 2];
     }
-  }
-  std::sort(blocks.begin(), blocks.end());
-  blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
-  matrixStart.assign(blockCount + 1, 0);
-  matrixRow.resize(blocks.size());
-  for (size_t q = 0; q < blocks.size(); ++q)
-  {
-    ++matrixStart[blocks[q].first + 1];
-    matrixRow[q] = blocks[q].second;
   }
   for (int k = 0; k < blockCount; ++k)
   {
-    matrixStart[k + 1] += matrixStart[k];
+    bucketStart[k + 2] += bucketStart[k + 1];
   }
-  matrixValues.resize(4 * blocks.size());
-
-  // Where each entry of lower goes: A(r, c) is entry (component of r, component of c) of
-  // block (block of r, block of c), stored as its transpose when that block is below the
-  // diagonal.
-  entryTarget.resize(lower.nonZeros());
+  // Each entry p of lower with its column c, bucket by bucket.
+  std::vector<std::pair<int, int>> bucketed(static_cast<size_t>(lower.nonZeros()));
   for (int c = 0; c < n; ++c)
   {
     for (int p = outer[c]; p < outer[c + 1]; ++p)
     {
-      const int r = inner[p];
-      int rowSlot = slotOfUnknown[r], columnSlot = slotOfUnknown[c];
+      bucketed[bucketStart[columnOf(inner[p], c) + 1]++] = { p, c };
+    }
+  }
+  matrixStart.assign(blockCount + 1, 0);
+  matrixRow.clear();
+  matrixRow.reserve(static_cast<size_t>(blockCount) + lower.nonZeros() / 3);
+  entryTarget.resize(lower.nonZeros());
+  // For the column at hand: the last column each block row was met in, and its position.
+  std::vector<int> metIn(blockCount, -1), position(blockCount);
+  for (int k = 0; k < blockCount; ++k)
+  {
+    const int first = static_cast<int>(matrixRow.size());
+    metIn[k] = k;
+    matrixRow.push_back(k);
+    for (int e = bucketStart[k]; e < bucketStart[k + 1]; ++e)
+    {
+      const auto [p, c] = bucketed[e];
+      const int row = std::min(slotOfUnknown[inner[p]] / 2, slotOfUnknown[c] / 2);
+      if (metIn[row] != k)
+      {
+        metIn[row] = k;
+        matrixRow.push_back(row);
+      }
+    }
+    std::sort(matrixRow.begin() + first, matrixRow.end());
+    for (int q = first; q < static_cast<int>(matrixRow.size()); ++q)
+    {
+      position[matrixRow[q]] = q;
+    }
+    matrixStart[k + 1] = static_cast<int>(matrixRow.size());
+    // A(r, c) is entry (component of r, component of c) of block (block of r, block of c),
+    // stored as its transpose when that block is below the diagonal.
+    for (int e = bucketStart[k]; e < bucketStart[k + 1]; ++e)
+    {
+      const auto [p, c] = bucketed[e];
+      int rowSlot = slotOfUnknown[inner[p]], columnSlot = slotOfUnknown[c];
       if (rowSlot / 2 > columnSlot / 2)
       {
         std::swap(rowSlot, columnSlot);
       }
-      const int row = rowSlot / 2, column = columnSlot / 2;
-      const auto columnRows = matrixRow.begin();
-      const int q = static_cast<int>(std::lower_bound(columnRows + matrixStart[column],
-                                       columnRows + matrixStart[column + 1], row) -
-        columnRows);
-      entryTarget[p] = 4 * q + rowSlot % 2 + 2 * (columnSlot % 2);
+      entryTarget[p] = 4 * position[rowSlot / 2] + rowSlot % 2 + 2 * (columnSlot % 2);
     }
   }
+  matrixValues.resize(4 * matrixRow.size());
 
   // The elimination tree (CSparse's cs_etree), with path-compressed ancestors.
   parent.assign(blockCount, -1);
