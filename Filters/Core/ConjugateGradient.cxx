@@ -24,13 +24,16 @@ ConjugateGradientResult solveConjugateGradient(const Eigen::SparseMatrix<double>
       result.negativeCurvature = true;
       break;
     }
-    // The error of x is estimated by the step about to be taken, alpha p, whose length the
-    // curvature of A along p sets: M^-1 r alone, from a preconditioner factorized some steps
-    // before, can be many times too short where A has softened since (12-14 times against a
-    // factorization of A with 30 times its shift, in the tests; the step's length 1.5-2 times
-    // too long there).
+    // The error of x is estimated by the preconditioned residual z = M^-1 r, or by the step
+    // about to be taken, alpha p, whose length the curvature of A along p sets, whichever is
+    // longer: z alone, from a preconditioner factorized some steps before, can be many times
+    // too short where A has softened since (12-14 times against a factorization of A with 30
+    // times its shift, in the tests; the step's length 1.5-2 times too long there), and the
+    // step alone too short where A is stiffer along p but not in other directions of the error
+    // (on the letter morphs, frames solved on to a hundredth of the tolerance then moved up to
+    // 4,710 times it, against 324 with z alone).
     const double alpha = rz / curvature;
-    result.errorEstimate = std::abs(alpha) * p.norm();
+    result.errorEstimate = std::max(z.norm(), std::abs(alpha) * p.norm());
     x += alpha * p;
     const double norm = x.norm();
     result.converged =

@@ -83,18 +83,17 @@ struct ConjugateGradientResult
   int iterations = 0;
   /// A search direction p with p^T A p <= 0 was met: A is not positive definite.
   bool negativeCurvature = false;
-  /// The last error estimate: the length of the last step taken (see solveConjugateGradient).
+  /// The last error estimate (see solveConjugateGradient).
   double errorEstimate = 0.0;
 };
 
 /// Solves A x = b from x = 0, A symmetric with lower triangle lower (n by n), preconditioned by
 /// the factorization M (of an n by n symmetric positive definite matrix), applied in single
 /// precision (SparseCholesky::solveApproximately). Each iteration steps along its direction p
-/// (the preconditioned residual M^-1 (b - A x), conjugated) by the length A's curvature along p
-/// gives; that step's length estimates the error of the iterate it leaves, and is the error
-/// estimate (the residual M^-1 (b - A x) alone underestimates the error where A is softer than
-/// M, as an older factorization can be). x (n) receives the last iterate, after the last step,
-/// whatever the outcome.
+/// (the preconditioned residual z = M^-1 (b - A x), conjugated) by the length A's curvature
+/// along p gives. The error estimate of the iterate a step leaves is the longer of z and that
+/// step (z alone underestimates the error where A is softer than M, as an older factorization
+/// can be). x (n) receives the last iterate, after the last step, whatever the outcome.
 ConjugateGradientResult solveConjugateGradient(const Eigen::SparseMatrix<double>& lower,
   const SparseCholesky& M, const Eigen::VectorXd& b, const ConjugateGradientOptions& options,
   Eigen::VectorXd& x);
