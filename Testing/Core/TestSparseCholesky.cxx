@@ -410,7 +410,7 @@ TEST_CASE("conjugate gradients preconditioned by a nearby factorization", "[chol
       const Eigen::VectorXd Az = lower.selfadjointView<Eigen::Lower>() * z;
       const Eigen::VectorXd step = (small.dot(z) / z.dot(Az)) * z;
       CHECK((x - step).norm() <= 1e-12 * step.norm());
-      CHECK(result.errorEstimate == Approx(step.norm()).epsilon(1e-12));
+      CHECK(result.errorEstimate == Approx(std::max(z.norm(), step.norm())).epsilon(1e-12));
     }
   }
   // A preconditioner stiffer than A (the factorization of a matrix with 30 times A's shift, as
