@@ -415,7 +415,7 @@ TEST_CASE("conjugate gradients preconditioned by a nearby factorization", "[chol
   }
   // A preconditioner stiffer than A (the factorization of a matrix with 30 times A's shift, as
   // an older tangent can be where A has softened since): M^-1 r at the returned iterate is far
-  // below its true error, and the estimate, the last step's length, is not.
+  // below its true error, and the estimate (the longer of it and the last step) is not.
   for (const int n : { 10, 20 })
   {
     INFO("grid " << n);
