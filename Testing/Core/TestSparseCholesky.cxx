@@ -58,6 +58,17 @@ std::vector<int> consecutivePairs(int count)
   return slots;
 }
 
+/// A smooth right-hand side of n entries, sin(1 + 0.37 i).
+Eigen::VectorXd smoothRightHandSide(Eigen::Index n)
+{
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+  {
+    b(i) = std::sin(1.0 + 0.37 * static_cast<double>(i));
+  }
+  return b;
+}
+
 double relativeResidual(const Eigen::SparseMatrix<double>& lower, const Eigen::VectorXd& x,
   const Eigen::VectorXd& b)
 {
@@ -364,11 +375,7 @@ TEST_CASE("conjugate gradients preconditioned by a nearby factorization", "[chol
     {
       INFO("grid " << n << ", shift " << shift);
       const Eigen::SparseMatrix<double> lower = gridLaplacian(n, shift);
-      Eigen::VectorXd b(n * n);
-      for (int i = 0; i < b.size(); ++i)
-      {
-        b(i) = std::sin(1.0 + 0.37 * i);
-      }
+      const Eigen::VectorXd b = smoothRightHandSide(n * n);
       SparseCholesky exact;
       REQUIRE(exact.factorize(lower));
       const Eigen::VectorXd expected = exact.solve(b);
@@ -424,11 +431,7 @@ TEST_CASE("conjugate gradients preconditioned by a nearby factorization", "[chol
     REQUIRE(stiffer.factorize(gridLaplacian(n, 30.0)));
     SparseCholesky exact;
     REQUIRE(exact.factorize(lower));
-    Eigen::VectorXd b(n * n);
-    for (int i = 0; i < b.size(); ++i)
-    {
-      b(i) = std::sin(1.0 + 0.37 * i);
-    }
+    const Eigen::VectorXd b = smoothRightHandSide(n * n);
     ConjugateGradientOptions options;
     options.relativeTolerance = 1e-3;
     options.maximumIterations = 100;
@@ -450,11 +453,7 @@ TEST_CASE("conjugate gradients preconditioned by a nearby factorization", "[chol
     const Eigen::SparseMatrix<double> lower = gridLaplacian(20, 0.01);
     SparseCholesky nearby;
     REQUIRE(nearby.factorize(gridLaplacian(20, 0.013)));
-    Eigen::VectorXd b(400);
-    for (int i = 0; i < b.size(); ++i)
-    {
-      b(i) = std::sin(1.0 + 0.37 * i);
-    }
+    const Eigen::VectorXd b = smoothRightHandSide(400);
     ConjugateGradientOptions usual;
     usual.relativeTolerance = 1e-2;
     usual.maximumIterations = 50;
