@@ -74,7 +74,7 @@ public:
   ///@}
 
   ///@{
-  /// Threads to mesh with (default 1; 0 = one per core; at most two are used). Two mesh the
+  /// Threads to mesh with (default 0 = one per core; at most two are used). Two mesh the
   /// candidate correspondences two at a time, or, for a single one, the independent steps of
   /// the two shapes and two trial optimizations at once; the meshes do not depend on it.
   vtkSetClampMacro(NumberOfThreads, int, 0, VTK_INT_MAX);
@@ -93,7 +93,7 @@ protected:
   double TargetEdgeLength = 0.0;
   double MergeThreshold = 0.5;
   vtkTypeBool Optimize = 1;
-  int NumberOfThreads = 1;
+  int NumberOfThreads = 0;
 };
 VTK_ABI_NAMESPACE_END
 

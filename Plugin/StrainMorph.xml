@@ -46,9 +46,9 @@
         <Documentation>Improve both meshes together by edge flips and interior vertex moves.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads"
-        number_of_elements="1" default_values="1" panel_visibility="advanced">
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>
-        <Documentation>Threads to mesh with; 0 = one per core (at most two are used). Two mesh the candidate correspondences (slit places, matched corners, the least distorted shift) two at a time, or, for a single candidate, run the independent steps of the two shapes (lattices, triangulations, paths, parameterizations) and two trial optimizations at once; the meshes are the same whatever the threads.</Documentation>
+        <Documentation>Threads to mesh with; 0 (the default) = one per core (at most two are used). Two mesh the candidate correspondences (slit places, matched corners, the least distorted shift) two at a time, or, for a single candidate, run the independent steps of the two shapes (lattices, triangulations, paths, parameterizations) and two trial optimizations at once; the meshes are the same whatever the threads.</Documentation>
       </IntVectorProperty>
       <OutputPort name="Source Mesh" index="0"/>
       <OutputPort name="Target Mesh" index="1"/>

@@ -9,8 +9,9 @@ smaller minimum angle of the two meshes, the pairs reaching 15 degrees, the pair
 point budget, and the slowest. With --inner-anchors, only that summary, each pair given two
 inner anchors: two interior vertices (chosen at random, seeded by the pair) of its own meshes
 without them, at their places in each mesh, so that the anchors correspond as a map does. With
---threads N, the filter meshes on N threads (default 1; the meshes are the same). The stars'
-times are the fastest of 3 runs (this machine's timings vary from run to run).
+--threads N, the filter meshes on N threads (default 0 = one per core, the filter's default;
+the meshes are the same). With --stars N, N star pairs instead of 3, then the slowest. The
+stars' times are the fastest of 3 runs (this machine's timings vary from run to run).
 Run with /usr/bin/python3 and the build's package on PYTHONPATH.
 """
 import itertools
@@ -28,7 +29,8 @@ from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 from strainmorph import read_mesh, vtkIsomorphicMeshFilter, with_inner_anchors
 
 DATA = pathlib.Path(__file__).resolve().parents[1] / "Data"
-THREADS = 1
+THREADS = 0
+STARS = 3
 PAIRS = ["OD", "DO", "CS", "SC", "PO", "PD", "AD", "AP", "BB", "ZC", "SZ", "OC", "AB", "BA", "CB", "ZA"]
 
 
@@ -64,6 +66,7 @@ def smaller_minimum_angle(alg):
 
 
 def measure(name, source, target, runs=1):
+    """Prints a pair's row (the fastest of runs); returns that time."""
     alg, elapsed = mesh(source, target)
     for _ in range(runs - 1):
         elapsed = min(elapsed, mesh(source, target)[1])
@@ -71,12 +74,13 @@ def measure(name, source, target, runs=1):
     ns, nt = source.GetNumberOfPoints(), target.GetNumberOfPoints()
     if mesh_s.GetNumberOfPoints() == 0:
         print(f"{name:>10} {ns:6d} {nt:6d}   failed ({elapsed:.3f} s)")
-        return
+        return elapsed
     fields_s, fields_t = mesh_s.GetFieldData(), mesh_t.GetFieldData()
     points = mesh_s.GetNumberOfPoints()
     print(f"{name:>10} {ns:6d} {nt:6d} {points:7d} {2 * (ns + nt):7d} {fields_s.GetArray('SteinerPoints').GetValue(0):8d} "
           f"{mesh_s.GetNumberOfCells():9d} {fields_s.GetArray('Patches').GetValue(0):7d} "
           f"{fields_s.GetArray('MinimumAngle').GetValue(0):7.1f} {fields_t.GetArray('MinimumAngle').GetValue(0):7.1f} {elapsed:8.3f}")
+    return elapsed
 
 
 def main():
@@ -89,8 +93,10 @@ def main():
     alg.Update()
     for pair in PAIRS:
         measure(f"{pair[0]} -> {pair[1]}", read_mesh(DATA / f"letter_{pair[0]}.vtp"), read_mesh(DATA / f"letter_{pair[1]}.vtp"))
-    for seed in range(3):
-        measure(f"star1000 {seed}", star(1000, 2 * seed), star(1000, 2 * seed + 1), runs=3)
+    star_times = [measure(f"star1000 {seed}", star(1000, 2 * seed), star(1000, 2 * seed + 1), runs=3)
+                  for seed in range(STARS)]
+    print(f"\n{STARS} star pairs of 1,000 points on {THREADS or 'all'} threads: slowest {max(star_times):.3f} s, "
+          f"median {statistics.median(star_times):.3f} s")
     summarize_letter_pairs()
 
 
@@ -138,6 +144,8 @@ def summarize_letter_pairs(inner_anchors=False):
 if __name__ == "__main__":
     if "--threads" in sys.argv[1:]:
         THREADS = int(sys.argv[sys.argv.index("--threads") + 1])
+    if "--stars" in sys.argv[1:]:
+        STARS = int(sys.argv[sys.argv.index("--stars") + 1])
     if "--inner-anchors" in sys.argv[1:]:
         summarize_letter_pairs(inner_anchors=True)
     else:

@@ -52,9 +52,10 @@ def _parser() -> argparse.ArgumentParser:
                         help="point ids of the translation and rotation references (-1 = automatic)")
     parser.add_argument("--tolerance", type=float, default=1e-6,
                         help="Newton tolerance (on the step, or on the error predicted after it) relative to the bounding-box diagonal (default 1e-6)")
-    parser.add_argument("--threads", type=int, default=1,
-                        help="threads that mesh outlines and solve the frames (default 1: one after "
-                        "another; 0 = one per core); meshes are the same whatever the threads; "
+    parser.add_argument("--threads", type=int,
+                        help="threads that mesh outlines and solve the frames (0 = one per core; "
+                        "default: outlines meshed on one per core, frames solved one after "
+                        "another); meshes are the same whatever the threads; "
                         "frames: two on each factorization for meshes of 4,000 vertices or more "
                         "with fewer than 70 frames per thread (frames as sequentially, to "
                         "rounding), else in blocks of time steps (frames within the tolerance of "
@@ -78,10 +79,12 @@ def main(argv: Optional[List[str]] = None) -> int:
     if not args.output.endswith(".pvd"):
         print(f"strainmorph: error: the output must be a .pvd file, not {args.output!r}", file=sys.stderr)
         return 2
-    if args.threads < 0:
+    if args.threads is not None and args.threads < 0:
         print(f"strainmorph: error: --threads must be 0 (one per core) or more, not {args.threads}",
               file=sys.stderr)
         return 2
+    mesh_threads = 0 if args.threads is None else args.threads
+    frame_threads = _frame_threads(args)
     # Errors reach the user through MorphError and warnings through observers, not through
     # VTK's output window.
     vtkOutputWindow.SetInstance(vtkStringOutputWindow())
@@ -97,7 +100,8 @@ def main(argv: Optional[List[str]] = None) -> int:
             mesh_warnings: List[str] = []  # printed once the bar is done
             try:
                 source, target = isomorphic_meshes(
-                    source, target, edge_length=args.edge_length, threads=args.threads,
+                    source, target, edge_length=args.edge_length,
+                    threads=mesh_threads,
                     progress=(lambda f: mesh_bar.update(round(100 * f), "")) if mesh_bar else None,
                     warn=mesh_warnings.append)
             finally:
@@ -110,10 +114,10 @@ def main(argv: Optional[List[str]] = None) -> int:
                       f"{source.GetNumberOfCells()} triangles", flush=True)
         alg = morph(source, target, frames=args.frames, interpolation=args.interpolation,
                     method=args.method, reference=args.reference, tolerance=args.tolerance,
-                    threads=args.threads)
+                    threads=frame_threads)
 
         bar = ProgressBar(len(time_steps(alg)), "morph") if not args.quiet else None
-        if bar is not None and args.threads != 1:
+        if bar is not None and frame_threads != 1:
             # In blocks of time steps, the first frame solved has all frames solved at once: the
             # bar follows that solve (every request also reports 0 and 1 around it, which would
             # make the bar jump). On two threads per factorization each request solves one
@@ -170,13 +174,20 @@ def main(argv: Optional[List[str]] = None) -> int:
     return 0
 
 
+def _frame_threads(args) -> int:
+    """The threads that solve the frames: one unless --threads says otherwise. (Outlines are
+    meshed on one thread per core unless it does: the meshes are the same on any number, while
+    frames on several differ from sequential ones within the tolerance.)"""
+    return 1 if args.threads is None else args.threads
+
+
 def _plot(source, target, args) -> None:
     """The Figure 3 plot: the cells whose epsilon_x changes most, least and in between."""
     panels = {}
     for method in ("strain-field", "linear-vertex"):
         alg = morph(source, target, frames=args.frames, interpolation=args.interpolation,
                     method=method, reference=args.reference, tolerance=args.tolerance,
-                    threads=args.threads)
+                    threads=_frame_threads(args))
         if not panels:
             final = strain_curves(alg, range(source.GetNumberOfCells()))["epsilon_x"][-1]
             order = final.argsort()

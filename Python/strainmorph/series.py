@@ -93,14 +93,15 @@ def isomorphic_meshes(
     edge_length: float = 0.0,
     merge_threshold: float = 0.5,
     optimize: bool = True,
-    threads: int = 1,
+    threads: int = 0,
     progress: Optional[Callable[[float], None]] = None,
     warn: Optional[Callable[[str], None]] = None,
 ) -> Tuple[vtkPolyData, vtkPolyData]:
     """Meshes two outlines (polydata loops) with identical connectivity.
 
     ``edge_length``, ``merge_threshold``, ``optimize`` and ``threads`` are the filter's options
-    (0 = automatic density; 0 threads = one per core, the meshes the same whatever the threads);
+    (0 = automatic density; threads default to 0 = one per core, the meshes the same whatever
+    the threads);
     ``progress(fraction)`` is called as the meshing advances, and ``warn(text)`` once
     for each warning of the filter when it is done (such as meshes over the point budget; without
     ``warn`` they go to VTK's output window). Returns the (source mesh, target mesh) pair of

@@ -414,7 +414,7 @@ def test_meshes_do_not_depend_on_the_threads(data, a, b):
     from strainmorph import MorphError, isomorphic_meshes
 
     source, target = read_mesh(data / f"letter_{a}.vtp"), read_mesh(data / f"letter_{b}.vtp")
-    one, two = isomorphic_meshes(source, target), isomorphic_meshes(source, target, threads=2)
+    one, two = isomorphic_meshes(source, target, threads=1), isomorphic_meshes(source, target, threads=2)
     for m1, m2 in zip(one, two):
         assert np.array_equal(vtk_to_numpy(m1.GetPoints().GetData()), vtk_to_numpy(m2.GetPoints().GetData()))
         assert np.array_equal(triangles_of(m1), triangles_of(m2))
