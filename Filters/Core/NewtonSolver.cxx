@@ -32,6 +32,7 @@ void shiftDiagonal(TangentPattern& pattern, double shift)
 bool factorizeTangent(const StrainTarget& target, const Points& V, NewtonWorkspace& workspace)
 {
   workspace.factorizationValid = factorizePositiveDefinite(workspace);
+  workspace.factorizationProjected = !workspace.factorizationValid;
   // The first factorization has split the dofs for its two threads (or not): the cells follow.
   if (workspace.helper && !workspace.cellPartition.helper && workspace.factorization->threads() == 2)
   {
@@ -188,7 +189,8 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
   double lastExactStep = std::numeric_limits<double>::quiet_NaN();
   while (result.iterations < options.maximumIterations)
   {
-    bool iterativeStep = !refactorize && workspace.factorizationValid;
+    bool iterativeStep =
+      !refactorize && workspace.factorizationValid && !workspace.factorizationProjected;
     double solveError = 0.0;
     bool projected = false;
     if (iterativeStep)

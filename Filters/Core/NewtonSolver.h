@@ -11,9 +11,10 @@
  * solves instead of a factorization). The factorization is kept in the workspace across solves
  * and renewed when a step's solves cost more than the average step since the factorization,
  * counting the factorization in (the renewal rule: a fresh one then pays for itself), when
- * conjugate gradients do not converge within their budget or meet negative curvature, or when
- * the line search rejects their step. Every step is thus a Newton step on the current tangent
- * to a relative accuracy of iterativeTolerance, and converges as Newton does.
+ * conjugate gradients do not converge within their budget or meet negative curvature, when
+ * the line search rejects their step, or when the kept factorization is of a projected tangent.
+ * Every step is thus a Newton step on the current tangent to a relative accuracy of
+ * iterativeTolerance, and converges as Newton does.
  */
 #ifndef strainmorph_NewtonSolver_h
 #define strainmorph_NewtonSolver_h
@@ -97,6 +98,10 @@ struct NewtonWorkspace
   CellPartition cellPartition;
   /// Whether factorization holds a positive definite factorization (kept across solves).
   bool factorizationValid = false;
+  /// Whether it is of a projected tangent (the exact one was not positive definite). The next
+  /// step then factorizes rather than trying conjugate gradients on the exact tangent, which
+  /// converged in 593 of 7,410 such tries on the letter morphs.
+  bool factorizationProjected = false;
   /// Newton steps since the last factorization, the solves they took, and those of the last.
   int stepsSinceFactorization = 0;
   int solvesSinceFactorization = 0;
