@@ -9,9 +9,11 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <future>
 #include <memory>
 #include <thread>
+#include <utility>
 
 namespace strainmorph
 {
@@ -200,12 +202,14 @@ FrameSolution solveAt(Morph& morph, const History& history, double t)
   newton.stepTolerance = morph.stepTolerance;
   newton.maximumIterations = morph.options.maximumIterations;
   newton.predictConvergence = morph.options.predictConvergence;
+  newton.keepGoing = morph.keepGoing;
   const NewtonResult result = solveNewton(target, newton, morph.workspace, solution.local);
   solution.work = { result.iterations, result.factorizations, result.projectedIterations,
     result.conjugateGradientIterations };
   solution.lastStep = result.stepNorms.empty() ? 0.0 : result.stepNorms.back();
   solution.residual = result.residual;
   solution.converged = result.status == NewtonStatus::Converged;
+  solution.aborted = result.status == NewtonStatus::Aborted;
   return solution;
 }
 
@@ -214,12 +218,16 @@ FrameSolution solveAt(Morph& morph, const History& history, double t)
 FrameSolution solveTowards(Morph& morph, const History& history, double t, int depth)
 {
   FrameSolution attempt = solveAt(morph, history, t);
-  if (attempt.converged || depth == maximumBisections)
+  if (attempt.converged || attempt.aborted || depth == maximumBisections)
   {
     return attempt;
   }
   const FrameSolution half =
     solveTowards(morph, history, 0.5 * (history.latest().time + t), depth + 1);
+  if (half.aborted)
+  {
+    return half;
+  }
   // From a half step that failed even with its own halvings, the rest gets one more solve.
   // Halving it again too cost up to 2^levels more solves and converged no more frames on the
   // 56 letter, 60 random and 29 glyph pairs measured; without it, the 2 of them with frames
@@ -277,6 +285,13 @@ FrameSolution advance(Morph& morph, const History& history, double t, int subste
   {
     const double ts = s == substeps ? t : start + (t - start) * s / substeps;
     solved.push_back(solveTowards(morph, current, ts, 0));
+    if (solved.back().aborted)
+    {
+      // The kept factorization and convergence constant are those of a solve cut short.
+      forgetEarlierSolves(morph.workspace);
+      morph.lastSolvedTime = std::numeric_limits<double>::quiet_NaN();
+      return std::move(solved.back());
+    }
     work += solved.back().work;
     converged = converged && solved.back().converged;
     current = current.then(solved.back());
@@ -292,13 +307,14 @@ FrameSolution advance(Morph& morph, const History& history, double t, int subste
 /// When step k did not converge from the source, continues from the target back to step k and
 /// keeps whichever solution is better there: a converged one, else the smaller W. (Where the
 /// continuation from the source meets cells it may not invert, the target side often still
-/// reaches the minimum; the steps after k then follow on from the solution kept.)
-void preferBetterBranch(Morph& morph, int k)
+/// reaches the minimum; the steps after k then follow on from the solution kept.) False when
+/// the request was aborted on the way (the steps solved back until then are kept).
+bool preferBetterBranch(Morph& morph, int k)
 {
   FrameSolution& forward = *morph.steps[k];
   if (forward.converged)
   {
-    return;
+    return true;
   }
   const int last = morph.options.numberOfTimeSteps - 1;
   std::vector<std::optional<FrameSolution>>& backward = morph.backwardSteps;
@@ -320,7 +336,13 @@ void preferBetterBranch(Morph& morph, int k)
       {
         history.solutions[i] = &*backward[j + 1 + i];
       }
-      backward[j] = advance(morph, history, stepTime(morph, j), morph.options.continuationSteps);
+      FrameSolution solved =
+        advance(morph, history, stepTime(morph, j), morph.options.continuationSteps);
+      if (solved.aborted)
+      {
+        return false;
+      }
+      backward[j] = std::move(solved);
       backwardWork += backward[j]->work;
     }
   }
@@ -332,6 +354,7 @@ void preferBetterBranch(Morph& morph, int k)
     forward.work = work;
   }
   forward.work += backwardWork;
+  return true;
 }
 
 /// Step k's solution if it is cached, else null.
@@ -365,9 +388,49 @@ int firstStepFor(const Morph& morph, int step)
   return blockStart > 0 && step >= blockStart ? blockStart : 1;
 }
 
+/// Solves step k from history in substeps sub-steps and caches it, with slopeWork added to
+/// its work, unless the request is aborted on the way (then nothing is cached for step k, and
+/// false).
+bool solveStep(Morph& morph, int k, const History& history, int substeps, const SolverWork& slopeWork)
+{
+  FrameSolution solved = advance(morph, history, stepTime(morph, k), substeps);
+  if (solved.aborted)
+  {
+    return false;
+  }
+  morph.steps[k] = std::move(solved);
+  morph.steps[k]->work += slopeWork;
+  if (!preferBetterBranch(morph, k))
+  {
+    morph.steps[k].reset();
+    return false;
+  }
+  return true;
+}
+
+/// Sets morph.keepGoing for the life of this object, then restores the one before.
+class KeepGoingScope
+{
+public:
+  KeepGoingScope(Morph& morph, std::function<bool()> keepGoing)
+    : morph(morph)
+    , before(std::exchange(morph.keepGoing, std::move(keepGoing)))
+  {
+  }
+  ~KeepGoingScope() { morph.keepGoing = std::move(before); }
+  KeepGoingScope(const KeepGoingScope&) = delete;
+  KeepGoingScope& operator=(const KeepGoingScope&) = delete;
+
+private:
+  Morph& morph;
+  std::function<bool()> before;
+};
+
 /// Solves the steps up to step in order, from the block start when step is in the block;
-/// null when progress aborts. extra counts further solves the request needs after these (for
-/// the progress fraction).
+/// null when progress aborts, between steps or during one (every
+/// NewtonOptions::keepGoingInterval Newton steps, progress then hearing the fraction reached so
+/// far again). extra counts further solves the request needs after these (for the progress
+/// fraction).
 const FrameSolution* solvedStepInOrder(
   Morph& morph, int step, const ProgressCallback& progress, int extra)
 {
@@ -379,6 +442,8 @@ const FrameSolution* solvedStepInOrder(
     needed += morph.steps[k] ? 0 : 1;
   }
   int done = 0;
+  const KeepGoingScope scope(morph,
+    progress ? std::function<bool()>([&]() { return report(progress, done, needed); }) : nullptr);
   if (first == blockStart && !morph.steps[blockStart])
   {
     if (!report(progress, done, needed))
@@ -389,10 +454,10 @@ const FrameSolution* solvedStepInOrder(
     const int substeps = morph.options.continuationSteps *
       static_cast<int>(std::ceil(std::sqrt(static_cast<double>(blockStart))));
     const SolverWork slopeWork = giveEndSlope(morph, *morph.steps[0]);
-    morph.steps[blockStart] =
-      advance(morph, History{ { &*morph.steps[0] } }, stepTime(morph, blockStart), substeps);
-    morph.steps[blockStart]->work += slopeWork;
-    preferBetterBranch(morph, blockStart);
+    if (!solveStep(morph, blockStart, History{ { &*morph.steps[0] } }, substeps, slopeWork))
+    {
+      return nullptr;
+    }
     ++done;
   }
   for (int k = first == blockStart ? blockStart + 1 : 1; k <= step; ++k)
@@ -404,10 +469,10 @@ const FrameSolution* solvedStepInOrder(
         return nullptr;
       }
       const SolverWork slopeWork = k == 1 ? giveEndSlope(morph, *morph.steps[0]) : SolverWork();
-      morph.steps[k] =
-        advance(morph, historyBefore(morph, k), stepTime(morph, k), morph.options.continuationSteps);
-      morph.steps[k]->work += slopeWork;
-      preferBetterBranch(morph, k);
+      if (!solveStep(morph, k, historyBefore(morph, k), morph.options.continuationSteps, slopeWork))
+      {
+        return nullptr;
+      }
       ++done;
     }
   }
@@ -654,8 +719,8 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
 
   const int last = options.numberOfTimeSteps - 1;
   morph.steps.resize(options.numberOfTimeSteps);
-  morph.steps[0] = FrameSolution{ 0.0, sourceLocal, {}, 0.0, 0.0, true, {} };
-  morph.steps[last] = FrameSolution{ 1.0, targetLocal, {}, 0.0, 0.0, true, {} };
+  morph.steps[0] = FrameSolution{ 0.0, sourceLocal, {}, 0.0, 0.0, true, false, {} };
+  morph.steps[last] = FrameSolution{ 1.0, targetLocal, {}, 0.0, 0.0, true, false, {} };
   return Status::success();
 }
 

@@ -111,6 +111,8 @@ struct FrameSolution
   /// predicted remaining error below half of it).
   double lastStep = 0.0;
   bool converged = true;
+  /// The request was aborted during this solve (Morph::keepGoing): the solution is not kept.
+  bool aborted = false;
   /// d local / dt, where known (the ends of the path, once a solve has started from them);
   /// else empty.
   Points slope;
@@ -167,6 +169,9 @@ struct Morph
   /// Time of the last frame solved (NaN before the first): a solve that does not go on from it
   /// drops the kept factorization, so that a frame depends only on the run it continues.
   double lastSolvedTime = std::numeric_limits<double>::quiet_NaN();
+  /// While a request solves steps, asked during each solve (every
+  /// NewtonOptions::keepGoingInterval Newton steps): false aborts the request there; else empty.
+  std::function<bool()> keepGoing;
 };
 
 /// Validates the inputs (see validateMeshPair; reference ids in range, distinct and apart in both
@@ -196,7 +201,9 @@ std::vector<int> balancedBlockStarts(int first, int end, int blocks, bool firstS
 double stepTime(const Morph& morph, int step);
 
 /// The frame at time t (clamped to [0, 1]); t = 0 and t = 1 return source and target exactly.
-/// progress, when given, hears of each frame solved for this request and may abort it.
+/// progress, when given, hears of each frame solved for this request, and again every
+/// NewtonOptions::keepGoingInterval Newton steps within one, and may abort it (a frame cut short
+/// is not kept).
 Frame morphFrame(Morph& morph, double t, const ProgressCallback& progress = {});
 } // namespace strainmorph
 

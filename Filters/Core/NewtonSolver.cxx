@@ -189,6 +189,12 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
   double lastExactStep = std::numeric_limits<double>::quiet_NaN();
   while (result.iterations < options.maximumIterations)
   {
+    if (options.keepGoing && result.iterations > 0 &&
+      result.iterations % NewtonOptions::keepGoingInterval == 0 && !options.keepGoing())
+    {
+      result.status = NewtonStatus::Aborted;
+      break;
+    }
     bool iterativeStep =
       !refactorize && workspace.factorizationValid && !workspace.factorizationProjected;
     double solveError = 0.0;

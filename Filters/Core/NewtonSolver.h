@@ -24,6 +24,7 @@
 #include "SparseCholesky.h"
 
 
+#include <functional>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -55,6 +56,10 @@ struct NewtonOptions
   /// reach that when it is near. This saves the confirming step (an assembly and a solve) that
   /// a step just above the tolerance otherwise needs.
   bool predictConvergence = true;
+  /// Asked every keepGoingInterval Newton steps when set: false stops the solve (status
+  /// Aborted), so that a long solve can be given up.
+  std::function<bool()> keepGoing;
+  static constexpr int keepGoingInterval = 8;
 };
 
 /// How a solve ended.
@@ -63,7 +68,9 @@ enum class NewtonStatus
   Converged,
   MaximumIterations,
   /// No step along the Newton direction decreased W without inverting a cell.
-  LineSearchFailed
+  LineSearchFailed,
+  /// options.keepGoing said to stop.
+  Aborted
 };
 
 /// Outcome of one solve.

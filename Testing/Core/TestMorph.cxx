@@ -533,6 +533,43 @@ TEST_CASE("progress is reported per solved frame and can abort a request", "[mor
   CHECK(resumed.positions == allFrames(sequential)[7].positions);
 }
 
+TEST_CASE("a request can be aborted during a long solve, which is then solved again", "[morph]")
+{
+  // A very strong shear's middle frame takes over 20 Newton steps: progress hears of it again
+  // every NewtonOptions::keepGoingInterval of them, and may abort there.
+  const Grid grid = makeGrid(6, 6, 1.0, 1.0, CellKind::Mixed);
+  Eigen::Matrix2d shear;
+  shear << 1.0, 6.0, 0.0, 1.0;
+  const MeshPair pair{ "shear", grid.points, affine(grid.points, shear, Eigen::Vector2d::Zero()),
+    grid.cells };
+  MorphOptions options;
+  options.interpolation = Interpolation::Linear;
+  options.numberOfTimeSteps = 3;
+  options.reference = { 0, 6 };
+  options.tolerance = 1e-9;
+  Morph uninterrupted = makeMorph(pair, options);
+  const Frame expected = morphFrame(uninterrupted, 0.5);
+  REQUIRE(expected.converged);
+  REQUIRE(expected.work.iterations > 2 * NewtonOptions::keepGoingInterval);
+
+  Morph morph = makeMorph(pair, options);
+  std::vector<double> fractions;
+  const Frame aborted = morphFrame(morph, 0.5, [&](double fraction) {
+    fractions.push_back(fraction);
+    return fractions.size() < 3; // the frame's start, one check during its solve, then abort
+  });
+  CHECK(aborted.aborted);
+  CHECK(aborted.positions.rows() == 0);
+  CHECK(morph.framesSolved == 0);
+  CHECK(fractions == std::vector<double>{ 0.0, 0.0, 0.0 });
+
+  // Nothing of the solve cut short is kept: the frame is solved again, as it is uninterrupted.
+  const Frame resumed = morphFrame(morph, 0.5);
+  CHECK(resumed.converged);
+  CHECK(morph.framesSolved == 1);
+  CHECK((resumed.positions - expected.positions).norm() < morph.stepTolerance);
+}
+
 TEST_CASE("PrincipalStretch shapes do not depend on the reference points", "[morph]")
 {
   for (const MeshPair& pair : { bentBar(16, 2, CellKind::Triangles),
