@@ -95,7 +95,8 @@ def main():
         measure(f"{pair[0]} -> {pair[1]}", read_mesh(DATA / f"letter_{pair[0]}.vtp"), read_mesh(DATA / f"letter_{pair[1]}.vtp"))
     star_times = [measure(f"star1000 {seed}", star(1000, 2 * seed), star(1000, 2 * seed + 1), runs=3)
                   for seed in range(STARS)]
-    print(f"\n{STARS} star pairs of 1,000 points on {THREADS or 'all'} threads: slowest {max(star_times):.3f} s, "
+    threads = "one thread per core" if THREADS == 0 else f"{THREADS} thread{'s' if THREADS > 1 else ''}"
+    print(f"\n{STARS} star pairs of 1,000 points on {threads}: slowest {max(star_times):.3f} s, "
           f"median {statistics.median(star_times):.3f} s")
     summarize_letter_pairs()
 

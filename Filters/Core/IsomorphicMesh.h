@@ -40,10 +40,10 @@ struct IsomorphicMeshOptions
   double mergeThreshold = 0.5;
   /// Improve both meshes together after meshing.
   bool optimize = true;
-  /// Threads to mesh with; 0 (the default) = one per core (at most two are used). Two mesh the candidate
-  /// correspondences two at a time, or, for a single candidate, run the independent steps of
-  /// the two shapes (lattices, triangulations, paths, parameterizations) and the two trial
-  /// optimizations at once; the meshes are the same whatever the threads.
+  /// Threads to mesh with; 0 (the default) = one per core (at most two are used). Two mesh the
+  /// candidate correspondences two at a time, or, for a single candidate, run the independent
+  /// steps of the two shapes (lattices, triangulations, paths, parameterizations) and the two
+  /// trial optimizations at once; the meshes are the same whatever the threads.
   int threads = 0;
 };
 
