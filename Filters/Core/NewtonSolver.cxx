@@ -274,6 +274,9 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
       result.projectedIterations == 0 &&
       workspace.convergence.errorAfter(stepNorm) + solveError < 0.5 * options.stepTolerance;
     const bool wouldConverge = stepNorm < options.stepTolerance || predictedConverged;
+    // A predicted stop is confirmed by the next step the kept factorization gives, which needs
+    // the gradient at the step's end (not the tangent).
+    const bool confirming = predictedConverged && !(stepNorm < options.stepTolerance);
     double alpha = 1.0;
     double trialEnergy = energy;
     bool accepted = false;
@@ -287,8 +290,8 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
       {
         continue;
       }
-      trialGradientKnown = halving == 0 && !wouldConverge;
-      trialTangentKnown = trialGradientKnown;
+      trialGradientKnown = halving == 0 && (!wouldConverge || confirming);
+      trialTangentKnown = halving == 0 && !wouldConverge;
       tangentAtV = tangentAtV && !trialTangentKnown;
       trialEnergy = evaluateObjective(target, trial, dofs,
         trialGradientKnown ? &trialGradient : nullptr,
@@ -353,7 +356,15 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
       ? stepNorm
       : std::numeric_limits<double>::quiet_NaN();
     // A shortened step leaves more than the predicted error: only a small one ends the solve.
-    if (stepNorm < options.stepTolerance || (wouldConverge && halving == 0))
+    // A full one ends it when the prediction holds: the convergence constant, kept from earlier
+    // iterates and solves, can be far too small for this one (letter frames so stopped moved up
+    // to 324 times the tolerance when solved on), so the next step, as the factorization gives
+    // it, must be below half the tolerance too (one solve; in 51 of 664 such stops on the
+    // letter morphs it was not).
+    const bool confirmed = !confirming || halving > 0 ||
+      workspace.factorization->solveApproximately(trialGradient).norm() <
+        0.5 * options.stepTolerance;
+    if (stepNorm < options.stepTolerance || (wouldConverge && halving == 0 && confirmed))
     {
       result.status = NewtonStatus::Converged;
       break;

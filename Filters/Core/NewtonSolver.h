@@ -53,8 +53,10 @@ struct NewtonOptions
   /// whose predicted remaining error is below half the step tolerance: the error the
   /// convergence seen so far predicts for the step (NewtonWorkspace::convergence, a
   /// ConvergenceModel), plus the iterative solve's error estimate; conjugate gradients go on to
-  /// reach that when it is near. This saves the confirming step (an assembly and a solve) that
-  /// a step just above the tolerance otherwise needs.
+  /// reach that when it is near. The stop is confirmed by the next step that the kept
+  /// factorization gives from the step's end (a gradient and one solve), which must be below
+  /// half the step tolerance too. This saves the confirming Newton step (an assembly and a
+  /// solve) that a step just above the tolerance otherwise needs.
   bool predictConvergence = true;
   /// Asked every keepGoingInterval Newton steps when set: false stops the solve (status
   /// Aborted), so that a long solve can be given up.

@@ -225,6 +225,45 @@ TEST_CASE("a step on a fresh factorization stops a solve as plain Newton's does"
   CHECK(predictedStops > 0);
 }
 
+TEST_CASE("a predicted stop on too small a convergence constant is not taken", "[newton]")
+{
+  // The constant is kept across solves and can be far too small for a later one: the stop it
+  // predicts must be confirmed. Each solve here starts from the last one's minimizer with a
+  // model that predicts almost no error after any step.
+  for (const CellKind kind : { CellKind::Triangles, CellKind::Quads })
+  {
+    const MeshPair pair = bentBar(24, 3, kind);
+    const BarProblem problem = barProblem(pair, 24);
+    NewtonWorkspace workspace =
+      makeNewtonWorkspace(pair.cells, pair.source.rows(), problem.fixedDofs);
+    NewtonOptions options;
+    options.stepTolerance = 1e-7;
+    NewtonOptions exact = options;
+    exact.stepTolerance = 1e-3 * options.stepTolerance;
+    exact.predictConvergence = false;
+    Points V = problem.source;
+    int unconfirmedStops = 0;
+    for (int k = 1; k <= 10; ++k)
+    {
+      const StrainField strain =
+        interpolateStrains(Interpolation::Modified, problem.targetStrain, k / 10.0);
+      const StrainTarget target{ &problem.geometry, &strain, 1.0 };
+      workspace.convergence = ConvergenceModel();
+      workspace.convergence.record(1.0, 1e-12);
+      const NewtonResult result = solveNewton(target, options, workspace, V);
+      INFO(pair.name << ", solve " << k << ", steps " << Catch::Detail::stringify(result.stepNorms));
+      REQUIRE(result.status == NewtonStatus::Converged);
+      // The first step was predicted to end the solve, and was not allowed to.
+      unconfirmedStops += result.stepNorms.front() >= options.stepTolerance &&
+          result.stepNorms.size() > 1 ? 1 : 0;
+      Points refined = V;
+      REQUIRE(solveNewton(target, exact, workspace, refined).status == NewtonStatus::Converged);
+      CHECK((refined - V).norm() < options.stepTolerance);
+    }
+    CHECK(unconfirmedStops >= 5);
+  }
+}
+
 TEST_CASE("the convergence model predicts quadratic errors near its scale, and the contraction "
           "seen there far below it", "[newton]")
 {
