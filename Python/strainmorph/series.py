@@ -250,7 +250,9 @@ def write_pvd(path: os.PathLike | str, times: Sequence[float]) -> None:
 
 def _collect_messages(obj, event: int = vtkCommand.ErrorEvent) -> List[str]:
     """Starts collecting the messages obj reports with event (its errors by default); returns
-    the (live) list."""
+    the (live) list. For an algorithm's errors, its executive's report that the algorithm
+    failed (a dump of the pipeline request, after the algorithm's own message) is dropped
+    instead of printed."""
     messages: List[str] = []
 
     def on_message(_caller, _event, message=None):
@@ -258,6 +260,8 @@ def _collect_messages(obj, event: int = vtkCommand.ErrorEvent) -> List[str]:
 
     on_message.CallDataType = 13  # VTK_STRING: deliver the message text
     obj.AddObserver(event, on_message)
+    if event == vtkCommand.ErrorEvent and obj.IsA("vtkAlgorithm"):
+        obj.GetExecutive().AddObserver(vtkCommand.ErrorEvent, lambda _caller, _event: None)
     return messages
 
 

@@ -4,6 +4,7 @@ import math
 import numpy as np
 import pytest
 from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkOutputWindow
 
 from strainmorph import MorphError, isomorphic_meshes, morph, read_mesh, write_series
 from strainmorph.outlines import (OutlineError, glyph_polydata, outline_polydata, read_csv_outline,
@@ -67,6 +68,19 @@ def test_outline_errors_name_the_problem(tmp_path, suffix, text, message):
         reader(path)
     with pytest.raises(MorphError, match=message):
         read_mesh(path)
+
+
+def test_a_refused_pair_raises_its_message_and_prints_nothing():
+    # The filter's error is the exception's text; the pipeline's report that the filter failed
+    # (a dump of the request) is not printed after it. (The tests' output window, conftest.py,
+    # keeps what would be printed.)
+    window = vtkOutputWindow.GetInstance()
+    printed_before = window.GetOutput()
+    pentagram = np.array([[math.cos(0.8 * math.pi * k), math.sin(0.8 * math.pi * k)] for k in range(5)])
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    with pytest.raises(MorphError, match="boundary intersects itself"):
+        isomorphic_meshes(outline_polydata([pentagram]), outline_polydata([square]))
+    assert window.GetOutput() == printed_before
 
 
 def test_svg_transforms_are_applied_and_y_is_flipped(tmp_path):
