@@ -23,9 +23,35 @@ struct ElementTerms
   Eigen::Matrix<double, 2 * N, 2 * N> tangent;
 };
 
+/// The 2 x 2 symmetric stress with its negative eigenvalues l replaced by
+/// negativeCurvatureReflection |l| (closed form).
+Eigen::Matrix2d reflectNegativeStress(const Eigen::Matrix2d& stress)
+{
+  const double a = stress(0, 0), b = stress(0, 1), d = stress(1, 1);
+  const double mean = 0.5 * (a + d);
+  const double radius = std::hypot(0.5 * (a - d), b);
+  const double smaller = mean - radius;
+  if (smaller >= 0.0)
+  {
+    return stress;
+  }
+  if (mean + radius <= 0.0)
+  {
+    return -negativeCurvatureReflection * stress; // no positive eigenvalue
+  }
+  // The unit eigenvector v of the smaller eigenvalue is normal to the rows of stress - smaller I,
+  // which are not both zero (their first and second entries add up to 2 radius > 0).
+  Eigen::Vector2d v = a - smaller >= d - smaller ? Eigen::Vector2d(-b, a - smaller)
+                                                   : Eigen::Vector2d(d - smaller, -b);
+  v.normalize();
+  return stress - (1.0 + negativeCurvatureReflection) * smaller * v * v.transpose();
+}
+
+/// reflectStress replaces the stress of the geometric term by reflectNegativeStress's: the
+/// projected tangent of a cell clear of the barrier (see TangentKind::Projected).
 template <int N>
 void elementTerms(const StrainTarget& target, const Points& V, Eigen::Index c, bool withTangent,
-  ElementTerms<N>& terms)
+  bool reflectStress, ElementTerms<N>& terms)
 {
   const ReferenceGeometry& geometry = *target.geometry;
   const double s = target.shearWeight;
@@ -65,6 +91,10 @@ void elementTerms(const StrainTarget& target, const Points& V, Eigen::Index c, b
     Eigen::Matrix2d stress;
     stress << weightedResidual(0), weightedResidual(2), weightedResidual(2), weightedResidual(1);
     stress *= q.weight;
+    if (reflectStress)
+    {
+      stress = reflectNegativeStress(stress);
+    }
     for (int i = 0; i < N - 1; ++i)
     {
       const Eigen::Vector2d stressG = stress * q.shapeGradients.row(i).transpose();
@@ -111,6 +141,19 @@ void elementTerms(const StrainTarget& target, const Points& V, Eigen::Index c, b
   terms.tangent.template block<2, 2>(2 * (N - 1), 2 * (N - 1)) = last;
 }
 
+/// Whether a corner of cell c is in the barrier's zone (or below it): one test of the smallest
+/// corner (one cross product for a triangle) clears most cells.
+bool nearBarrier(const StrainTarget& target, const Points& V, Eigen::Index c)
+{
+  if (target.barrierActivation <= 1.0 || !target.minimumCornerArea)
+  {
+    return false;
+  }
+  const double minimum = (*target.minimumCornerArea)(c);
+  return minCornerArea(V, target.geometry->cells, c) - minimum <
+    (target.barrierActivation - 1.0) * minimum;
+}
+
 /// The barrier of a cell's corners (see Energy.h), added to its terms when any corner is in the
 /// barrier zone; energy only when tangent is null. Returns false when a corner is at or below
 /// its minimum (the barrier is infinite there).
@@ -119,19 +162,13 @@ bool addCornerBarrier(const StrainTarget& target, const Points& V, Eigen::Index 
   double& energy, Eigen::Matrix<double, 2 * N, 1>* gradient,
   Eigen::Matrix<double, 2 * N, 2 * N>* tangent)
 {
-  if (target.barrierActivation <= 1.0 || !target.minimumCornerArea)
+  if (!nearBarrier(target, V, c))
   {
     return true;
   }
   const ReferenceGeometry& geometry = *target.geometry;
   const double minimum = (*target.minimumCornerArea)(c);
   const double zone = (target.barrierActivation - 1.0) * minimum;
-  // Most cells are clear of the zone: one test of the smallest corner (one cross product for a
-  // triangle) clears all of them.
-  if (minCornerArea(V, geometry.cells, c) - minimum >= zone)
-  {
-    return true;
-  }
   double cellArea = -1.0; // the reference area, summed once a corner is in the zone
   for (int k = 0; k < N; ++k)
   {
@@ -275,7 +312,11 @@ double accumulateCell(const StrainTarget& target, const Points& V, const DofMap&
   Eigen::Index c, Eigen::VectorXd* gradient, TangentKind kind, TangentPattern* pattern)
 {
   ElementTerms<N> terms;
-  elementTerms<N>(target, V, c, kind != TangentKind::None, terms);
+  // The barrier's own curvature can be negative: the tangent of a cell in its zone is projected
+  // as a whole, the others' by their stresses.
+  const bool projectWhole = kind == TangentKind::Projected && nearBarrier(target, V, c);
+  const bool reflectStress = kind == TangentKind::Projected && !projectWhole;
+  elementTerms<N>(target, V, c, kind != TangentKind::None, reflectStress, terms);
   if (!addCornerBarrier<N>(target, V, c, terms.energy, &terms.gradient,
         kind != TangentKind::None ? &terms.tangent : nullptr))
   {
@@ -300,7 +341,7 @@ double accumulateCell(const StrainTarget& target, const Points& V, const DofMap&
   {
     return terms.energy;
   }
-  if (kind == TangentKind::Projected)
+  if (projectWhole)
   {
     makePositiveSemidefinite<N>(terms.tangent);
   }

@@ -54,18 +54,23 @@ enum class TangentKind
   None,
   /// Eq. 10: B^T B + G^T (S' - S) G, indefinite where a cell is less strained than its target.
   Exact,
-  /// Each element's Eq. 10 matrix made positive semi-definite, its negative eigenvalues l
-  /// replaced by negativeCurvatureReflection |l|.
+  /// Eq. 10 made positive semi-definite element by element: the geometric term's stress (the
+  /// weighted strain residual, a symmetric 2 x 2 matrix at each quadrature point) has its
+  /// negative eigenvalues l replaced by negativeCurvatureReflection |l|, so that each point
+  /// adds B^T B plus a positive semi-definite term. A cell with a corner in the barrier's zone
+  /// instead has its whole matrix's negative eigenvalues so replaced.
   Projected
 };
 
-/// What the projected tangent keeps of an element's negative curvature, reflected: an
-/// eigenvalue l < 0 becomes this times |l|. Clamping to 0 (the nearest positive semi-definite
-/// matrix) leaves directions with no curvature at all, along which only the line search bounds
-/// the step; reflecting at full size (the absolute-value filtering of Chen et al., "Trust-Region
-/// Eigenvalue Filtering for Projected Newton", 2024) over-damps them. Half of it: the 56 letter
-/// morphs take 21,486 Newton steps (25,744 clamped, 22,373 at full size, 21,567 at a quarter),
-/// the Serif @ -> Sans Mono o spiral 7,892 (11,781 clamped, 10,115 at full size).
+/// What the projected tangent keeps of negative curvature, reflected: an eigenvalue l < 0 of a
+/// stress (or of a cell's matrix, in the barrier's zone) becomes this times |l|. Measured when
+/// the projection was of every element's matrix: clamping to 0 (the nearest positive
+/// semi-definite matrix) leaves directions with no curvature at all, along which only the line
+/// search bounds the step; reflecting at full size (the absolute-value filtering of Chen et
+/// al., "Trust-Region Eigenvalue Filtering for Projected Newton", 2024) over-damps them. Half
+/// of it: the 56 letter morphs took 21,486 Newton steps (25,744 clamped, 22,373 at full size,
+/// 21,567 at a quarter). For the stress, clamping took fewer steps but left more frames
+/// unconverged on five hard random pairs (7 of their 45 frames, 5 at half and at a quarter).
 constexpr double negativeCurvatureReflection = 0.5;
 
 /// The cells split for evaluation on two threads: no free dof belongs to cells of both

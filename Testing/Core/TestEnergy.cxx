@@ -1,6 +1,7 @@
 // The objective W (Eq. 4), its gradient (Eq. 9) and tangent (Eq. 10) against finite differences.
 #include "Energy.h"
 #include "Interpolation.h"
+#include "Strain.h"
 #include "TestMeshes.h"
 
 #include <catch2/catch.hpp>
@@ -222,8 +223,8 @@ TEST_CASE("Jacobi rotations in the round-robin order diagonalize symmetric matri
   checkEigenDecompositions<11>(random);
 }
 
-TEST_CASE("each cell's projected tangent is its exact one with negative eigenvalues reflected",
-  "[energy]")
+TEST_CASE("the projected tangent of a cell in the barrier's zone is its exact one with negative "
+          "eigenvalues reflected", "[energy]")
 {
   // The projection works on the relative motions of a cell's vertices (its tangent vanishes on
   // translations); here the whole space of the mesh's dofs is diagonalized instead.
@@ -244,7 +245,8 @@ TEST_CASE("each cell's projected tangent is its exact one with negative eigenval
       const int first = problem.geometry.firstPoint[c];
       const StrainField strain =
         stretched.middleRows(first, problem.geometry.firstPoint[c + 1] - first);
-      // Every corner in the barrier's zone, so that its terms are projected too.
+      // Every corner in the barrier's zone: the barrier's terms are in the cell's matrix, which
+      // is projected as a whole.
       const Eigen::VectorXd minimumCornerArea =
         Eigen::VectorXd::Constant(1, 0.2 * minCornerArea(problem.V, cell, 0));
       const StrainTarget target{ &geometry, &strain, 1.0, &minimumCornerArea, 10.0 };
@@ -264,6 +266,74 @@ TEST_CASE("each cell's projected tangent is its exact one with negative eigenval
       CHECK((denseTangent(pattern) - expected).norm() <= 1e-10 * scale);
     }
   }
+}
+
+TEST_CASE("a cell's projected tangent clear of the barrier adds the geometric term of its "
+          "stresses' reflected negative part", "[energy]")
+{
+  // The geometric term of Eq. 10 at a quadrature point of weight w is, for vertices i and j,
+  // w g_i^T S g_j I with S the stress [[r_x, s r_xy], [s r_xy, r_y]] of the strain residual r:
+  // the projection replaces each negative eigenvalue l of S by negativeCurvatureReflection |l|.
+  // Random targets, and targets stretched alike along x and y (S = -w I: no positive
+  // eigenvalue).
+  std::mt19937 random(13);
+  int reflectedPoints = 0;
+  for (const Grid& grid : sampleGrids())
+  {
+    for (const bool isotropic : { false, true })
+    {
+      Problem problem = randomProblem(grid, 1.0, random);
+      if (isotropic)
+      {
+        problem.strain = quadratureStrains(problem.geometry, problem.V);
+        problem.strain.leftCols<2>().array() += 1.0;
+      }
+      const DofMap dofs = makeDofMap(problem.V.rows(), {});
+      TangentPattern pattern = analyseTangentPattern(grid.cells, dofs);
+      const double shearWeight = 0.5;
+      const StrainTarget target{ &problem.geometry, &problem.strain, shearWeight };
+      evaluateObjective(target, problem.V, dofs, nullptr, TangentKind::Exact, &pattern);
+      Eigen::MatrixXd expected = denseTangent(pattern);
+      for (Eigen::Index c = 0; c < grid.cells.rows(); ++c)
+      {
+        const int n = cellSize(grid.cells, c);
+        for (int p = problem.geometry.firstPoint[c]; p < problem.geometry.firstPoint[c + 1]; ++p)
+        {
+          const QuadraturePoint& q = problem.geometry.points[p];
+          const StrainVector r =
+            greenLagrangeStrain(deformationGradient(problem.geometry, problem.V, c, q)) -
+            problem.strain.row(p).transpose();
+          Eigen::Matrix2d stress;
+          stress << r(0), shearWeight * r(2), shearWeight * r(2), r(1);
+          const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(stress);
+          const Eigen::Array2d values = eigen.eigenvalues().array();
+          reflectedPoints += values.minCoeff() < 0.0 ? 1 : 0;
+          const Eigen::Array2d added =
+            (values < 0.0).select(-(1.0 + negativeCurvatureReflection) * values, 0.0);
+          const Eigen::Matrix2d addedStress =
+            eigen.eigenvectors() * added.matrix().asDiagonal() * eigen.eigenvectors().transpose();
+          for (int i = 0; i < n; ++i)
+          {
+            for (int j = 0; j < n; ++j)
+            {
+              const double term = q.weight *
+                q.shapeGradients.row(i).dot(addedStress * q.shapeGradients.row(j).transpose());
+              for (int axis = 0; axis < 2; ++axis)
+              {
+                expected(dofs.reduced[2 * grid.cells(c, i) + axis],
+                  dofs.reduced[2 * grid.cells(c, j) + axis]) += term;
+              }
+            }
+          }
+        }
+      }
+      evaluateObjective(target, problem.V, dofs, nullptr, TangentKind::Projected, &pattern);
+      INFO(grid.points.rows() << " points, " << grid.cells.rows() << " cells, isotropic "
+                              << isotropic);
+      CHECK((denseTangent(pattern) - expected).norm() <= 1e-12 * expected.norm());
+    }
+  }
+  CHECK(reflectedPoints > 10); // the case at issue occurs
 }
 
 TEST_CASE("projected tangent is positive semi-definite and equals the exact one where that is",

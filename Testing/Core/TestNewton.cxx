@@ -251,7 +251,8 @@ TEST_CASE("a predicted stop on too small a convergence constant is not taken", "
       workspace.convergence = ConvergenceModel();
       workspace.convergence.record(1.0, 1e-12);
       const NewtonResult result = solveNewton(target, options, workspace, V);
-      INFO(pair.name << ", solve " << k << ", steps " << Catch::Detail::stringify(result.stepNorms));
+      INFO(pair.name << ", solve " << k << ", steps "
+                     << Catch::Detail::stringify(result.stepNorms));
       REQUIRE(result.status == NewtonStatus::Converged);
       // The first step was predicted to end the solve, and was not allowed to.
       unconfirmedStops += result.stepNorms.front() >= options.stepTolerance &&
