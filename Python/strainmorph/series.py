@@ -250,9 +250,9 @@ def write_pvd(path: os.PathLike | str, times: Sequence[float]) -> None:
 
 def _collect_messages(obj, event: int = vtkCommand.ErrorEvent) -> List[str]:
     """Starts collecting the messages obj reports with event (its errors by default); returns
-    the (live) list. For an algorithm's errors, its executive's report that the algorithm
-    failed (a dump of the pipeline request, after the algorithm's own message) is dropped
-    instead of printed."""
+    the (live) list. For an algorithm's errors, its executive's are collected too, after the
+    algorithm's own, each as its first line (its report that the algorithm failed would print
+    a dump of the pipeline request)."""
     messages: List[str] = []
 
     def on_message(_caller, _event, message=None):
@@ -261,7 +261,12 @@ def _collect_messages(obj, event: int = vtkCommand.ErrorEvent) -> List[str]:
     on_message.CallDataType = 13  # VTK_STRING: deliver the message text
     obj.AddObserver(event, on_message)
     if event == vtkCommand.ErrorEvent and obj.IsA("vtkAlgorithm"):
-        obj.GetExecutive().AddObserver(vtkCommand.ErrorEvent, lambda _caller, _event: None)
+        def on_pipeline_error(_caller, _event, message=None):
+            lines = [line for line in str(message).splitlines() if "): " in line]
+            messages.append(lines[0].split("): ", 1)[1] if lines else str(message).strip())
+
+        on_pipeline_error.CallDataType = 13
+        obj.GetExecutive().AddObserver(vtkCommand.ErrorEvent, on_pipeline_error)
     return messages
 
 

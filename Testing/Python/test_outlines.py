@@ -6,7 +6,8 @@ import pytest
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkOutputWindow
 
-from strainmorph import MorphError, isomorphic_meshes, morph, read_mesh, write_series
+from strainmorph import (MorphError, isomorphic_meshes, morph, read_mesh, vtkStrainInterpolationMorph,
+                         write_series)
 from strainmorph.outlines import (OutlineError, glyph_polydata, outline_polydata, read_csv_outline,
                                   read_svg_outline, with_inner_anchors)
 
@@ -70,16 +71,21 @@ def test_outline_errors_name_the_problem(tmp_path, suffix, text, message):
         read_mesh(path)
 
 
-def test_a_refused_pair_raises_its_message_and_prints_nothing():
+def test_refused_inputs_raise_their_messages_and_print_nothing(data, tmp_path):
     # The filter's error is the exception's text; the pipeline's report that the filter failed
-    # (a dump of the request) is not printed after it. (The tests' output window, conftest.py,
-    # keeps what would be printed.)
+    # (a dump of the request) is not printed after it, and the pipeline's own errors become the
+    # text where the filter has none. (The tests' output window, conftest.py, keeps what would
+    # be printed.)
     window = vtkOutputWindow.GetInstance()
     printed_before = window.GetOutput()
     pentagram = np.array([[math.cos(0.8 * math.pi * k), math.sin(0.8 * math.pi * k)] for k in range(5)])
     square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
     with pytest.raises(MorphError, match="boundary intersects itself"):
         isomorphic_meshes(outline_polydata([pentagram]), outline_polydata([square]))
+    alg = vtkStrainInterpolationMorph()
+    alg.SetInputData(0, read_mesh(data / "bar_source.vtu"))  # no target on port 1
+    with pytest.raises(MorphError, match="Input port 1 .* has 0 connections"):
+        write_series(alg, tmp_path / "series.pvd")
     assert window.GetOutput() == printed_before
 
 
