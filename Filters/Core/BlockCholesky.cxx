@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <utility>
 
@@ -350,7 +351,6 @@ void BlockCholesky::analysePattern(const Eigen::SparseMatrix<double>& lower)
   }
   factorRow.resize(factorStart[blockCount]);
   factorValues.resize(4 * static_cast<size_t>(factorStart[blockCount]));
-  singleValues.resize(factorValues.size());
   pivotReciprocals.resize(2 * static_cast<size_t>(blockCount));
   const size_t sharedCount = static_cast<size_t>(blockCount - sharedStart);
   for (std::vector<double>& updates : sharedRowUpdates)
@@ -550,6 +550,7 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
   {
     analyse(lower);
   }
+  roundedToSingle = false; // L is written anew, in double
   std::fill(matrixValues.begin(), matrixValues.end(), 0.0);
   const double* values = lower.valuePtr();
   for (size_t e = 0; e < entryTarget.size(); ++e)
@@ -587,7 +588,6 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
       if (pivots.positive)
       {
         factorizeSharedRowsInPart(part, x, next);
-        roundToSingle(part == 0 ? 0 : partEnd[0], partEnd[part]);
       }
       parts[part] = pivots;
     };
@@ -595,16 +595,11 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
     if (parts[0].positive && parts[1].positive)
     {
       factorizeSharedRows(x, next, shared);
-      roundToSingle(partEnd[1], blockCount);
     }
   }
   else
   {
     factorizeRows(0, blockCount, x, next, parts[0]);
-    if (parts[0].positive)
-    {
-      roundToSingle(0, blockCount);
-    }
   }
   if (!parts[0].positive || !parts[1].positive)
   {
@@ -617,27 +612,78 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
 
 void BlockCholesky::roundToSingle(int firstColumn, int endColumn)
 {
-  const size_t begin = 4 * static_cast<size_t>(factorStart[firstColumn]);
-  const size_t end = 4 * static_cast<size_t>(factorStart[endColumn]);
-  std::copy(factorValues.begin() + static_cast<std::ptrdiff_t>(begin),
-    factorValues.begin() + static_cast<std::ptrdiff_t>(end),
-    singleValues.begin() + static_cast<std::ptrdiff_t>(begin));
+  // In chunks, each read whole before its floats are written: chunk c's floats take the bytes
+  // of the first half of its doubles' (c = 0) or of chunks read before (memcpy, since the
+  // bytes change type).
+  constexpr size_t chunk = 64;
+  unsigned char* const bytes =
+    reinterpret_cast<unsigned char*>(factorValues.data() + 4 * static_cast<size_t>(factorStart[firstColumn]));
+  const size_t count = 4 * static_cast<size_t>(factorStart[endColumn] - factorStart[firstColumn]);
+  double read[chunk];
+  float rounded[chunk];
+  for (size_t begin = 0; begin < count; begin += chunk)
+  {
+    const size_t length = std::min(chunk, count - begin);
+    std::memcpy(read, bytes + begin * sizeof(double), length * sizeof(double));
+    std::copy(read, read + length, rounded);
+    std::memcpy(bytes + begin * sizeof(float), rounded, length * sizeof(float));
+  }
 }
 
 Eigen::VectorXd BlockCholesky::solve(const Eigen::VectorXd& rhs) const
 {
-  return solveWith(factorValues.data(), rhs);
+  return roundedToSingle ? solveWith<float>(rhs) : solveWith<double>(rhs);
 }
 
-Eigen::VectorXd BlockCholesky::solveApproximately(const Eigen::VectorXd& rhs) const
+Eigen::VectorXd BlockCholesky::solveApproximately(const Eigen::VectorXd& rhs)
 {
-  return solveWith(singleValues.data(), rhs);
+  if (!roundedToSingle)
+  {
+    if (helper)
+    {
+      helper->runBoth(
+        [this] { roundToSingle(0, partEnd[0]); }, [this] { roundToSingle(partEnd[0], partEnd[1]); });
+    }
+    else
+    {
+      roundToSingle(0, partEnd[1]);
+    }
+    roundToSingle(partEnd[1], blockCount);
+    roundedToSingle = true;
+  }
+  return solveWith<float>(rhs);
 }
+
+namespace
+{
+/// The blocks of a range of L's columns as roundToSingle leaves them (or as factorized, for
+/// double): packed as Scalar from the bytes of the range's first block.
+template <typename Scalar>
+struct StoredBlocks
+{
+  const unsigned char* bytes;
+  int first;
+
+  /// Block p as an expression in double (a Map nests by value: nothing dangles). Returning a
+  /// Matrix2d instead made the solves a sixth slower.
+  auto operator()(int p) const
+  {
+    return Eigen::Map<const Eigen::Matrix<Scalar, 2, 2>>(
+      reinterpret_cast<const Scalar*>(bytes) + 4 * static_cast<size_t>(p - first))
+      .template cast<double>();
+  }
+};
+} // namespace
 
 template <typename Scalar>
-Eigen::VectorXd BlockCholesky::solveWith(const Scalar* const values, const Eigen::VectorXd& rhs) const
+Eigen::VectorXd BlockCholesky::solveWith(const Eigen::VectorXd& rhs) const
 {
-  using Stored = Eigen::Map<const Eigen::Matrix<Scalar, 2, 2>>;
+  const auto blocksFrom = [this](int column) {
+    const int first = factorStart[column];
+    return StoredBlocks<Scalar>{ reinterpret_cast<const unsigned char*>(
+                                   factorValues.data() + 4 * static_cast<size_t>(first)),
+      first };
+  };
   Eigen::VectorXd y = Eigen::VectorXd::Zero(2 * blockCount);
   for (size_t i = 0; i < slotOfUnknown.size(); ++i)
   {
@@ -653,9 +699,10 @@ Eigen::VectorXd BlockCholesky::solveWith(const Scalar* const values, const Eigen
   const int* const firstShared = firstSharedEntry.data();
   const double* const reciprocal = pivotReciprocals.data();
   const auto forwards = [=](int begin, int end, double* sharedUpdates) {
+    const StoredBlocks<Scalar> block = blocksFrom(begin);
     for (int j = begin; j < end; ++j)
     {
-      const double below = static_cast<double>(values[4 * columnStart[j] + 1]);
+      const double below = block(columnStart[j]).coeff(1, 0);
       double* const z = solution + 2 * j;
       z[0] *= reciprocal[2 * j];
       z[1] = (z[1] - below * z[0]) * reciprocal[2 * j + 1];
@@ -663,25 +710,26 @@ Eigen::VectorXd BlockCholesky::solveWith(const Scalar* const values, const Eigen
       const int own = sharedUpdates ? firstShared[j] : columnStart[j + 1];
       for (int p = columnStart[j] + 1; p < own; ++p)
       {
-        Eigen::Map<Eigen::Vector2d>(solution + 2 * rows[p]).noalias() -= Stored(values + 4 * p).template cast<double>() * zj;
+        Eigen::Map<Eigen::Vector2d>(solution + 2 * rows[p]).noalias() -= block(p) * zj;
       }
       for (int p = own; p < columnStart[j + 1]; ++p)
       {
         Eigen::Map<Eigen::Vector2d>(sharedUpdates + 2 * (rows[p] - sharedStart)).noalias() -=
-          Stored(values + 4 * p).template cast<double>() * zj;
+          block(p) * zj;
       }
     }
   };
   const auto backwards = [=](int begin, int end) {
+    const StoredBlocks<Scalar> block = blocksFrom(begin);
     for (int j = end - 1; j >= begin; --j)
     {
       Eigen::Vector2d t(solution[2 * j], solution[2 * j + 1]);
       for (int p = columnStart[j] + 1; p < columnStart[j + 1]; ++p)
       {
-        t.noalias() -= Stored(values + 4 * p).template cast<double>().transpose() *
-          Eigen::Map<const Eigen::Vector2d>(solution + 2 * rows[p]);
+        t.noalias() -=
+          block(p).transpose() * Eigen::Map<const Eigen::Vector2d>(solution + 2 * rows[p]);
       }
-      const double below = static_cast<double>(values[4 * columnStart[j] + 1]);
+      const double below = block(columnStart[j]).coeff(1, 0);
       solution[2 * j + 1] = t(1) * reciprocal[2 * j + 1];
       solution[2 * j] = (t(0) - below * solution[2 * j + 1]) * reciprocal[2 * j];
     }

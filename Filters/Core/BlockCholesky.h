@@ -59,11 +59,15 @@ public:
   /// not be used.
   bool factorize(const Eigen::SparseMatrix<double>& lower, double smallestPivotRatio);
 
-  /// The solution x of A x = rhs (n entries) with the last factorization.
+  /// The solution x of A x = rhs (n entries) with the last factorization; after an
+  /// approximate solve (below) only as accurate as that.
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
   /// The same from the factor rounded to single precision (relative error about 10^-7 times
-  /// the condition number), which halves the memory read: for a preconditioner.
-  Eigen::VectorXd solveApproximately(const Eigen::VectorXd& rhs) const;
+  /// the condition number), which halves the memory read: for a preconditioner. The first one
+  /// after a factorization rounds the factor in place, its double values then gone until the
+  /// next factorization: a solve needing them must come first. (A second array for the
+  /// rounded copy was a third of the morph's peak memory beyond its frames at 10k vertices.)
+  Eigen::VectorXd solveApproximately(const Eigen::VectorXd& rhs);
 
   /// Whether factorizations and solves run on two threads (known after the first factorize).
   bool usesTwoThreads() const { return helper != nullptr; }
@@ -104,13 +108,14 @@ private:
   /// reciprocals of its diagonal to pivotReciprocals), through a; false when d is not
   /// positive definite.
   bool appendDiagonal(int k, const Eigen::Matrix2d& d, const FactorArrays& a, Pivots& pivots) const;
-  /// Rounds L's block columns [firstColumn, endColumn) into singleValues. On two threads each
-  /// rounds its own part's columns: left to one thread after the factorization, the copy made a
-  /// two-thread factorization at 10k vertices 8.7 ms instead of 6.8.
+  /// Rounds the values of L's block columns [firstColumn, endColumn) to single precision in
+  /// place, packed from the start of their own bytes in factorValues, so that each thread can
+  /// round its own part. (Rounded on one thread after the factorization, a two-thread
+  /// factorization at 10k vertices took 8.7 ms instead of 6.8.)
   void roundToSingle(int firstColumn, int endColumn);
-  /// solve with L's values (factorValues or singleValues).
+  /// solve with L's values as Scalar (double, or single once rounded).
   template <typename Scalar>
-  Eigen::VectorXd solveWith(const Scalar* values, const Eigen::VectorXd& rhs) const;
+  Eigen::VectorXd solveWith(const Eigen::VectorXd& rhs) const;
 
   std::vector<int> slotOfUnknown;
   int blockCount = 0;
@@ -130,8 +135,9 @@ private:
   /// L by block columns: the diagonal block first, then the blocks below it, rows ascending.
   std::vector<int> factorStart, factorRow;
   std::vector<double> factorValues;
-  /// factorValues rounded to single precision, by each factorization that completes.
-  std::vector<float> singleValues;
+  /// Whether factorValues holds L rounded to single precision (roundToSingle's layout) rather
+  /// than in double.
+  bool roundedToSingle = false;
   /// 1 / each diagonal entry of L's diagonal blocks (2 per block), for the factorization and
   /// the solves.
   std::vector<double> pivotReciprocals;

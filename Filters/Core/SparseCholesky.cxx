@@ -130,7 +130,7 @@ Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& rhs) const
   return implementation->simplicial.solve(rhs);
 }
 
-Eigen::VectorXd SparseCholesky::solveApproximately(const Eigen::VectorXd& rhs) const
+Eigen::VectorXd SparseCholesky::solveApproximately(const Eigen::VectorXd& rhs)
 {
 #ifdef STRAINMORPH_HAVE_CHOLMOD
   if (implementation->supernodal)

@@ -48,12 +48,15 @@ public:
   /// analysed on the first call; later calls must keep it. True when the matrix is numerically
   /// positive definite (else the factorization must not be used).
   bool factorize(const Eigen::SparseMatrix<double>& lower);
-  /// The solution x of A x = rhs (n entries) with the last factorization.
+  /// The solution x of A x = rhs (n entries) with the last factorization (with 2 x 2 blocks,
+  /// only to single precision after an approximate solve: see below).
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
   /// The same to about single precision, for a preconditioner: with 2 x 2 blocks from a copy of
   /// the factor rounded to float, half the memory a solve reads (1.5 times faster at 100k
-  /// vertices, where the factor no longer fits in cache; 8 % at 10k); else solve itself.
-  Eigen::VectorXd solveApproximately(const Eigen::VectorXd& rhs) const;
+  /// vertices, where the factor no longer fits in cache; 8 % at 10k); else solve itself. With
+  /// 2 x 2 blocks the first one after a factorization rounds the factor in place
+  /// (BlockCholesky::solveApproximately): exact solves must come before it.
+  Eigen::VectorXd solveApproximately(const Eigen::VectorXd& rhs);
   /// "cholmod-supernodal", "block-simplicial" or "eigen-simplicial", once factorize has chosen.
   const char* backend() const;
   /// Threads the factorizations and solves run on (1 or 2), once factorize has chosen.

@@ -221,7 +221,14 @@ TEST_CASE("the 2 x 2 block factorization solves random sparse systems paired at 
       // the latest factorization.
       CHECK((paired.solveApproximately(b) - expected).cwiseAbs().maxCoeff() <=
         1e-5 * expected.cwiseAbs().maxCoeff());
+      // The factor was rounded in place: exact solves are single precision too, until the
+      // next factorization.
+      const Eigen::VectorXd rounded = paired.solve(b);
+      CHECK((rounded - expected).cwiseAbs().maxCoeff() <= 1e-5 * expected.cwiseAbs().maxCoeff());
+      CHECK(rounded == paired.solveApproximately(b));
       REQUIRE(paired.factorize(4.0 * lower));
+      CHECK((paired.solve(b) - 0.25 * expected).cwiseAbs().maxCoeff() <=
+        1e-12 * expected.cwiseAbs().maxCoeff());
       CHECK((paired.solveApproximately(b) - 0.25 * expected).cwiseAbs().maxCoeff() <=
         1e-5 * expected.cwiseAbs().maxCoeff());
       // Made indefinite by one negative diagonal entry: refused.
@@ -331,7 +338,7 @@ TEST_CASE("on two threads, the 2 x 2 block factorization solves as on one", "[ch
       CHECK(relativeResidual(shifted, x, b) < 1e-12);
       CHECK((two.solve(b) - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
       CHECK((path.solve(b) - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
-      for (const BlockCholesky* factor : { &one, &two })
+      for (BlockCholesky* factor : { &one, &two, &path })
       {
         CHECK((factor->solveApproximately(b) - x).cwiseAbs().maxCoeff() <= 1e-5 * x.cwiseAbs().maxCoeff());
       }
