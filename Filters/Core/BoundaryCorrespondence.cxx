@@ -751,13 +751,25 @@ Status correspondBoundaries(const Shape& source, const Shape& target,
     pairing.slit = placeSlit(host, slitShape == 0 ? toSource(hole) : toTarget(hole), placed[slitShape],
       placement);
     placed[slitShape].push_back(pairing.slit);
-    const size_t n = static_cast<size_t>(hole.rows());
+    // The hole as the slit has it (points may be added on its edges; its own exactly as given).
+    const size_t n = pairing.slit.holePoints.size();
+    Points withAdded(static_cast<Eigen::Index>(n), 2);
+    std::vector<bool> own(n);
+    for (size_t i = 0; i < n; ++i)
+    {
+      const auto [point, fraction] = pairing.slit.holePoints[i];
+      own[i] = fraction == 0.0;
+      withAdded.row(static_cast<Eigen::Index>(i)) = own[i]
+        ? Eigen::RowVector2d(hole.row(point))
+        : Eigen::RowVector2d((1.0 - fraction) * hole.row(point) + fraction * hole.row((point + 1) % hole.rows()));
+    }
     LoopPair pair;
-    pair.source = slitShape == 0 ? pairing.slit.open : hole;
-    pair.target = slitShape == 0 ? hole : pairing.slit.open;
+    pair.source = slitShape == 0 ? pairing.slit.open : withAdded;
+    pair.target = slitShape == 0 ? withAdded : pairing.slit.open;
     pair.anchors.assign(n, -1);
-    pair.sourceInput.assign(n, slitShape != 0);
-    pair.targetInput.assign(n, slitShape == 0);
+    const std::vector<bool> slitPoints(n, false);
+    pair.sourceInput = slitShape == 0 ? slitPoints : own;
+    pair.targetInput = slitShape == 0 ? own : slitPoints;
     correspondence.loops.push_back(pair);
     correspondence.slits.push_back(pairing);
   };

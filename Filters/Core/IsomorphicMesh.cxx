@@ -2915,7 +2915,7 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       return status;
     }
   }
-  // Slits go near where their holes land, and again at the roomiest point; the loops are paired
+  // Slits go near where their holes land, again at the roomiest point and along the spine; the loops are paired
   // by arc length, and again with their corners matched (correspondBoundaries); all of this at
   // the aligned shift of the outer loops, and again at the least distorted one when that is
   // clearly less distorted (and no slit is needed). The best pair of meshes is kept: within the
@@ -2967,7 +2967,8 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   {
     for (const auto& [placement, withCorners] :
       { std::pair{ SlitPlacement::NearestRoomy, false }, std::pair{ SlitPlacement::Roomiest, false },
-        std::pair{ SlitPlacement::NearestRoomy, true }, std::pair{ SlitPlacement::Roomiest, true } })
+        std::pair{ SlitPlacement::Spine, false }, std::pair{ SlitPlacement::NearestRoomy, true },
+        std::pair{ SlitPlacement::Roomiest, true }, std::pair{ SlitPlacement::Spine, true } })
     {
       if (placement != SlitPlacement::NearestRoomy && !slitsPlaced)
       {

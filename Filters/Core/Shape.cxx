@@ -108,8 +108,13 @@ bool isSimple(const Points& loop)
 {
   Shape shape;
   shape.loops = { loop };
+  return !loopsIntersect(shape);
+}
+
+bool loopsIntersect(const Shape& shape)
+{
   int loopA, edgeA, loopB, edgeB;
-  return !findIntersection(shape, loopA, edgeA, loopB, edgeB);
+  return findIntersection(shape, loopA, edgeA, loopB, edgeB);
 }
 
 double polygonArea(const Points& loop)

@@ -37,6 +37,10 @@ double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const
 /// neighbours at their common point.
 bool isSimple(const Points& loop);
 
+/// Whether two edges of shape's loops (of one loop or of two) cross or touch, other than
+/// neighbours at their common point.
+bool loopsIntersect(const Shape& shape);
+
 /// Whether p lies strictly inside the closed polygon loop (even-odd rule).
 bool insidePolygon(const Points& loop, const Eigen::Vector2d& p);
 

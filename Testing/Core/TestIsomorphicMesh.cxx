@@ -407,7 +407,7 @@ TEST_CASE("a slit whose hole lands outside the shape goes to the roomy point nea
       for (const SlitPlacement placement : { SlitPlacement::NearestRoomy, SlitPlacement::Roomiest })
       {
         const SlitLoop slit = placeSlit(host, hole, {}, placement);
-        const Eigen::Vector2d middle = 0.5 * (slit.tips[0] + slit.tips[1]) / scale;
+        const Eigen::Vector2d middle = 0.5 * (slit.path.front() + slit.path.back()) / scale;
         // The roomiest point is in either room (they tie); the nearest roomy one in the right one.
         CHECK(middle.x() * (placement == SlitPlacement::Roomiest ? std::copysign(1.0, middle.x()) : side) > 3.0);
         CHECK(std::abs(middle.y()) < 1.0);
