@@ -740,16 +740,27 @@ Status correspondBoundaries(const Shape& source, const Shape& target,
     correspondence.loops.push_back(pairLoops(sourceLoop, targetLoop, anchors));
   }
 
-  // Holes of one shape only: each opens from a slit in the other.
+  // Holes of one shape only: each opens from a slit in the other. A spine takes one slit: a
+  // shape that needs more has them placed as near their holes (the others squeezed beside a
+  // spine meshed B -> S 5 times slower, and never better).
   correspondence.slits.clear();
   std::vector<SlitLoop> placed[2];
+  int slitsNeeded[2] = { 0, 0 };
+  for (size_t h = 1; h < sourceLoops; ++h)
+  {
+    slitsNeeded[1] += partner[h] < 0 ? 1 : 0;
+  }
+  for (size_t g = 1; g < targetLoops; ++g)
+  {
+    slitsNeeded[0] += taken[g] ? 0 : 1;
+  }
   const auto pairWithSlit = [&](const Points& hole, int slitShape) {
     const Shape& host = slitShape == 0 ? source : target;
     SlitPairing pairing;
     pairing.loop = correspondence.loops.size();
     pairing.shape = slitShape;
     pairing.slit = placeSlit(host, slitShape == 0 ? toSource(hole) : toTarget(hole), placed[slitShape],
-      placement);
+      placement == SlitPlacement::Spine && slitsNeeded[slitShape] > 1 ? SlitPlacement::NearestRoomy : placement);
     placed[slitShape].push_back(pairing.slit);
     // The hole as the slit has it (points may be added on its edges; its own exactly as given).
     const size_t n = pairing.slit.holePoints.size();

@@ -417,6 +417,89 @@ TEST_CASE("a slit whose hole lands outside the shape goes to the roomy point nea
   }
 }
 
+/// A C: the annulus between radii 2 and 3 from angle 40 to 320 degrees, counter-clockwise,
+/// turned by angle.
+Points annularSector(double angle)
+{
+  constexpr double pi = 3.14159265358979323846;
+  const int outerPoints = 70, innerPoints = 48;
+  Points c(outerPoints + innerPoints, 2);
+  for (int k = 0; k < outerPoints; ++k)
+  {
+    const double a = angle + (40.0 + 280.0 * k / (outerPoints - 1)) * pi / 180.0;
+    c.row(k) << 3.0 * std::cos(a), 3.0 * std::sin(a);
+  }
+  for (int k = 0; k < innerPoints; ++k)
+  {
+    const double a = angle + (320.0 - 280.0 * k / (innerPoints - 1)) * pi / 180.0;
+    c.row(outerPoints + k) << 2.0 * std::cos(a), 2.0 * std::sin(a);
+  }
+  return c;
+}
+
+TEST_CASE("a slit along a curved stroke's spine runs its length, both sides on one line", "[isomorphic]")
+{
+  // The C's centre line (radius 2.5 over 280 degrees) is 12.2 long, its room 0.5; a straight
+  // slit fits only across a short stretch of it.
+  for (const double scale : { 1e-3, 1.0, 1e3 })
+  {
+    for (const double angle : { 0.0, 2.0 })
+    {
+      const Shape host = shapeOf(scale * annularSector(angle));
+      // Holes clockwise: a polygon of many points and a triangle, whose long edges need points.
+      Points triangle(3, 2);
+      triangle << 0.0, 1.0, 0.9, -0.5, -0.9, -0.5;
+      const Points round = circle(24, 1.5).colwise().reverse();
+      for (const Points& unscaled : { round, triangle })
+      {
+        const Points hole = scale * unscaled;
+        INFO("scale " << scale << ", angle " << angle << ", hole of " << hole.rows() << " points");
+        const SlitLoop slit = placeSlit(host, hole, {}, SlitPlacement::Spine);
+        double length = 0.0, nearest = std::numeric_limits<double>::infinity();
+        for (size_t i = 0; i < slit.path.size(); ++i)
+        {
+          length += i > 0 ? (slit.path[i] - slit.path[i - 1]).norm() : 0.0;
+          nearest = std::min(nearest, std::abs(slit.path[i].norm() - 2.5 * scale));
+          CHECK(insideShape(host, slit.path[i]));
+        }
+        CHECK(length > 0.7 * 12.2 * scale);
+        const SlitLoop straight = placeSlit(host, hole, {}, SlitPlacement::NearestRoomy);
+        CHECK((straight.path.front() - straight.path.back()).norm() < 0.5 * length);
+        // Near the centre line: within a quarter of the room.
+        for (const Eigen::Vector2d& p : slit.path)
+        {
+          CHECK(std::abs(p.norm() - 2.5 * scale) < 0.125 * scale);
+        }
+        // Every hole point once, in order; points added strictly inside the hole's edges.
+        Eigen::Index own = 0;
+        for (size_t i = 0; i < slit.holePoints.size(); ++i)
+        {
+          const auto [point, fraction] = slit.holePoints[i];
+          if (fraction == 0.0)
+          {
+            CHECK(point == own++);
+          }
+          else
+          {
+            CHECK(point == own - 1);
+            CHECK(fraction > 0.0);
+            CHECK(fraction < 1.0);
+          }
+        }
+        CHECK(own == hole.rows());
+        REQUIRE(slit.closed.rows() == static_cast<Eigen::Index>(slit.holePoints.size()));
+        REQUIRE(slit.open.rows() == slit.closed.rows());
+        // The open loop is a clockwise hole clear of the C; closed, its two sides coincide.
+        Shape opened = host;
+        opened.loops.push_back(slit.open);
+        CHECK_FALSE(loopsIntersect(opened));
+        CHECK(polygonArea(slit.open) < 0.0);
+        CHECK(std::abs(polygonArea(slit.closed)) <= 1e-9 * length * length);
+      }
+    }
+  }
+}
+
 TEST_CASE("a hole of one shape only opens from a zero-width slit in the other", "[isomorphic]")
 {
   std::mt19937 random(12);
@@ -425,11 +508,15 @@ TEST_CASE("a hole of one shape only opens from a zero-width slit in the other", 
   const Shape ring = shapeOf(circle(40, 2.0), { circle(18, 0.6, Eigen::Vector2d(0.3, -0.2)) });
   const Shape twoHoles =
     shapeOf(circle(48, 3.0), { circle(16, 0.6, Eigen::Vector2d(-1.2, 0.0)), circle(12, 0.7, Eigen::Vector2d(1.2, 0.4)) });
+  // A C against a ring: the slit may follow the C's spine.
+  const Shape stroke = shapeOf(annularSector(0.0));
+  const Shape wideRing = shapeOf(circle(60, 3.0), { circle(40, 2.0).colwise().reverse() });
   for (const double scale : { 1e-3, 1.0, 1e3 })
   {
     for (const auto& [a, b, name] : { std::tuple{ disk, ring, "disk -> ring" },
            std::tuple{ ring, star, "ring -> star" }, std::tuple{ ring, twoHoles, "ring -> two holes" },
-           std::tuple{ twoHoles, disk, "two holes -> disk" }, std::tuple{ star, twoHoles, "star -> two holes" } })
+           std::tuple{ twoHoles, disk, "two holes -> disk" }, std::tuple{ star, twoHoles, "star -> two holes" },
+           std::tuple{ stroke, wideRing, "C -> ring" }, std::tuple{ wideRing, stroke, "ring -> C" } })
     {
       INFO(name << " at scale " << scale);
       Shape source = a, target = b;
