@@ -29,8 +29,9 @@
  * of both meshes, at its exact position in each (two cuts from it to the outer boundary make it a
  * point of a chord). A hole present in one shape only opens from a zero-width slit in the other:
  * that mesh has a boundary loop of zero area there. The slit goes near where the hole lands after
- * the alignment or at the roomiest point of the shape, whichever meshes within the point budget
- * (else with less distortion).
+ * the alignment, at the roomiest point of the shape, or (in a shape without holes that needs one
+ * slit) along the shape's spine from end to end, whichever meshes within the point budget (else
+ * with less distortion).
  */
 
 #ifndef vtkIsomorphicMeshFilter_h
