@@ -110,7 +110,7 @@ std::vector<Eigen::Vector2d> simplified(const std::vector<Eigen::Vector2d>& path
 /// outer loop's constrained Delaunay triangulation, each step from a triangle's centroid
 /// through the midpoint of the edge it shares with the next (the chordal axis), smoothed, its
 /// ends cut back to where room is at least spineEndRoom times its median along the spine.
-/// Empty when fewer than two points are left.
+/// Empty when what is left is no longer than twice the stroke's width (4 times the room).
 std::vector<Eigen::Vector2d> shapeSpine(const Points& outer, const Room& room)
 {
   const int n = static_cast<int>(outer.rows());
@@ -213,15 +213,15 @@ std::vector<Eigen::Vector2d> shapeSpine(const Points& outer, const Room& room)
   {
     --last;
   }
-  if (last - first < 2)
+  // A spine shorter than the stroke is wide gains nothing over a straight slit.
+  const std::vector<Eigen::Vector2d> kept(path.begin() + static_cast<std::ptrdiff_t>(first),
+    path.begin() + static_cast<std::ptrdiff_t>(last));
+  if (kept.size() < 2 || !(arcLengths(kept).back() > 4.0 * sorted[sorted.size() / 2]))
   {
     return {};
   }
   // Its bends only, within a small fraction of the room: each is a slit point on both sides.
-  return simplified(resampled(std::vector<Eigen::Vector2d>(path.begin() + static_cast<std::ptrdiff_t>(first),
-                                path.begin() + static_cast<std::ptrdiff_t>(last)),
-                      spinePoints),
-    spineDeviation * sorted[sorted.size() / 2]);
+  return simplified(resampled(kept, spinePoints), spineDeviation * sorted[sorted.size() / 2]);
 }
 
 /// A slit along path (tip to tip) for hole: the slit as a loop, along one side from the first
