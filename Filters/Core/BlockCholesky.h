@@ -66,7 +66,7 @@ public:
   /// the condition number), which halves the memory read: for a preconditioner. The first one
   /// after a factorization rounds the factor in place, its double values then gone until the
   /// next factorization: a solve needing them must come first. (A second array for the
-  /// rounded copy was a third of the morph's peak memory beyond its frames at 10k vertices.)
+  /// rounded copy was a sixth of the morph's peak memory beyond its frames at 10k vertices.)
   Eigen::VectorXd solveApproximately(const Eigen::VectorXd& rhs);
 
   /// Whether factorizations and solves run on two threads (known after the first factorize).

@@ -2915,12 +2915,12 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       return status;
     }
   }
-  // Slits go near where their holes land, again at the roomiest point and along the spine; the loops are paired
-  // by arc length, and again with their corners matched (correspondBoundaries); all of this at
-  // the aligned shift of the outer loops, and again at the least distorted one when that is
-  // clearly less distorted (and no slit is needed). The best pair of meshes is kept: within the
-  // point budget first, then the less distorted (the attempts after the first report no further
-  // progress, only check for an abort).
+  // Slits go near where their holes land, again at the roomiest point and along the spine; the
+  // loops are paired by arc length, and again with their corners matched (correspondBoundaries);
+  // all of this at the aligned shift of the outer loops, and again at the least distorted one
+  // when that is clearly less distorted (and no slit is needed). The best pair of meshes is
+  // kept: within the point budget first, then the less distorted (the attempts after the first
+  // report no further progress, only check for an abort).
   const bool automatic = options.targetEdgeLength == 0.0;
   // At the automatic density, coarsen the interior lattice until the meshes have at most twice
   // as many points as the two boundaries together (the paper's economy), keeping the smallest.

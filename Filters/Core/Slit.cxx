@@ -25,7 +25,7 @@ constexpr int spinePoints = 64;
 constexpr int spineSmoothing = 8;
 /// A spine's ends are cut back to where the room is at least this fraction of its median room.
 constexpr double spineEndRoom = 0.5;
-/// The spine kept as a polyline within this fraction of its median room of its smooth curve.
+/// The spine is kept as a polyline within this fraction of its median room of its smooth curve.
 constexpr double spineDeviation = 0.05;
 /// Cyclic shifts tried when pairing the hole's points with a spine slit's.
 constexpr int spineShifts = 512;

@@ -9,8 +9,8 @@
  * of earlier slits. The hole's points go, in order and by arc length, to one side of the segment
  * from tip to tip and back along the other side: one slit point per hole point.
  *
- * Or, for a shape without holes, the slit follows the shape's spine from end to end (the
- * longest path of its chordal axis). A short straight slit in a stroke (an S against an O)
+ * Or, for a shape without holes that needs one slit, the slit follows the shape's spine from
+ * end to end (the longest path of its chordal axis). A short straight slit in a stroke (an S against an O)
  * makes the hole's ring grow out of a small part of the stroke, and the map between the
  * shapes stretches most of them tens of times one way against the other (S -> O: median
  * anisotropy 31, the 39 % of the area where it exceeds 42 cannot hold a triangle of 15 degrees
@@ -49,7 +49,7 @@ enum class SlitPlacement
 {
   /// The roomy point nearest the aligned hole centre (the default).
   NearestRoomy,
-  /// The roomiest point of the shape (the meshing tries both and keeps the better meshes).
+  /// The roomiest point of the shape (the meshing tries each placement and keeps the best meshes).
   Roomiest,
   /// Along the shape's spine, for a shape with no holes and no slit yet (else as
   /// NearestRoomy), the hole's points going to the slit at the cyclic arc-length shift nearest
