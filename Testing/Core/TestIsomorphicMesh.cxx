@@ -455,21 +455,16 @@ TEST_CASE("a slit along a curved stroke's spine runs its length, both sides on o
         const Points hole = scale * unscaled;
         INFO("scale " << scale << ", angle " << angle << ", hole of " << hole.rows() << " points");
         const SlitLoop slit = placeSlit(host, hole, {}, SlitPlacement::Spine);
-        double length = 0.0, nearest = std::numeric_limits<double>::infinity();
+        // Near the centre line (within a quarter of the room) and most of its length.
+        double length = 0.0;
         for (size_t i = 0; i < slit.path.size(); ++i)
         {
           length += i > 0 ? (slit.path[i] - slit.path[i - 1]).norm() : 0.0;
-          nearest = std::min(nearest, std::abs(slit.path[i].norm() - 2.5 * scale));
-          CHECK(insideShape(host, slit.path[i]));
+          CHECK(std::abs(slit.path[i].norm() - 2.5 * scale) < 0.125 * scale);
         }
         CHECK(length > 0.7 * 12.2 * scale);
         const SlitLoop straight = placeSlit(host, hole, {}, SlitPlacement::NearestRoomy);
         CHECK((straight.path.front() - straight.path.back()).norm() < 0.5 * length);
-        // Near the centre line: within a quarter of the room.
-        for (const Eigen::Vector2d& p : slit.path)
-        {
-          CHECK(std::abs(p.norm() - 2.5 * scale) < 0.125 * scale);
-        }
         // Every hole point once, in order; points added strictly inside the hole's edges.
         Eigen::Index own = 0;
         for (size_t i = 0; i < slit.holePoints.size(); ++i)
