@@ -35,24 +35,6 @@ constexpr int distortionPoints = 2 * alignmentSamples;
 /// The distortion (symmetric Dirichlet energy density) an inverted triangle counts as.
 constexpr double invertedDistortion = 1e4;
 
-/// Cumulative arc length at each point of a closed loop, normalized to [0, 1), from point start.
-std::vector<double> arcParameters(const Points& loop, Eigen::Index start)
-{
-  const Eigen::Index n = loop.rows();
-  std::vector<double> s(static_cast<size_t>(n));
-  double length = 0.0;
-  for (Eigen::Index k = 0; k < n; ++k)
-  {
-    s[k] = length;
-    length += (loop.row((start + k + 1) % n) - loop.row((start + k) % n)).norm();
-  }
-  for (double& value : s)
-  {
-    value /= length;
-  }
-  return s;
-}
-
 /// The point at normalized arc length u along loop, starting at point start.
 Eigen::Vector2d pointAtParameter(
   const Points& loop, Eigen::Index start, const std::vector<double>& s, double u)

@@ -138,6 +138,23 @@ double polygonPerimeter(const Points& loop)
   return length;
 }
 
+std::vector<double> arcParameters(const Points& loop, Eigen::Index start)
+{
+  const Eigen::Index n = loop.rows();
+  std::vector<double> s(static_cast<size_t>(n));
+  double length = 0.0;
+  for (Eigen::Index k = 0; k < n; ++k)
+  {
+    s[k] = length;
+    length += (loop.row((start + k + 1) % n) - loop.row((start + k) % n)).norm();
+  }
+  for (double& value : s)
+  {
+    value /= length;
+  }
+  return s;
+}
+
 double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b)
 {
   const Eigen::Vector2d d = b - a;

@@ -30,6 +30,9 @@ double polygonArea(const Points& loop);
 /// Perimeter of a closed polygon.
 double polygonPerimeter(const Points& loop);
 
+/// Cumulative arc length at each point of a closed loop, normalized to [0, 1), from point start.
+std::vector<double> arcParameters(const Points& loop, Eigen::Index start);
+
 /// Distance from p to the segment ab.
 double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b);
 

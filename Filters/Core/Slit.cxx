@@ -235,15 +235,8 @@ SlitLoop slitAlong(std::vector<Eigen::Vector2d> path, const Points& hole)
   const std::vector<double> arc = arcLengths(path);
   const double length = arc.back();
   const Eigen::Index n = hole.rows();
-  std::vector<double> holeArc(static_cast<size_t>(n) + 1, 0.0); // normalized, from point 0
-  for (Eigen::Index i = 1; i <= n; ++i)
-  {
-    holeArc[i] = holeArc[i - 1] + (hole.row(i % n) - hole.row(i - 1)).norm();
-  }
-  for (double& a : holeArc)
-  {
-    a /= holeArc.back();
-  }
+  std::vector<double> holeArc = arcParameters(hole, 0); // and 1 for the way back to point 0
+  holeArc.push_back(1.0);
   // Loop parameter u in [0, 2): the first side for u < 1, back along the other for u >= 1;
   // hole arc a goes to u = 2 (a + shift), modulo 2.
   const auto along = [&](double u) { return length * (u < 1.0 ? u : 2.0 - u); };

@@ -461,6 +461,7 @@ TEST_CASE("a slit along a curved stroke's spine runs its length, both sides on o
         {
           length += i > 0 ? (slit.path[i] - slit.path[i - 1]).norm() : 0.0;
           CHECK(std::abs(slit.path[i].norm() - 2.5 * scale) < 0.125 * scale);
+          CHECK(insideShape(host, slit.path[i]));
         }
         CHECK(length > 0.7 * 12.2 * scale);
         const SlitLoop straight = placeSlit(host, hole, {}, SlitPlacement::NearestRoomy);
