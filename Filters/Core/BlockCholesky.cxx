@@ -53,6 +53,10 @@ inline void eliminateBlock(int j, int k, const FactorArrays& a, Eigen::Matrix2d&
   Block(a.values + 4 * p) = y.transpose();
 }
 
+/// blockEntries' marks: no entry (a zero), and a one (the diagonal of a missing unknown).
+constexpr int noEntry = -1;
+constexpr int unitEntry = -2;
+
 /// The shared blocks may cost at most this fraction of a solve.
 constexpr double sharedLimit = 0.3;
 /// Two threads are used when the larger part and the shared blocks cost at most this fraction
@@ -246,8 +250,10 @@ void BlockCholesky::analysePattern(const Eigen::SparseMatrix<double>& lower)
   }
   matrixStart.assign(blockCount + 1, 0);
   matrixRow.clear();
+  blockEntries.clear();
   matrixRow.reserve(static_cast<size_t>(blockCount) + lower.nonZeros() / 3);
-  entryTarget.resize(lower.nonZeros());
+  blockEntries.reserve(4 * matrixRow.capacity());
+  entryCount = lower.nonZeros();
   // For the column at hand: the last column each block row was met in, and its position.
   std::vector<int> metIn(blockCount, -1), position(blockCount);
   for (int k = 0; k < blockCount; ++k)
@@ -271,8 +277,10 @@ void BlockCholesky::analysePattern(const Eigen::SparseMatrix<double>& lower)
       position[matrixRow[q]] = q;
     }
     matrixStart[k + 1] = static_cast<int>(matrixRow.size());
+    blockEntries.resize(4 * matrixRow.size(), noEntry);
     // A(r, c) is entry (component of r, component of c) of block (block of r, block of c),
-    // stored as its transpose when that block is below the diagonal.
+    // stored as its transpose when that block is below the diagonal; within a diagonal block
+    // it is also A(c, r).
     for (int e = bucketStart[k]; e < bucketStart[k + 1]; ++e)
     {
       const auto [p, c] = bucketed[e];
@@ -281,10 +289,24 @@ void BlockCholesky::analysePattern(const Eigen::SparseMatrix<double>& lower)
       {
         std::swap(rowSlot, columnSlot);
       }
-      entryTarget[p] = 4 * position[rowSlot / 2] + rowSlot % 2 + 2 * (columnSlot % 2);
+      const int block = 4 * position[rowSlot / 2];
+      blockEntries[block + rowSlot % 2 + 2 * (columnSlot % 2)] = p;
+      if (rowSlot / 2 == columnSlot / 2)
+      {
+        blockEntries[block + columnSlot % 2 + 2 * (rowSlot % 2)] = p;
+      }
+    }
+    // A missing unknown's row and column are the identity's.
+    for (int c = 0; c < 2; ++c)
+    {
+      if (!slotUsed[2 * k + c])
+      {
+        blockEntries[4 * position[k] + 3 * c] = unitEntry;
+      }
     }
   }
-  matrixValues.resize(4 * matrixRow.size());
+  matrixRow.shrink_to_fit(); // reserved for more blocks than a mesh has
+  blockEntries.shrink_to_fit();
 
   // The elimination tree (CSparse's cs_etree), with path-compressed ancestors.
   parent.assign(blockCount, -1);
@@ -381,8 +403,8 @@ int BlockCholesky::rowPattern(int k, std::vector<int>& stack)
   return top;
 }
 
-void BlockCholesky::factorizeRows(
-  int begin, int end, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots)
+void BlockCholesky::factorizeRows(int begin, int end, const double* values,
+  std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots)
 {
   const FactorArrays a = arrays(x, next);
   Eigen::Matrix2d* const work = a.work;
@@ -391,7 +413,7 @@ void BlockCholesky::factorizeRows(
   {
     for (int p = matrixStart[k]; p < matrixStart[k + 1]; ++p)
     {
-      work[matrixRow[p]] = ConstBlock(matrixValues.data() + 4 * p);
+      work[matrixRow[p]] = matrixBlock(p, values);
     }
     Eigen::Matrix2d d = work[k];
     work[k].setZero();
@@ -411,6 +433,17 @@ FactorArrays BlockCholesky::arrays(std::vector<Eigen::Matrix2d>& x, std::vector<
 {
   return { x.data(), next.data(), factorStart.data(), factorRow.data(), factorValues.data(),
     pivotReciprocals.data() };
+}
+
+Eigen::Matrix2d BlockCholesky::matrixBlock(int p, const double* values) const
+{
+  Eigen::Matrix2d block;
+  for (int i = 0; i < 4; ++i)
+  {
+    const int entry = blockEntries[4 * static_cast<size_t>(p) + i];
+    block(i) = entry >= 0 ? values[entry] : entry == unitEntry ? 1.0 : 0.0;
+  }
+  return block;
 }
 
 bool BlockCholesky::appendDiagonal(
@@ -443,7 +476,7 @@ bool BlockCholesky::appendDiagonal(
 }
 
 void BlockCholesky::factorizeSharedRowsInPart(
-  int part, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next)
+  int part, const double* values, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next)
 {
   const int begin = part == 0 ? 0 : partEnd[0], end = partEnd[part];
   const int sharedStart = partEnd[1];
@@ -467,7 +500,7 @@ void BlockCholesky::factorizeSharedRowsInPart(
       {
         continue;
       }
-      work[row] = ConstBlock(matrixValues.data() + 4 * p);
+      work[row] = matrixBlock(p, values);
       int length = 0;
       for (int i = row; i >= begin && i < end && marks[i] != k; i = parent[i])
       {
@@ -499,7 +532,8 @@ void BlockCholesky::factorizeSharedRowsInPart(
   }
 }
 
-void BlockCholesky::factorizeSharedRows(std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots)
+void BlockCholesky::factorizeSharedRows(
+  const double* values, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots)
 {
   const int sharedStart = partEnd[1];
   const FactorArrays a = arrays(x, next);
@@ -511,7 +545,7 @@ void BlockCholesky::factorizeSharedRows(std::vector<Eigen::Matrix2d>& x, std::ve
     {
       if (matrixRow[p] >= sharedStart)
       {
-        work[matrixRow[p]] = ConstBlock(matrixValues.data() + 4 * p);
+        work[matrixRow[p]] = matrixBlock(p, values);
       }
     }
     // What the parts' columns took off the row (factorizeSharedRowsInPart).
@@ -542,7 +576,7 @@ void BlockCholesky::factorizeSharedRows(std::vector<Eigen::Matrix2d>& x, std::ve
 bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double smallestPivotRatio)
 {
   if (!lower.isCompressed() || lower.cols() != static_cast<Eigen::Index>(slotOfUnknown.size()) ||
-    (!factorStart.empty() && static_cast<size_t>(lower.nonZeros()) != entryTarget.size()))
+    (!factorStart.empty() && lower.nonZeros() != entryCount))
   {
     return false; // not the matrix, or not the pattern, this factorization is for
   }
@@ -551,23 +585,7 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
     analyse(lower);
   }
   roundedToSingle = false; // L is written anew, in double
-  std::fill(matrixValues.begin(), matrixValues.end(), 0.0);
-  const double* values = lower.valuePtr();
-  for (size_t e = 0; e < entryTarget.size(); ++e)
-  {
-    matrixValues[entryTarget[e]] = values[e];
-  }
-  for (int b = 0; b < blockCount; ++b)
-  {
-    // The diagonal block is last in its column; lower gave one of its two off-diagonal
-    // entries (the other is still zero), and a missing unknown gets an identity row.
-    double* diagonal = matrixValues.data() + 4 * (matrixStart[b + 1] - 1);
-    diagonal[1] = diagonal[2] = diagonal[1] + diagonal[2];
-    for (int c = 0; c < 2; ++c)
-    {
-      diagonal[3 * c] = slotUsed[2 * b + c] ? diagonal[3 * c] : 1.0;
-    }
-  }
+  const double* const values = lower.valuePtr();
 
   // Up-looking: row k of L solves L(0:k, 0:k) Y = A(0:k, k) over its pattern, Y = L(k, 0:k)^T.
   // Row k reads and writes only blocks below k in the elimination tree, so each part's rows
@@ -584,22 +602,22 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
     // writing for every row would bounce between the threads.
     const auto factorizePart = [&](int part) {
       Pivots pivots;
-      factorizeRows(part == 0 ? 0 : partEnd[0], partEnd[part], x, next, pivots);
+      factorizeRows(part == 0 ? 0 : partEnd[0], partEnd[part], values, x, next, pivots);
       if (pivots.positive)
       {
-        factorizeSharedRowsInPart(part, x, next);
+        factorizeSharedRowsInPart(part, values, x, next);
       }
       parts[part] = pivots;
     };
     helper->runBoth([&] { factorizePart(0); }, [&] { factorizePart(1); });
     if (parts[0].positive && parts[1].positive)
     {
-      factorizeSharedRows(x, next, shared);
+      factorizeSharedRows(values, x, next, shared);
     }
   }
   else
   {
-    factorizeRows(0, blockCount, x, next, parts[0]);
+    factorizeRows(0, blockCount, values, x, next, parts[0]);
   }
   if (!parts[0].positive || !parts[1].positive)
   {

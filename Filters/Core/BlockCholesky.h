@@ -93,17 +93,22 @@ private:
   /// Pushes the blocks of row k of L (block columns j < k), in topological order, onto
   /// stack[top ..), and returns top.
   int rowPattern(int k, std::vector<int>& stack);
-  /// Rows [begin, end) of L (all their blocks below in the elimination tree already done),
-  /// with x a zero work block per block and next the fill position of each column.
-  void factorizeRows(
-    int begin, int end, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots);
+  /// Rows [begin, end) of L (all their blocks below in the elimination tree already done) of
+  /// the matrix whose lower triangle has values, with x a zero work block per block and next
+  /// the fill position of each column.
+  void factorizeRows(int begin, int end, const double* values, std::vector<Eigen::Matrix2d>& x,
+    std::vector<int>& next, Pivots& pivots);
   /// On two threads, after part's rows: the shared rows' blocks in part's columns, and what
   /// they take off the shared blocks of their rows (into sharedRowUpdates[part]).
-  void factorizeSharedRowsInPart(int part, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next);
+  void factorizeSharedRowsInPart(
+    int part, const double* values, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next);
   /// On two threads, after both parts: the rest of the shared rows.
-  void factorizeSharedRows(std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots);
+  void factorizeSharedRows(
+    const double* values, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots);
   /// The factorization's working arrays: work blocks x, fill positions next, and L's.
   FactorArrays arrays(std::vector<Eigen::Matrix2d>& x, std::vector<int>& next);
+  /// Block p of the upper block triangle (blockEntries) from the lower triangle's values.
+  Eigen::Matrix2d matrixBlock(int p, const double* values) const;
   /// Factorizes what is left, d, of row k's diagonal block and appends it to L (and the
   /// reciprocals of its diagonal to pivotReciprocals), through a; false when d is not
   /// positive definite.
@@ -123,13 +128,16 @@ private:
   HelperThread* availableHelper = nullptr;
   HelperThread* helper = nullptr;
   /// The upper block triangle of the matrix, by block columns: column k holds the blocks
-  /// (i, k), i <= k, rows ascending; values 4 per block, column-major 2 x 2.
+  /// (i, k), i <= k, rows ascending.
   std::vector<int> matrixStart, matrixRow;
-  std::vector<double> matrixValues;
-  /// For each stored entry of lower (in its value order), where it goes in matrixValues (an
-  /// entry off the diagonal of a diagonal block goes to one of its two places; factorize
-  /// mirrors it).
-  std::vector<int> entryTarget;
+  /// For each of those blocks, 4 per block (column-major 2 x 2), the index of its entry in the
+  /// values of the lower triangle factorized (an entry off the diagonal of a diagonal block
+  /// has both its places), or noEntry, or unitEntry for the diagonal of a missing unknown. The
+  /// factorization reads the matrix through it: a copy of the blocks' values (32 bytes per
+  /// block to this one's 16, and the copying) was 6 % of the morph's peak memory at 10k.
+  std::vector<int> blockEntries;
+  /// The number of stored entries of the lower triangle analysed.
+  Eigen::Index entryCount = 0;
   /// The elimination tree of the blocks.
   std::vector<int> parent;
   /// L by block columns: the diagonal block first, then the blocks below it, rows ascending.
