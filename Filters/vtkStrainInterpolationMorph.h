@@ -97,7 +97,7 @@ public:
 
   ///@{
   /// Newton stops when its step (or the error it predicts a step leaves) is below Tolerance
-  /// times the source's bounding-box diagonal (default 1e-6).
+  /// times the larger of the source's and the target's bounding-box diagonals (default 1e-6).
   vtkSetMacro(Tolerance, double);
   vtkGetMacro(Tolerance, double);
   ///@}

@@ -117,7 +117,7 @@
       <DoubleVectorProperty name="Tolerance" command="SetTolerance" number_of_elements="1"
         default_values="1e-6">
         <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>Newton stops when its step, or the error it predicts a step leaves (from the quadratic convergence seen so far), is below this times the source bounding-box diagonal.</Documentation>
+        <Documentation>Newton stops when its step, or the error it predicts a step leaves (from the quadratic convergence seen so far), is below this times the larger of the source's and the target's bounding-box diagonals.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="MaximumNumberOfIterations" command="SetMaximumNumberOfIterations"
         number_of_elements="1" default_values="500">

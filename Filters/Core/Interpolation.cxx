@@ -16,11 +16,15 @@ double blendedNormalStrain(double e, double t)
   return 0.5 * (stretch * stretch - 1.0);
 }
 
-/// Symmetric square root of a symmetric positive definite 2 x 2 matrix (closed form).
+/// Symmetric square root of a symmetric positive semi-definite 2 x 2 matrix (closed form).
+/// C = 1 + 2 E rounds to zero (or below) where a shape shrank by 10^-8 or more, its strain
+/// -1/2 to the last digit: its square root is then zero, not 0 / 0.
 Eigen::Matrix2d sqrtSymmetric2(const Eigen::Matrix2d& C)
 {
   const double s = std::sqrt(std::max(0.0, C.determinant()));
-  return (C + s * Eigen::Matrix2d::Identity()) / std::sqrt(C.trace() + 2.0 * s);
+  const double scale = C.trace() + 2.0 * s;
+  return scale > 0.0 ? Eigen::Matrix2d((C + s * Eigen::Matrix2d::Identity()) / std::sqrt(scale))
+                     : Eigen::Matrix2d::Zero();
 }
 } // namespace
 

@@ -712,7 +712,7 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
     morph.minimumCornerArea(c) = minimumCornerAreaFraction *
       std::min(minCornerArea(sourceLocal, orientedCells, c), minCornerArea(targetLocal, orientedCells, c));
   }
-  morph.stepTolerance = options.tolerance * boundingBoxDiagonal(source);
+  morph.stepTolerance = options.tolerance * std::max(boundingBoxDiagonal(source), boundingBoxDiagonal(target));
   // A is held at the origin and B on the x axis: the three rigid-motion dofs.
   morph.workspace = makeNewtonWorkspace(orientedCells, source.rows(),
     { 2 * chosen.a, 2 * chosen.a + 1, 2 * chosen.b + 1 }, factorizationThreads(options, source.rows()));

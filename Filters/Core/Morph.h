@@ -44,7 +44,8 @@ struct MorphOptions
   /// Frames including source and target, at uniform times k / (count - 1). At least 2.
   int numberOfTimeSteps = 31;
   /// Newton stops when its step (or, see predictConvergence, the error it predicts a step
-  /// leaves) is below tolerance times the source bounding-box diagonal.
+  /// leaves) is below tolerance times the larger of the source's and the target's bounding-box
+  /// diagonals (the larger shape sets the accuracy a length can have).
   double tolerance = 1e-6;
   /// Newton steps allowed per solve before it is refined in time (halved, up to 6 times). Hard
   /// pairs, whose steps are mostly projected and barrier-limited, need up to a few hundred; a

@@ -51,7 +51,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--reference", type=int, nargs=2, metavar=("A", "B"), default=(-1, -1),
                         help="point ids of the translation and rotation references (-1 = automatic)")
     parser.add_argument("--tolerance", type=float, default=1e-6,
-                        help="Newton tolerance (on the step, or on the error predicted after it) relative to the bounding-box diagonal (default 1e-6)")
+                        help="Newton tolerance (on the step, or on the error predicted after it) relative to the larger bounding-box diagonal of the two shapes (default 1e-6)")
     parser.add_argument("--threads", type=int,
                         help="threads that mesh outlines and solve the frames (0 = one per core; "
                         "default: outlines meshed on one per core, frames solved one after "

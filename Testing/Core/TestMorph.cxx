@@ -266,6 +266,35 @@ TEST_CASE("scaling and translating both inputs scales and translates the frames"
   }
 }
 
+
+TEST_CASE("a shape grown or shrunk by many orders of magnitude is reached at every frame",
+  "[morph]")
+{
+  // The tolerance is a length: set by the source's size alone, a target 10^12 times larger
+  // asked for more digits than a double has, and the frames near it never converged.
+  for (const MeshPair& pair : samplePairs())
+  {
+    for (const double growth : { 1e12, 1e-12 })
+    {
+      MorphOptions options;
+      options.numberOfTimeSteps = 6;
+      Morph morph = makeMorph(
+        { pair.name, pair.source, affine(pair.target, growth * Eigen::Matrix2d::Identity(),
+                                   Eigen::Vector2d::Zero()),
+          pair.cells },
+        options);
+      CHECK(morph.stepTolerance ==
+        options.tolerance * std::max(boundingBoxDiagonal(morph.source), boundingBoxDiagonal(morph.target)));
+      const std::vector<Frame> frames = allFrames(morph);
+      for (size_t k = 0; k < frames.size(); ++k)
+      {
+        INFO(pair.name << ", growth " << growth << ", frame " << k);
+        CHECK(frames[k].converged);
+        CHECK(frames[k].invalidCells == 0);
+      }
+    }
+  }
+}
 TEST_CASE("frames requested in any order equal the sequential ones and are solved once",
   "[morph]")
 {

@@ -129,6 +129,23 @@ TEST_CASE("PrincipalStretch blends principal stretches linearly and is frame-inv
   }
 }
 
+TEST_CASE("PrincipalStretch shrinks a cell collapsed beyond rounding uniformly, not to NaN",
+  "[interpolation]")
+{
+  // A stretch of 10^-9 (or less) leaves E = -1/2 to the last digit: C = I + 2 E is zero.
+  for (const double stretch : { 1e-9, 1e-12, 0.0 })
+  {
+    const StrainVector target = greenLagrangeStrain(stretch * Eigen::Matrix2d::Identity());
+    for (const double t : { 0.25, 0.5, 0.9 })
+    {
+      INFO("stretch " << stretch << ", t " << t);
+      const StrainVector e = interpolateStrain(Interpolation::PrincipalStretch, target, t);
+      const double uniform = 0.5 * ((1.0 - t) * (1.0 - t) - 1.0);
+      CHECK((e - StrainVector(uniform, uniform, 0.0)).norm() < 1e-12);
+    }
+  }
+}
+
 TEST_CASE("PrincipalStretch equals Modified for a stretch along the axes", "[interpolation]")
 {
   const StrainVector target = greenLagrangeStrain(Eigen::Vector2d(2.0, 0.6).asDiagonal());
