@@ -88,7 +88,9 @@ Status checkConnected(const Cells& cells, Eigen::Index vertexCount)
   {
     if (!used[v])
     {
-      return failureOf("point ", v, " is not used by any cell");
+      return failureOf("point ", v, " is not used by any cell (only the points of cells have a "
+        "strain to follow: remove unused points first, e.g. with vtkCleanPolyData or "
+        "ParaView's Clean filter)");
     }
   }
   int pieces = 0;
