@@ -44,19 +44,24 @@ void addFieldValue(vtkFieldData* fields, const char* name, typename Array::Value
   fields->AddArray(array);
 }
 
+void addCellValues(vtkCellData* cellData, const char* name, const Eigen::VectorXd& values)
+{
+  vtkNew<vtkDoubleArray> array;
+  array->SetName(name);
+  array->SetNumberOfValues(values.size());
+  for (Eigen::Index c = 0; c < values.size(); ++c)
+  {
+    array->SetValue(c, values(c));
+  }
+  cellData->AddArray(array);
+}
+
 void addCellStrain(vtkCellData* cellData, const strainmorph::StrainField& strain)
 {
   const char* names[3] = { "epsilon_x", "epsilon_y", "gamma_xy" };
   for (int component = 0; component < 3; ++component)
   {
-    vtkNew<vtkDoubleArray> array;
-    array->SetName(names[component]);
-    array->SetNumberOfValues(strain.rows());
-    for (Eigen::Index c = 0; c < strain.rows(); ++c)
-    {
-      array->SetValue(c, strain(c, component));
-    }
-    cellData->AddArray(array);
+    addCellValues(cellData, names[component], strain.col(component));
   }
 }
 
@@ -275,6 +280,8 @@ int vtkStrainInterpolationMorph::RequestData(
   result->GetPointData()->PassData(source->GetPointData());
   result->GetCellData()->PassData(source->GetCellData());
   addCellStrain(result->GetCellData(), frame.cellStrain);
+  addCellValues(result->GetCellData(), "strain_mismatch", frame.strainMismatch);
+  addCellValues(result->GetCellData(), "area_ratio", frame.areaRatio);
 
   vtkNew<vtkDoubleArray> displacement;
   displacement->SetName("Displacement");

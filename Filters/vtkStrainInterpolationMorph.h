@@ -19,6 +19,10 @@
  * Output arrays:
  * - cell `epsilon_x`, `epsilon_y`, `gamma_xy`: the frame's strain relative to the source
  *   (quadrature mean over a quadrilateral), in rigid-normalized axes where A -> B lies along +x;
+ * - cell `strain_mismatch`: how far that strain is from the interpolated strain the frame was
+ *   solved for, as a strain (the root of the cell's mean squared residual of W, sqrt(2 W_c /
+ *   A_c)): small where the strain field is matched, large where it is incompatible;
+ * - cell `area_ratio`: the cell's area over its area in the source;
  * - point `Displacement`: frame position minus source position, in world axes;
  * - the source's point and cell arrays, passed through;
  * - field `Time`, `NewtonIterations`, `Factorizations`, `ConjugateGradientIterations`,

@@ -66,7 +66,9 @@
         Green-Lagrange strain is interpolated in time and each frame is the valid shape whose
         strain is closest to it, with the rigid motion interpolated separately. The output is
         temporal: play it with the animation toolbar. Cell arrays epsilon_x, epsilon_y, gamma_xy
-        (in the axes where A -> B runs along +x), point array Displacement.
+        (in the axes where A -> B runs along +x), strain_mismatch (how far that strain is from the
+        interpolated one, as a strain: where the strain field is incompatible) and area_ratio (the
+        cell's area over its source area), point array Displacement.
       </Documentation>
       <InputProperty name="Source" port_index="0" command="SetInputConnection">
         <ProxyGroupDomain name="groups">

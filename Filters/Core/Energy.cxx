@@ -4,6 +4,7 @@
 #include "SymmetricEigen.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 
 #include <cmath>
 #include <limits>
@@ -381,6 +382,33 @@ CellPartition partitionCells(
     partition.groups[parts <= 1 ? 0 : parts == 2 ? 1 : 2].push_back(c);
   }
   return partition;
+}
+
+CellMeasures cellMeasures(const StrainTarget& target, const Points& V)
+{
+  const ReferenceGeometry& geometry = *target.geometry;
+  const Eigen::Index cellCount = geometry.cells.rows();
+  CellMeasures measures{ StrainField(cellCount, 3), Eigen::VectorXd(cellCount), Eigen::VectorXd(cellCount) };
+  for (Eigen::Index c = 0; c < cellCount; ++c)
+  {
+    StrainVector strain = StrainVector::Zero();
+    double squaredResidual = 0.0, area = 0.0, deformedArea = 0.0;
+    for (int p = geometry.firstPoint[c]; p < geometry.firstPoint[c + 1]; ++p)
+    {
+      const QuadraturePoint& q = geometry.points[p];
+      const Eigen::Matrix2d F = deformationGradient(geometry, V, c, q);
+      const StrainVector e = greenLagrangeStrain(F);
+      const StrainVector r = e - target.strain->row(p).transpose();
+      strain += q.weight * e;
+      squaredResidual += q.weight * (r(0) * r(0) + r(1) * r(1) + target.shearWeight * r(2) * r(2));
+      area += q.weight;
+      deformedArea += q.weight * F.determinant();
+    }
+    measures.strain.row(c) = (strain / area).transpose();
+    measures.mismatch(c) = std::sqrt(squaredResidual / area);
+    measures.areaRatio(c) = deformedArea / area;
+  }
+  return measures;
 }
 
 double evaluateObjective(const StrainTarget& target, const Points& V, const DofMap& dofs,

@@ -90,6 +90,24 @@ struct CellPartition
 CellPartition partitionCells(
   const Cells& cells, const DofMap& dofs, const std::vector<int>& unknownPart, HelperThread* helper);
 
+/// What positions V show cell by cell against a strain target (#C rows each).
+struct CellMeasures
+{
+  /// The quadrature-weighted mean strain of each cell (cellStrains of Strain.h), #C by 3.
+  StrainField strain;
+  /// How far the strain is from the target's: the root of the quadrature-weighted mean over the
+  /// cell of W's squared residual, sqrt(2 W_c / A_c) with W_c the cell's share of W (the
+  /// barrier left out) and A_c its reference area. A strain, 0 where V matches the target
+  /// field; sum_c A_c m_c^2 / 2 is W.
+  Eigen::VectorXd mismatch;
+  /// The cell's area at V over its reference area (the quadrature of det F: exact for linear
+  /// triangles and bilinear quadrilaterals).
+  Eigen::VectorXd areaRatio;
+};
+
+/// The measures of positions V (#V by 2) against target, in one pass over the cells.
+CellMeasures cellMeasures(const StrainTarget& target, const Points& V);
+
 /// Evaluates W (with the barrier, when active) at positions V (#V by 2). When gradient is
 /// given, it is resized to dofs.freeCount and receives dW/dV over the free dofs. When kind is
 /// not None, pattern->matrix receives the lower triangle of the tangent over the free dofs.

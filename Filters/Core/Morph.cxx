@@ -802,13 +802,10 @@ Frame morphFrame(Morph& morph, double t, const ProgressCallback& progress)
   t = std::clamp(t, 0.0, 1.0);
   Frame frame;
   frame.time = t;
-  if (morph.options.method == MorphMethod::LinearVertex || t == 0.0 || t == 1.0)
+  const bool interpolated = morph.options.method == MorphMethod::LinearVertex || t == 0.0 || t == 1.0;
+  if (interpolated)
   {
-    const StrainField target = interpolatedTarget(morph, t);
-    const StrainTarget strainTarget{ &morph.geometry, &target,
-      shearWeight(morph.options.interpolation) };
     frame.positions = (1.0 - t) * morph.source + t * morph.target;
-    frame.residual = evaluateObjective(strainTarget, frame.positions, morph.workspace.dofs, nullptr);
   }
   else
   {
@@ -825,7 +822,18 @@ Frame morphFrame(Morph& morph, double t, const ProgressCallback& progress)
     frame.residual = solved->residual;
     frame.converged = solved->converged;
   }
-  frame.cellStrain = cellStrains(morph.geometry, frame.positions);
+  // The frame's strain target, made after the solve (which makes its own): strains and areas do
+  // not see the rigid motion the frame is placed by, so its world positions serve.
+  const StrainField target = interpolatedTarget(morph, t);
+  const StrainTarget strainTarget{ &morph.geometry, &target, shearWeight(morph.options.interpolation) };
+  if (interpolated)
+  {
+    frame.residual = evaluateObjective(strainTarget, frame.positions, morph.workspace.dofs, nullptr);
+  }
+  CellMeasures measures = cellMeasures(strainTarget, frame.positions);
+  frame.cellStrain = std::move(measures.strain);
+  frame.strainMismatch = std::move(measures.mismatch);
+  frame.areaRatio = std::move(measures.areaRatio);
   frame.invalidCells = countInvalidCells(frame.positions, morph.cells);
   return frame;
 }

@@ -128,6 +128,12 @@ struct Frame
   /// Achieved strain of every cell relative to the source, in the rigid-normalized axes
   /// (A -> B along +x): #C by 3.
   StrainField cellStrain;
+  /// Per cell (#C): how far its strain is from the interpolated strain of time t that the
+  /// frame was solved for (CellMeasures::mismatch of Energy.h, a strain): 0 where the frame matches
+  /// that field, large where the field is incompatible and the frame had to depart from it.
+  Eigen::VectorXd strainMismatch;
+  /// Per cell (#C): its area over its area in the source (1 where the area is kept).
+  Eigen::VectorXd areaRatio;
   SolverWork work;
   double residual = 0.0;
   double lastStep = 0.0;

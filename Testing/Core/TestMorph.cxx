@@ -97,6 +97,49 @@ TEST_CASE("frames at t = 0 and t = 1 are the source and the target", "[morph]")
   }
 }
 
+TEST_CASE("a frame's strain mismatch is W cell by cell, least for the strain-field morph, and "
+          "its area ratios are the cells' areas over the source's",
+  "[morph]")
+{
+  for (const MeshPair& pair : samplePairs())
+  {
+    MorphOptions options;
+    options.numberOfTimeSteps = 5;
+    Morph morph = makeMorph(pair, options);
+    options.method = MorphMethod::LinearVertex;
+    Morph linear = makeMorph(pair, options);
+    const std::vector<Frame> frames = allFrames(morph);
+    const std::vector<Frame> linearFrames = allFrames(linear);
+    for (size_t k = 0; k < frames.size(); ++k)
+    {
+      INFO(pair.name << ", frame " << k);
+      const Frame& frame = frames[k];
+      // sum_c A_c m_c^2 / 2 is W (no cell of these morphs nears the barrier), to the rounding
+      // of the rigid motion that places the frame (its W can be 10^-16, its residuals 10^-8).
+      double halfSum = 0.0, linearHalfSum = 0.0;
+      for (Eigen::Index c = 0; c < pair.cells.rows(); ++c)
+      {
+        const double sourceArea = signedCellArea(morph.source, morph.cells, c);
+        CHECK(frame.areaRatio(c) ==
+          Approx(signedCellArea(frame.positions, morph.cells, c) / sourceArea).epsilon(1e-12));
+        halfSum += 0.5 * sourceArea * frame.strainMismatch(c) * frame.strainMismatch(c);
+        linearHalfSum +=
+          0.5 * sourceArea * linearFrames[k].strainMismatch(c) * linearFrames[k].strainMismatch(c);
+      }
+      INFO(std::scientific << "W from the mismatch " << halfSum << ", the solver's " << frame.residual);
+      CHECK(halfSum == Approx(frame.residual).epsilon(1e-6).margin(1e-24));
+      CHECK(linearHalfSum == Approx(linearFrames[k].residual).epsilon(1e-6).margin(1e-24));
+      // The strain-field frame minimizes W: the linear vertex frame matches the field no better.
+      CHECK(halfSum <= linearHalfSum + 1e-12);
+      if (k == 0 || k + 1 == frames.size())
+      {
+        CHECK(frame.strainMismatch.maxCoeff() < 1e-12);
+      }
+    }
+    CHECK((frames.front().areaRatio.array() - 1.0).abs().maxCoeff() < 1e-12);
+  }
+}
+
 TEST_CASE("a rigid motion morphs through rigid motions in every mode", "[morph]")
 {
   const Grid grid = makeGrid(4, 3, 3.0, 2.0, CellKind::Mixed);

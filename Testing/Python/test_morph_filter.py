@@ -75,6 +75,40 @@ def test_walks_all_steps_with_arrays_and_exact_endpoints(bar):
     assert np.abs(vtk_to_numpy(strain_end)).max() > 0.05  # the bend stretches and compresses
 
 
+def cell_areas(data):
+    areas = []
+    for c in range(data.GetNumberOfCells()):
+        ids = data.GetCell(c).GetPointIds()
+        xy = np.array([data.GetPoint(ids.GetId(k))[:2] for k in range(ids.GetNumberOfIds())])
+        x, y = xy[:, 0], xy[:, 1]
+        areas.append(0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)))
+    return np.array(areas)
+
+
+def test_strain_mismatch_and_area_ratio_arrays(bar):
+    """The mismatch is the cell's share of W as a strain; the area ratio is against the source."""
+    source, target = bar
+    source_areas = cell_areas(source)
+    frames = {}
+    for method in ("strain-field", "linear-vertex"):
+        alg = morph(source, target, frames=11, method=method)
+        frames[method] = {t: frame(alg, t) for t in (0.0, 0.5, 1.0)}
+    for method, by_time in frames.items():
+        for t, out in by_time.items():
+            mismatch = vtk_to_numpy(out.GetCellData().GetArray("strain_mismatch"))
+            ratio = vtk_to_numpy(out.GetCellData().GetArray("area_ratio"))
+            assert len(mismatch) == len(ratio) == source.GetNumberOfCells()
+            assert np.allclose(ratio, cell_areas(out) / source_areas, rtol=1e-12, atol=1e-12)
+            residual = out.GetFieldData().GetArray("Residual").GetValue(0)
+            assert 0.5 * float(np.sum(source_areas * mismatch**2)) == pytest.approx(residual, rel=1e-6, abs=1e-24)
+            if t in (0.0, 1.0):
+                assert mismatch.max() < 1e-12
+    middle = {method: vtk_to_numpy(frames[method][0.5].GetCellData().GetArray("strain_mismatch"))
+              for method in frames}
+    # Linear vertex interpolation folds the bent bar's inner cells: far from its strain field.
+    assert middle["linear-vertex"].mean() > 100 * middle["strain-field"].mean()
+
+
 def test_random_order_equals_sequential_and_never_resolves(bar):
     sequential = morph(*bar, frames=13)
     times = time_steps(sequential)
