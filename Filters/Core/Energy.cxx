@@ -388,7 +388,8 @@ CellMeasures cellMeasures(const StrainTarget& target, const Points& V)
 {
   const ReferenceGeometry& geometry = *target.geometry;
   const Eigen::Index cellCount = geometry.cells.rows();
-  CellMeasures measures{ StrainField(cellCount, 3), Eigen::VectorXd(cellCount), Eigen::VectorXd(cellCount) };
+  CellMeasures measures{ StrainField(cellCount, 3), Eigen::VectorXd(cellCount),
+    Eigen::VectorXd(cellCount) };
   for (Eigen::Index c = 0; c < cellCount; ++c)
   {
     StrainVector strain = StrainVector::Zero();

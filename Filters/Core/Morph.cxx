@@ -712,7 +712,8 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
     morph.minimumCornerArea(c) = minimumCornerAreaFraction *
       std::min(minCornerArea(sourceLocal, orientedCells, c), minCornerArea(targetLocal, orientedCells, c));
   }
-  morph.stepTolerance = options.tolerance * std::max(boundingBoxDiagonal(source), boundingBoxDiagonal(target));
+  morph.stepTolerance =
+    options.tolerance * std::max(boundingBoxDiagonal(source), boundingBoxDiagonal(target));
   // A is held at the origin and B on the x axis: the three rigid-motion dofs.
   morph.workspace = makeNewtonWorkspace(orientedCells, source.rows(),
     { 2 * chosen.a, 2 * chosen.a + 1, 2 * chosen.b + 1 }, factorizationThreads(options, source.rows()));
@@ -802,7 +803,8 @@ Frame morphFrame(Morph& morph, double t, const ProgressCallback& progress)
   t = std::clamp(t, 0.0, 1.0);
   Frame frame;
   frame.time = t;
-  const bool interpolated = morph.options.method == MorphMethod::LinearVertex || t == 0.0 || t == 1.0;
+  const bool interpolated =
+    morph.options.method == MorphMethod::LinearVertex || t == 0.0 || t == 1.0;
   if (interpolated)
   {
     frame.positions = (1.0 - t) * morph.source + t * morph.target;
@@ -825,7 +827,8 @@ Frame morphFrame(Morph& morph, double t, const ProgressCallback& progress)
   // The frame's strain target, made after the solve (which makes its own): strains and areas do
   // not see the rigid motion the frame is placed by, so its world positions serve.
   const StrainField target = interpolatedTarget(morph, t);
-  const StrainTarget strainTarget{ &morph.geometry, &target, shearWeight(morph.options.interpolation) };
+  const StrainTarget strainTarget{ &morph.geometry, &target,
+    shearWeight(morph.options.interpolation) };
   if (interpolated)
   {
     frame.residual = evaluateObjective(strainTarget, frame.positions, morph.workspace.dofs, nullptr);

@@ -129,8 +129,8 @@ struct Frame
   /// (A -> B along +x): #C by 3.
   StrainField cellStrain;
   /// Per cell (#C): how far its strain is from the interpolated strain of time t that the
-  /// frame was solved for (CellMeasures::mismatch of Energy.h, a strain): 0 where the frame matches
-  /// that field, large where the field is incompatible and the frame had to depart from it.
+  /// frame was solved for (CellMeasures::mismatch of Energy.h, a strain): 0 where the frame
+  /// matches that field, large where the field is incompatible and the frame had to depart.
   Eigen::VectorXd strainMismatch;
   /// Per cell (#C): its area over its area in the source (1 where the area is kept).
   Eigen::VectorXd areaRatio;
