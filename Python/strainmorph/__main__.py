@@ -10,9 +10,9 @@ from typing import List, Optional
 
 from vtkmodules.vtkCommonCore import vtkCommand, vtkLogger, vtkOutputWindow, vtkStringOutputWindow
 
-from .curves import COMPONENTS, plot_strain_curves, strain_curves
+from .curves import plot_strain_curves, strain_curves
 from .progress import ProgressBar
-from .render import render_frames
+from .render import PICTURE_ARRAYS, render_frames
 from .series import (
     INTERPOLATIONS,
     METHODS,
@@ -63,8 +63,9 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--png", metavar="DIR",
                         help="also draw every frame (cells coloured by --color-by, one colour range for "
                         "the whole sequence) and a contact sheet into DIR")
-    parser.add_argument("--color-by", choices=list(COMPONENTS), default="epsilon_x",
-                        help="strain component the --png pictures show (default epsilon_x)")
+    parser.add_argument("--color-by", choices=list(PICTURE_ARRAYS), default="epsilon_x",
+                        help="cell array the --png pictures show: a strain component, "
+                        "strain_mismatch or area_ratio (default epsilon_x)")
     parser.add_argument("--plot", metavar="FILE",
                         help="also write the strain-versus-time curves of a few cells, strain-field "
                         "and linear-vertex side by side (the paper's Figure 3), as an image")

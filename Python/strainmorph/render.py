@@ -16,6 +16,19 @@ from .series import MorphError, time_steps
 #: Frames shown on the contact sheet.
 CONTACT_SHEET_FRAMES = 12
 
+#: The cell arrays a picture can show: the strains, the strain mismatch and the area ratio.
+PICTURE_ARRAYS = ("epsilon_x", "epsilon_y", "gamma_xy", "strain_mismatch", "area_ratio")
+
+
+def colour_scale(component: str, frames) -> tuple:
+    """The colour map and range of one picture sequence: strains symmetric about 0, the area
+    ratio about 1 (both diverging), the mismatch from 0 (sequential)."""
+    if component == "strain_mismatch":
+        return "viridis", 0.0, max(float(values.max()) for _, values in frames) or 1.0
+    centre = 1.0 if component == "area_ratio" else 0.0
+    extreme = max(float(np.abs(values - centre).max()) for _, values in frames) or 1.0
+    return "coolwarm", centre - extreme, centre + extreme
+
 
 def _frame_polygons(alg: vtkAlgorithm, t: float, component: str):
     if not alg.UpdateTimeStep(t):
@@ -34,8 +47,9 @@ def _frame_polygons(alg: vtkAlgorithm, t: float, component: str):
 
 def render_frames(alg: vtkAlgorithm, directory: os.PathLike | str, component: str = "epsilon_x") -> List[pathlib.Path]:
     """Draws every time step of alg as ``frame_<k>.png`` in directory, cells coloured by
-    component with one colour range (symmetric about 0) and one view for the whole sequence,
-    plus ``contact_sheet.png``. Returns the paths written, the contact sheet last."""
+    component (one of PICTURE_ARRAYS) with one colour range (colour_scale) and one view for the
+    whole sequence, plus ``contact_sheet.png``. Returns the paths written, the contact sheet
+    last."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -46,14 +60,14 @@ def render_frames(alg: vtkAlgorithm, directory: os.PathLike | str, component: st
     directory.mkdir(parents=True, exist_ok=True)
     times = time_steps(alg)
     frames = [_frame_polygons(alg, t, component) for t in times]
-    extreme = max(float(np.abs(values).max()) for _, values in frames) or 1.0
+    colour_map, low_value, high_value = colour_scale(component, frames)
     corners = np.concatenate([np.concatenate(polygons) for polygons, _ in frames])
     low, high = corners.min(axis=0), corners.max(axis=0)
     margin = 0.03 * float((high - low).max())
 
     def draw(axis, polygons, values, title):
-        collection = PolyCollection(polygons, array=values, cmap="coolwarm", edgecolor="0.25", linewidth=0.2)
-        collection.set_clim(-extreme, extreme)
+        collection = PolyCollection(polygons, array=values, cmap=colour_map, edgecolor="0.25", linewidth=0.2)
+        collection.set_clim(low_value, high_value)
         axis.add_collection(collection)
         axis.set_xlim(low[0] - margin, high[0] + margin)
         axis.set_ylim(low[1] - margin, high[1] + margin)

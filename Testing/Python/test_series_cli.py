@@ -6,10 +6,12 @@ import sys
 import xml.etree.ElementTree as ElementTree
 
 import numpy as np
+import pytest
 from vtkmodules.util.numpy_support import vtk_to_numpy
 
 import strainmorph
 from strainmorph import morph, read_mesh, time_steps, write_series
+from strainmorph.render import colour_scale
 
 
 def read_pvd(path):
@@ -73,9 +75,10 @@ def test_cli_plot(data, tmp_path):
     assert (tmp_path / "curves.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_cli_png(data, tmp_path):
+@pytest.mark.parametrize("array", ["gamma_xy", "strain_mismatch"])
+def test_cli_png(data, tmp_path, array):
     result = run_cli(data / "bar_source.vtu", data / "bar_target.vtu", "-o", tmp_path / "bar.pvd",
-                     "--frames", "4", "--png", tmp_path / "pictures", "--color-by", "gamma_xy", "--quiet")
+                     "--frames", "4", "--png", tmp_path / "pictures", "--color-by", array, "--quiet")
     assert result.returncode == 0, result.stderr
     written = sorted(p.name for p in (tmp_path / "pictures").iterdir())
     assert written == ["contact_sheet.png"] + [f"frame_{k:04d}.png" for k in range(4)]
@@ -222,3 +225,12 @@ def test_cli_passes_on_the_meshing_warning_over_the_point_budget(tmp_path):
     assert result.returncode == 0, result.stderr
     assert "strainmorph: warning: the meshes have" in result.stderr
     assert "more than the automatic density's target of 288" in result.stderr
+
+
+def test_picture_colour_scales_centre_each_array():
+    frames = [(None, np.array([-0.2, 0.1])), (None, np.array([0.05, 0.3]))]
+    assert colour_scale("epsilon_x", frames) == ("coolwarm", -0.3, 0.3)
+    ratios = [(None, np.array([0.5, 1.2]))]
+    assert colour_scale("area_ratio", ratios) == ("coolwarm", 0.5, 1.5)
+    mismatch = [(None, np.array([0.0, 0.02])), (None, np.array([0.04]))]
+    assert colour_scale("strain_mismatch", mismatch) == ("viridis", 0.0, 0.04)
