@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import os
 import pathlib
-from typing import List
+from typing import List, Sequence, Tuple
 
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
@@ -20,7 +20,7 @@ CONTACT_SHEET_FRAMES = 12
 PICTURE_ARRAYS = ("epsilon_x", "epsilon_y", "gamma_xy", "strain_mismatch", "area_ratio")
 
 
-def colour_scale(component: str, frames) -> tuple:
+def colour_scale(component: str, frames: Sequence[Tuple[object, np.ndarray]]) -> Tuple[str, float, float]:
     """The colour map and range of one picture sequence: strains symmetric about 0, the area
     ratio about 1 (both diverging), the mismatch from 0 (sequential)."""
     if component == "strain_mismatch":
