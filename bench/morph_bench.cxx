@@ -176,7 +176,7 @@ void run(int nx, int ny, int frames)
     }
     factorizationRun += seconds(factorStart);
     const auto solveStart = Clock::now();
-    step = morph.workspace.factorization->solve(gradient);
+    step = morph.workspace.factorization->solve(morph.workspace.pattern.matrix, gradient);
     solve = std::min(solve, seconds(solveStart));
     assembly = std::min(assembly, assemblyRun);
     factorization = std::min(factorization, factorizationRun);

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <utility>
 
@@ -12,7 +11,7 @@ namespace strainmorph
 {
 /// The factorization's working arrays as plain pointers: with the vectors behind references,
 /// gcc reloads them in the inner loops (1.4 times slower). work: a block per block (x), fill:
-/// each column's next position, L's columnStart, rows and values, and the reciprocals of the
+/// each column's next position, L's columnStart, rows and values (single precision), and the reciprocals of the
 /// diagonal of L's diagonal blocks (2 per block: multiplications in place of divisions, whose
 /// latency held up the inner loops: the bent bar at 10k vertices with 31 frames 10 % faster,
 /// at the paper's size 15 %).
@@ -22,7 +21,7 @@ struct FactorArrays
   int* fill;
   const int* columnStart;
   int* rows;
-  double* values;
+  float* values;
   double* reciprocals;
 };
 
@@ -30,10 +29,23 @@ namespace
 {
 using Block = Eigen::Map<Eigen::Matrix2d>;
 using ConstBlock = Eigen::Map<const Eigen::Matrix2d>;
+using StoredBlock = Eigen::Map<Eigen::Matrix2f>;
+
+/// Block p of L, stored column-major in single precision, in double. (Eigen's product of a
+/// cast Map took the factorization 2.2 times as long as this.)
+inline Eigen::Matrix2d storedBlock(const float* values, int p)
+{
+  const float* l = values + 4 * static_cast<size_t>(p);
+  Eigen::Matrix2d block;
+  block << l[0], l[2], l[1], l[3];
+  return block;
+}
 
 /// One block of row k of L in the up-looking factorization: y = L(k, j)^T from what is left of
 /// x_j (work[j], zeroed after), subtract(row, L(row, j) y) for the blocks of column j above row
-/// k, y^T y taken off d (the row's diagonal block), L(k, j) = y^T appended to column j.
+/// k, y^T y taken off d (the row's diagonal block), L(k, j) = y^T appended to column j, rounded
+/// to single precision (the later rows use it so rounded: L is then the exact factor of a
+/// matrix within single-precision rounding of A).
 template <class Subtract>
 inline void eliminateBlock(int j, int k, const FactorArrays& a, Eigen::Matrix2d& d, Subtract subtract)
 {
@@ -45,12 +57,12 @@ inline void eliminateBlock(int j, int k, const FactorArrays& a, Eigen::Matrix2d&
   const int filled = a.fill[j];
   for (int p = a.columnStart[j] + 1; p < filled; ++p)
   {
-    subtract(a.rows[p], ConstBlock(a.values + 4 * p) * y);
+    subtract(a.rows[p], storedBlock(a.values, p) * y);
   }
   d.noalias() -= y.transpose() * y;
   const int p = a.fill[j]++;
   a.rows[p] = k;
-  Block(a.values + 4 * p) = y.transpose();
+  StoredBlock(a.values + 4 * p) = y.transpose().cast<float>();
 }
 
 /// blockEntries' marks: no entry (a zero), and a one (the diagonal of a missing unknown).
@@ -469,7 +481,8 @@ bool BlockCholesky::appendDiagonal(
   const double l11 = std::sqrt(second);
   const int p = a.fill[k]++;
   a.rows[p] = k;
-  Block(a.values + 4 * p) << l00, 0.0, l10, l11;
+  StoredBlock(a.values + 4 * p) << static_cast<float>(l00), 0.0f, static_cast<float>(l10),
+    static_cast<float>(l11);
   a.reciprocals[2 * k] = 1.0 / l00;
   a.reciprocals[2 * k + 1] = 1.0 / l11;
   return true;
@@ -584,7 +597,6 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
   {
     analyse(lower);
   }
-  roundedToSingle = false; // L is written anew, in double
   const double* const values = lower.valuePtr();
 
   // Up-looking: row k of L solves L(0:k, 0:k) Y = A(0:k, k) over its pattern, Y = L(k, 0:k)^T.
@@ -628,79 +640,13 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
   return shared.positive && (blockCount == 0 || smallest > smallestPivotRatio * largest);
 }
 
-void BlockCholesky::roundToSingle(int firstColumn, int endColumn)
-{
-  // In chunks, each read whole before its floats are written: chunk c's floats take the bytes
-  // of the first half of its doubles' (c = 0) or of chunks read before (memcpy, since the
-  // bytes change type).
-  constexpr size_t chunk = 64;
-  unsigned char* const bytes =
-    reinterpret_cast<unsigned char*>(factorValues.data() + 4 * static_cast<size_t>(factorStart[firstColumn]));
-  const size_t count = 4 * static_cast<size_t>(factorStart[endColumn] - factorStart[firstColumn]);
-  double read[chunk];
-  float rounded[chunk];
-  for (size_t begin = 0; begin < count; begin += chunk)
-  {
-    const size_t length = std::min(chunk, count - begin);
-    std::memcpy(read, bytes + begin * sizeof(double), length * sizeof(double));
-    std::copy(read, read + length, rounded);
-    std::memcpy(bytes + begin * sizeof(float), rounded, length * sizeof(float));
-  }
-}
-
 Eigen::VectorXd BlockCholesky::solve(const Eigen::VectorXd& rhs) const
 {
-  return roundedToSingle ? solveWith<float>(rhs) : solveWith<double>(rhs);
-}
-
-Eigen::VectorXd BlockCholesky::solveApproximately(const Eigen::VectorXd& rhs)
-{
-  if (!roundedToSingle)
-  {
-    if (helper)
-    {
-      helper->runBoth(
-        [this] { roundToSingle(0, partEnd[0]); }, [this] { roundToSingle(partEnd[0], partEnd[1]); });
-    }
-    else
-    {
-      roundToSingle(0, partEnd[1]);
-    }
-    roundToSingle(partEnd[1], blockCount);
-    roundedToSingle = true;
-  }
-  return solveWith<float>(rhs);
-}
-
-namespace
-{
-/// The blocks of a range of L's columns as roundToSingle leaves them (or as factorized, for
-/// double): packed as Scalar from the bytes of the range's first block.
-template <typename Scalar>
-struct StoredBlocks
-{
-  const unsigned char* bytes;
-  int first;
-
-  /// Block p as an expression in double (a Map nests by value: nothing dangles). Returning a
-  /// Matrix2d instead made the solves a sixth slower.
-  auto operator()(int p) const
-  {
-    return Eigen::Map<const Eigen::Matrix<Scalar, 2, 2>>(
-      reinterpret_cast<const Scalar*>(bytes) + 4 * static_cast<size_t>(p - first))
-      .template cast<double>();
-  }
-};
-} // namespace
-
-template <typename Scalar>
-Eigen::VectorXd BlockCholesky::solveWith(const Eigen::VectorXd& rhs) const
-{
-  const auto blocksFrom = [this](int column) {
-    const int first = factorStart[column];
-    return StoredBlocks<Scalar>{ reinterpret_cast<const unsigned char*>(
-                                   factorValues.data() + 4 * static_cast<size_t>(first)),
-      first };
+  // Block p of L as an expression in double (a Map nests by value: nothing dangles).
+  // Returning a Matrix2d instead made the solves a sixth slower.
+  const float* const values = factorValues.data();
+  const auto block = [values](int p) {
+    return Eigen::Map<const Eigen::Matrix2f>(values + 4 * static_cast<size_t>(p)).cast<double>();
   };
   Eigen::VectorXd y = Eigen::VectorXd::Zero(2 * blockCount);
   for (size_t i = 0; i < slotOfUnknown.size(); ++i)
@@ -717,7 +663,6 @@ Eigen::VectorXd BlockCholesky::solveWith(const Eigen::VectorXd& rhs) const
   const int* const firstShared = firstSharedEntry.data();
   const double* const reciprocal = pivotReciprocals.data();
   const auto forwards = [=](int begin, int end, double* sharedUpdates) {
-    const StoredBlocks<Scalar> block = blocksFrom(begin);
     for (int j = begin; j < end; ++j)
     {
       const double below = block(columnStart[j]).coeff(1, 0);
@@ -738,7 +683,6 @@ Eigen::VectorXd BlockCholesky::solveWith(const Eigen::VectorXd& rhs) const
     }
   };
   const auto backwards = [=](int begin, int end) {
-    const StoredBlocks<Scalar> block = blocksFrom(begin);
     for (int j = end - 1; j >= begin; --j)
     {
       Eigen::Vector2d t(solution[2 * j], solution[2 * j + 1]);

@@ -10,6 +10,13 @@
  * 100k vertices, 3-4.5 times faster than Eigen's scalar simplicial LL^T (each in its own
  * minimum-degree order), and solves with it 1.6-2.6 times faster.
  *
+ * The factor is stored in single precision, each block rounded as it is computed (the sums in
+ * double), and the later rows are computed from the rounded blocks: L is the exact factor of a
+ * matrix within single-precision rounding of A's, and takes half the memory of a factor in
+ * double (the largest part of the morph's memory: with a factor in double, rounded in place for
+ * the preconditioner's solves, the bent bar's peak beyond the frames was 1.95 KB per vertex at
+ * 10k vertices and 2.49 at 100k; with this one 1.60 and 1.92), at the same speed.
+ *
  * On two threads, the elimination tree is split into two sets of whole subtrees of about equal
  * solve cost plus the shared blocks above them (the subtrees' ancestors); the blocks are
  * renumbered in that order (each set, then the shared blocks: a topological order of the
@@ -59,15 +66,10 @@ public:
   /// not be used.
   bool factorize(const Eigen::SparseMatrix<double>& lower, double smallestPivotRatio);
 
-  /// The solution x of A x = rhs (n entries) with the last factorization; after an
-  /// approximate solve (below) only as accurate as that.
+  /// The solution x of A x = rhs (n entries) with the last factorization, to single
+  /// precision: L is stored in single precision (see the class comment), so the relative error
+  /// is about 10^-7 times A's condition number. (SparseCholesky::solve refines it.)
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
-  /// The same from the factor rounded to single precision (relative error about 10^-7 times
-  /// the condition number), which halves the memory read: for a preconditioner. The first one
-  /// after a factorization rounds the factor in place, its double values then gone until the
-  /// next factorization: a solve needing them must come first. (A second array for the
-  /// rounded copy was a sixth of the morph's peak memory beyond its frames at 10k vertices.)
-  Eigen::VectorXd solveApproximately(const Eigen::VectorXd& rhs);
 
   /// Whether factorizations and solves run on two threads (known after the first factorize).
   bool usesTwoThreads() const { return helper != nullptr; }
@@ -113,15 +115,6 @@ private:
   /// reciprocals of its diagonal to pivotReciprocals), through a; false when d is not
   /// positive definite.
   bool appendDiagonal(int k, const Eigen::Matrix2d& d, const FactorArrays& a, Pivots& pivots) const;
-  /// Rounds the values of L's block columns [firstColumn, endColumn) to single precision in
-  /// place, packed from the start of their own bytes in factorValues, so that each thread can
-  /// round its own part. (Rounded on one thread after the factorization, a two-thread
-  /// factorization at 10k vertices took 8.7 ms instead of 6.8.)
-  void roundToSingle(int firstColumn, int endColumn);
-  /// solve with L's values as Scalar (double, or single once rounded).
-  template <typename Scalar>
-  Eigen::VectorXd solveWith(const Eigen::VectorXd& rhs) const;
-
   std::vector<int> slotOfUnknown;
   int blockCount = 0;
   /// The helper thread offered, and the one used (null on one thread).
@@ -140,12 +133,10 @@ private:
   Eigen::Index entryCount = 0;
   /// The elimination tree of the blocks.
   std::vector<int> parent;
-  /// L by block columns: the diagonal block first, then the blocks below it, rows ascending.
+  /// L by block columns: the diagonal block first, then the blocks below it, rows ascending;
+  /// the blocks' values column-major, in single precision.
   std::vector<int> factorStart, factorRow;
-  std::vector<double> factorValues;
-  /// Whether factorValues holds L rounded to single precision (roundToSingle's layout) rather
-  /// than in double.
-  bool roundedToSingle = false;
+  std::vector<float> factorValues;
   /// 1 / each diagonal entry of L's diagonal blocks (2 per block), for the factorization and
   /// the solves.
   std::vector<double> pivotReciprocals;

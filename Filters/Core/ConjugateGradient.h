@@ -89,13 +89,13 @@ struct ConjugateGradientResult
 
 /// Solves A x = b from x = 0, A symmetric with lower triangle lower (n by n), preconditioned by
 /// the factorization M (of an n by n symmetric positive definite matrix), applied in single
-/// precision (SparseCholesky::solveApproximately, which rounds M's factor). Each iteration steps along its direction p
+/// precision (SparseCholesky::solveApproximately). Each iteration steps along its direction p
 /// (the preconditioned residual z = M^-1 (b - A x), conjugated) by the length A's curvature
 /// along p gives. The error estimate of the iterate a step leaves is the longer of z and that
 /// step (z alone underestimates the error where A is softer than M, as an older factorization
 /// can be). x (n) receives the last iterate, after the last step, whatever the outcome.
 ConjugateGradientResult solveConjugateGradient(const Eigen::SparseMatrix<double>& lower,
-  SparseCholesky& M, const Eigen::VectorXd& b, const ConjugateGradientOptions& options,
+  const SparseCholesky& M, const Eigen::VectorXd& b, const ConjugateGradientOptions& options,
   Eigen::VectorXd& x);
 } // namespace strainmorph
 

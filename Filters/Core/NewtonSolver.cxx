@@ -241,8 +241,8 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
       workspace.stepsSinceFactorization = 1;
       workspace.solvesSinceFactorization = 1;
       workspace.lastStepSolves = 1;
-      step = -workspace.factorization->solve(gradient);
-      solveError = 0.0; // exact: a conjugate gradient attempt given up before does not count
+      step = -workspace.factorization->solve(pattern.matrix, gradient);
+      solveError = 0.0; // exact (refined): a conjugate gradient attempt given up before does not count
     }
     refactorize = !options.reuseFactorization;
     ++result.iterations;
@@ -412,8 +412,9 @@ bool pathSlope(const StrainTarget& target, const StrainTarget& ahead, double dt,
   workspace.lastStepSolves = 1;
   evaluateObjective(
     ahead, V, workspace.dofs, &aheadGradient, TangentKind::None, nullptr, partition);
-  applyStep(Points::Zero(V.rows(), 2), workspace.factorization->solve(aheadGradient - gradient),
-    -1.0 / dt, workspace.dofs, slope);
+  applyStep(Points::Zero(V.rows(), 2),
+    workspace.factorization->solve(workspace.pattern.matrix, aheadGradient - gradient), -1.0 / dt,
+    workspace.dofs, slope);
   return true;
 }
 } // namespace strainmorph

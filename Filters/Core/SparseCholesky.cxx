@@ -1,6 +1,7 @@
 #include "SparseCholesky.h"
 
 #include "BlockCholesky.h"
+#include "ConjugateGradient.h"
 
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
@@ -115,22 +116,46 @@ bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& lower)
                     : factorizeSimplicial(self.simplicial, self.analysed, lower);
 }
 
-Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& rhs) const
+Eigen::VectorXd SparseCholesky::solve(
+  const Eigen::SparseMatrix<double>& lower, const Eigen::VectorXd& rhs) const
 {
-#ifdef STRAINMORPH_HAVE_CHOLMOD
-  if (implementation->supernodal)
+  Eigen::VectorXd x = solveApproximately(rhs);
+  if (!implementation->block)
   {
-    return implementation->supernodal->solve(rhs);
+    return x; // in double
   }
-#endif
-  if (implementation->block)
+  // Iterative refinement: each correction takes the error down by a factor of about the
+  // factor's relative error, which the corrections show (c = |d| over the previous |d|, the
+  // first over |x|), so that the error left after a correction d is about c |d|. (On the bent
+  // bar's tangents, 1k to 100k vertices, c was 1.6e-5 to 5.7e-4, and one correction left
+  // 3.8e-10 to 3.4e-7 of |x|.)
+  double previous = x.norm();
+  for (int k = 0; k < maximumRefinements; ++k)
   {
-    return implementation->block->solve(rhs);
+    const Eigen::VectorXd correction =
+      solveApproximately(rhs - lower.selfadjointView<Eigen::Lower>() * x);
+    x += correction;
+    const double length = correction.norm();
+    if (length * (length / previous) <= refinedAccuracy * x.norm())
+    {
+      return x;
+    }
+    if (!(length < 0.5 * previous))
+    {
+      break;
+    }
+    previous = length;
   }
-  return implementation->simplicial.solve(rhs);
+  // Refinement does not contract where the rounding of the factor is amplified by the condition
+  // number to the solution's size; conjugate gradients, preconditioned by it, still converge.
+  ConjugateGradientOptions refinement;
+  refinement.relativeTolerance = refinedAccuracy;
+  refinement.maximumIterations = maximumRefinements;
+  solveConjugateGradient(lower, *this, rhs, refinement, x);
+  return x;
 }
 
-Eigen::VectorXd SparseCholesky::solveApproximately(const Eigen::VectorXd& rhs)
+Eigen::VectorXd SparseCholesky::solveApproximately(const Eigen::VectorXd& rhs) const
 {
 #ifdef STRAINMORPH_HAVE_CHOLMOD
   if (implementation->supernodal)
@@ -138,7 +163,8 @@ Eigen::VectorXd SparseCholesky::solveApproximately(const Eigen::VectorXd& rhs)
     return implementation->supernodal->solve(rhs);
   }
 #endif
-  return implementation->block ? implementation->block->solveApproximately(rhs) : solve(rhs);
+  return implementation->block ? implementation->block->solve(rhs)
+                               : implementation->simplicial.solve(rhs);
 }
 
 const char* SparseCholesky::backend() const

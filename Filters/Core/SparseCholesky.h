@@ -48,15 +48,21 @@ public:
   /// analysed on the first call; later calls must keep it. True when the matrix is numerically
   /// positive definite (else the factorization must not be used).
   bool factorize(const Eigen::SparseMatrix<double>& lower);
-  /// The solution x of A x = rhs (n entries) with the last factorization (with 2 x 2 blocks,
-  /// only to single precision after an approximate solve: see below).
-  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
-  /// The same to about single precision, for a preconditioner: with 2 x 2 blocks from a copy of
-  /// the factor rounded to float, half the memory a solve reads (1.5 times faster at 100k
-  /// vertices, where the factor no longer fits in cache; 8 % at 10k); else solve itself. With
-  /// 2 x 2 blocks the first one after a factorization rounds the factor in place
-  /// (BlockCholesky::solveApproximately): exact solves must come before it.
-  Eigen::VectorXd solveApproximately(const Eigen::VectorXd& rhs);
+  /// The solution x of A x = rhs (n entries) with the last factorization, of lower (n by n,
+  /// the matrix factorized: its values as they were then). With 2 x 2 blocks, whose factor is
+  /// in single precision, refined against lower until the relative error left is predicted
+  /// below refinedAccuracy (one correction, a single-precision solve and a product, on the
+  /// morph's tangents; conjugate gradients, at most maximumRefinements iterations, where
+  /// refinement does not contract): close enough for a fresh Newton step to show Newton's
+  /// convergence as one solved in double does, in 1.6-1.7 times a double solve's time (the
+  /// bent bar at 10k vertices: 1.6 against 0.95 ms).
+  Eigen::VectorXd solve(const Eigen::SparseMatrix<double>& lower, const Eigen::VectorXd& rhs) const;
+  static constexpr double refinedAccuracy = 1e-6;
+  static constexpr int maximumRefinements = 20;
+  /// The same to about single precision, for a preconditioner: with 2 x 2 blocks the single
+  /// precision factor's solve (half the memory a double one reads: 1.5 times faster at 100k
+  /// vertices, where the factor no longer fits in cache); else the solve itself.
+  Eigen::VectorXd solveApproximately(const Eigen::VectorXd& rhs) const;
   /// "cholmod-supernodal", "block-simplicial" or "eigen-simplicial", once factorize has chosen.
   const char* backend() const;
   /// Threads the factorizations and solves run on (1 or 2), once factorize has chosen.

@@ -7,6 +7,7 @@
 #include "SparseCholesky.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/SparseCholesky>
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -75,6 +76,13 @@ double relativeResidual(const Eigen::SparseMatrix<double>& lower, const Eigen::V
   const Eigen::SparseMatrix<double> full = lower.selfadjointView<Eigen::Lower>();
   return (full * x - b).norm() / b.norm();
 }
+
+/// The solution of the system whose lower triangle is lower, by a factorization in double.
+Eigen::VectorXd doubleSolution(const Eigen::SparseMatrix<double>& lower, const Eigen::VectorXd& b)
+{
+  const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower> factorization(lower);
+  return factorization.solve(b);
+}
 } // namespace
 
 TEST_CASE("sparse Cholesky solves and refuses what is not positive definite", "[cholesky]")
@@ -95,12 +103,12 @@ TEST_CASE("sparse Cholesky solves and refuses what is not positive definite", "[
     {
       CHECK(std::string(cholesky.backend()) == (paired ? "block-simplicial" : "eigen-simplicial"));
     }
-    CHECK(relativeResidual(A, cholesky.solve(b), b) < 1e-10);
+    CHECK(relativeResidual(A, cholesky.solve(A, b), b) < 1e-10);
 
     // Same pattern, new values: refactorized on the analysis made first.
     A = gridLaplacian(n, 1.0);
     REQUIRE(cholesky.factorize(A));
-    CHECK(relativeResidual(A, cholesky.solve(b), b) < 1e-10);
+    CHECK(relativeResidual(A, cholesky.solve(A, b), b) < 1e-10);
 
     // Indefinite (a negative shift larger than the smallest eigenvalue), and singular to
     // rounding (the first unknown decoupled with a pivot of 1e-30).
@@ -112,7 +120,7 @@ TEST_CASE("sparse Cholesky solves and refuses what is not positive definite", "[
     CHECK_FALSE(cholesky.factorize(singular));
     // And good again afterwards.
     REQUIRE(cholesky.factorize(A));
-    CHECK(relativeResidual(A, cholesky.solve(b), b) < 1e-10);
+    CHECK(relativeResidual(A, cholesky.solve(A, b), b) < 1e-10);
     }
   }
 }
@@ -154,13 +162,13 @@ TEST_CASE("unknowns renumbered in a fill-reducing order, and paired in 2 x 2 blo
     SparseCholesky ordered(consecutivePairs(n * n));
     REQUIRE(ordering.factorize(lower));
     REQUIRE(ordered.factorize(renumbered));
-    const Eigen::VectorXd x = ordering.solve(b);
-    const Eigen::VectorXd renumberedX = ordered.solve(renumberedB);
+    const Eigen::VectorXd x = ordering.solve(lower, b);
+    const Eigen::VectorXd renumberedX = ordered.solve(renumbered, renumberedB);
     for (int i = 0; i < n * n; ++i)
     {
-      CHECK(std::abs(renumberedX(order[i]) - x(i)) <= 1e-12 * x.cwiseAbs().maxCoeff());
+      CHECK(std::abs(renumberedX(order[i]) - x(i)) <= 1e-10 * x.cwiseAbs().maxCoeff());
     }
-    CHECK(relativeResidual(renumbered, renumberedX, renumberedB) < 1e-12);
+    CHECK(relativeResidual(renumbered, renumberedX, renumberedB) < 1e-10);
 
     // Pairs of unknowns far apart, the blocks in reverse order, a single unknown first: the
     // same solution (only the fill differs).
@@ -173,8 +181,8 @@ TEST_CASE("unknowns renumbered in a fill-reducing order, and paired in 2 x 2 blo
     }
     SparseCholesky scatteredPairs(scattered);
     REQUIRE(scatteredPairs.factorize(lower));
-    const Eigen::VectorXd scatteredX = scatteredPairs.solve(b);
-    CHECK((scatteredX - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
+    const Eigen::VectorXd scatteredX = scatteredPairs.solve(lower, b);
+    CHECK((scatteredX - x).cwiseAbs().maxCoeff() <= 1e-10 * x.cwiseAbs().maxCoeff());
   }
 }
 
@@ -215,20 +223,18 @@ TEST_CASE("the 2 x 2 block factorization solves random sparse systems paired at 
       REQUIRE(paired.factorize(lower));
       const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -2.0, 1.0);
       const Eigen::VectorXd expected = dense.llt().solve(b);
-      CHECK((paired.solve(b) - expected).cwiseAbs().maxCoeff() <=
-        1e-12 * expected.cwiseAbs().maxCoeff());
-      // In single precision, to its rounding (these matrices are well conditioned), and from
-      // the latest factorization.
-      CHECK((paired.solveApproximately(b) - expected).cwiseAbs().maxCoeff() <=
-        1e-5 * expected.cwiseAbs().maxCoeff());
-      // The factor was rounded in place: exact solves are single precision too, until the
-      // next factorization.
-      const Eigen::VectorXd rounded = paired.solve(b);
-      CHECK((rounded - expected).cwiseAbs().maxCoeff() <= 1e-5 * expected.cwiseAbs().maxCoeff());
-      CHECK(rounded == paired.solveApproximately(b));
-      REQUIRE(paired.factorize(4.0 * lower));
-      CHECK((paired.solve(b) - 0.25 * expected).cwiseAbs().maxCoeff() <=
-        1e-12 * expected.cwiseAbs().maxCoeff());
+      // The factor in single precision: its own solve to its rounding (these matrices are well
+      // conditioned, but not so well that single precision would pass the refined solve's
+      // bound), refined to the bound.
+      const Eigen::VectorXd single = paired.solveApproximately(b);
+      CHECK((single - expected).cwiseAbs().maxCoeff() <= 1e-5 * expected.cwiseAbs().maxCoeff());
+      CHECK((paired.solve(lower, b) - expected).cwiseAbs().maxCoeff() <=
+        1e-10 * expected.cwiseAbs().maxCoeff());
+      CHECK(paired.solveApproximately(b) == single); // a solve leaves the factor as it was
+      const Eigen::SparseMatrix<double> stiffer = 4.0 * lower;
+      REQUIRE(paired.factorize(stiffer));
+      CHECK((paired.solve(stiffer, b) - 0.25 * expected).cwiseAbs().maxCoeff() <=
+        1e-10 * expected.cwiseAbs().maxCoeff());
       CHECK((paired.solveApproximately(b) - 0.25 * expected).cwiseAbs().maxCoeff() <=
         1e-5 * expected.cwiseAbs().maxCoeff());
       // Made indefinite by one negative diagonal entry: refused.
@@ -241,6 +247,60 @@ TEST_CASE("the 2 x 2 block factorization solves random sparse systems paired at 
       CHECK_FALSE(paired.factorize(larger));
     }
   }
+}
+
+TEST_CASE("a solve with the single-precision block factor is refined to double precision, "
+          "however ill-conditioned the matrix", "[cholesky]")
+{
+  // The Laplacian of a 40 x 40 grid with free edges, shifted by epsilon: condition number
+  // about 8 / epsilon, so that single precision's rounding, amplified by it, ranges from
+  // negligible to as large as the solution, where refinement cannot contract and conjugate
+  // gradients take over. Near singular, the factorization in single precision may also refuse
+  // it (a pivot lost to rounding). (Below a shift of 1e-10, the solution in double that the
+  // refined one is checked against is itself off by more than the bound.)
+  const int side = 40, n = side * side;
+  const Eigen::VectorXd b = smoothRightHandSide(n);
+  double largestSingleError = 0.0;
+  for (double epsilon = 1e-2; epsilon >= 1e-10 * (1.0 - 1e-9); epsilon /= 10.0)
+  {
+    INFO("shift " << epsilon);
+    std::vector<Eigen::Triplet<double>> entries;
+    Eigen::VectorXd diagonal = Eigen::VectorXd::Constant(n, epsilon);
+    for (int i = 0; i < side; ++i)
+    {
+      for (int j = 0; j < side; ++j)
+      {
+        for (const auto& [di, dj] : { std::pair{ 1, 0 }, { 0, 1 } })
+        {
+          if (i + di < side && j + dj < side)
+          {
+            const int v = i * side + j, w = (i + di) * side + j + dj;
+            entries.emplace_back(w, v, -1.0);
+            diagonal(v) += 1.0;
+            diagonal(w) += 1.0;
+          }
+        }
+      }
+    }
+    for (int v = 0; v < n; ++v)
+    {
+      entries.emplace_back(v, v, diagonal(v));
+    }
+    Eigen::SparseMatrix<double> lower(n, n);
+    lower.setFromTriplets(entries.begin(), entries.end());
+    SparseCholesky paired(consecutivePairs(n));
+    if (!paired.factorize(lower))
+    {
+      continue;
+    }
+    const Eigen::VectorXd expected = doubleSolution(lower, b);
+    const double singleError = (paired.solveApproximately(b) - expected).norm() / expected.norm();
+    const double refinedError = (paired.solve(lower, b) - expected).norm() / expected.norm();
+    CAPTURE(singleError, refinedError);
+    CHECK(refinedError <= 10.0 * SparseCholesky::refinedAccuracy);
+    largestSingleError = std::max(largestSingleError, singleError);
+  }
+  CHECK(largestSingleError > 0.5); // the regime where refinement alone fails was reached
 }
 
 TEST_CASE("the helper thread runs each task once, on its own thread, whatever the gaps",
@@ -334,17 +394,18 @@ TEST_CASE("on two threads, the 2 x 2 block factorization solves as on one", "[ch
       REQUIRE(path.factorize(shifted, 1e-13));
       CHECK(two.usesTwoThreads() == (vertices >= BlockCholesky::twoThreadBlocks));
       CHECK_FALSE(path.usesTwoThreads());
-      const Eigen::VectorXd x = one.solve(b);
-      CHECK(relativeResidual(shifted, x, b) < 1e-12);
-      CHECK((two.solve(b) - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
-      CHECK((path.solve(b) - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
-      for (BlockCholesky* factor : { &one, &two, &path })
+      // The solution in double, against which each (single-precision) factor's solve is as
+      // close as its rounding allows, as is the factor's on one thread to the others'.
+      const Eigen::VectorXd x = doubleSolution(shifted, b);
+      const Eigen::VectorXd onOne = one.solve(b);
+      CHECK((onOne - x).cwiseAbs().maxCoeff() <= 1e-6 * x.cwiseAbs().maxCoeff());
+      for (BlockCholesky* factor : { &two, &path })
       {
-        CHECK((factor->solveApproximately(b) - x).cwiseAbs().maxCoeff() <= 1e-5 * x.cwiseAbs().maxCoeff());
+        CHECK((factor->solve(b) - onOne).cwiseAbs().maxCoeff() <= 1e-6 * x.cwiseAbs().maxCoeff());
       }
       // Refactorized on the same pattern after the split: still the same solutions.
       REQUIRE(two.factorize(shifted, 1e-13));
-      CHECK((two.solve(b) - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
+      CHECK((two.solve(b) - onOne).cwiseAbs().maxCoeff() <= 1e-6 * x.cwiseAbs().maxCoeff());
     }
     // A negative pivot anywhere (in either thread's part or in the shared blocks) is refused.
     BlockCholesky two(ordered, &helper);
@@ -370,7 +431,8 @@ TEST_CASE("on two threads, the 2 x 2 block factorization solves as on one", "[ch
       CHECK_FALSE(two.factorize(indefinite, 1e-13));
     }
     REQUIRE(two.factorize(lower, 1e-13));
-    CHECK(relativeResidual(lower, two.solve(b), b) < 1e-12);
+    CHECK((two.solve(b) - doubleSolution(lower, b)).cwiseAbs().maxCoeff() <=
+      1e-6 * b.cwiseAbs().maxCoeff());
   }
 }
 
@@ -385,7 +447,7 @@ TEST_CASE("conjugate gradients preconditioned by a nearby factorization", "[chol
       const Eigen::VectorXd b = smoothRightHandSide(n * n);
       SparseCholesky exact;
       REQUIRE(exact.factorize(lower));
-      const Eigen::VectorXd expected = exact.solve(b);
+      const Eigen::VectorXd expected = exact.solve(lower, b);
       ConjugateGradientOptions options;
       options.relativeTolerance = 1e-8;
       Eigen::VectorXd x;
@@ -446,8 +508,8 @@ TEST_CASE("conjugate gradients preconditioned by a nearby factorization", "[chol
     const ConjugateGradientResult result = solveConjugateGradient(lower, stiffer, b, options, x);
     REQUIRE(result.converged);
     const Eigen::VectorXd residual = b - lower.selfadjointView<Eigen::Lower>() * x;
-    const double trueError = (exact.solve(b) - x).norm();
-    const double residualEstimate = stiffer.solve(residual).norm();
+    const double trueError = (exact.solve(lower, b) - x).norm();
+    const double residualEstimate = stiffer.solveApproximately(residual).norm();
     CAPTURE(trueError, residualEstimate, result.errorEstimate);
     CHECK(residualEstimate < 0.2 * trueError);
     CHECK(result.errorEstimate > trueError);
