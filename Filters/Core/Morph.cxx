@@ -168,7 +168,7 @@ Points warmStart(const Morph& morph, const History& history, double t)
     {
       guess += weights(i) * *data[i];
     }
-    if (countInvalidCells(guess, morph.cells, &morph.minimumCornerArea) == 0)
+    if (countInvalidCells(guess, morph.geometry.cells, &morph.minimumCornerArea) == 0)
     {
       return guess;
     }
@@ -181,7 +181,7 @@ Points warmStart(const Morph& morph, const History& history, double t)
       for (int halving = 1; halving <= maximumWarmStartHalvings; ++halving)
       {
         guess = 0.5 * (guess + latest);
-        if (countInvalidCells(guess, morph.cells, &morph.minimumCornerArea) == 0)
+        if (countInvalidCells(guess, morph.geometry.cells, &morph.minimumCornerArea) == 0)
         {
           return guess;
         }
@@ -519,7 +519,6 @@ Morph blockSolver(const Morph& morph, int blockStart, int blockEnd)
   block.options.threads = 1;
   block.source = morph.source;
   block.target = morph.target;
-  block.cells = morph.cells;
   block.reference = morph.reference;
   block.sourceFrame = morph.sourceFrame;
   block.targetFrame = morph.targetFrame;
@@ -698,7 +697,6 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
   morph.options = options;
   morph.source = source;
   morph.target = target;
-  morph.cells = orientedCells;
   morph.reference = chosen;
   morph.sourceFrame = rigidFrame(source, chosen);
   morph.targetFrame = rigidFrame(target, chosen);
@@ -837,7 +835,7 @@ Frame morphFrame(Morph& morph, double t, const ProgressCallback& progress)
   frame.cellStrain = std::move(measures.strain);
   frame.strainMismatch = std::move(measures.mismatch);
   frame.areaRatio = std::move(measures.areaRatio);
-  frame.invalidCells = countInvalidCells(frame.positions, morph.cells);
+  frame.invalidCells = countInvalidCells(frame.positions, morph.geometry.cells);
   return frame;
 }
 } // namespace strainmorph

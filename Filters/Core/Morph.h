@@ -150,12 +150,11 @@ struct Morph
   MorphOptions options;
   Points source;
   Points target;
-  /// Cells, reordered counter-clockwise if the input was clockwise.
-  Cells cells;
   ReferencePoints reference;
   RigidFrame sourceFrame;
   RigidFrame targetFrame;
-  /// Source in its frame: the reference shape of all strains.
+  /// Source in its frame: the reference shape of all strains; its cells are the morph's,
+  /// reordered counter-clockwise if the input was clockwise.
   ReferenceGeometry geometry;
   /// Target strain at every quadrature point, #Q by 3.
   StrainField targetStrain;

@@ -119,9 +119,10 @@ TEST_CASE("a frame's strain mismatch is W cell by cell, least for the strain-fie
       double halfSum = 0.0, linearHalfSum = 0.0;
       for (Eigen::Index c = 0; c < pair.cells.rows(); ++c)
       {
-        const double sourceArea = signedCellArea(morph.source, morph.cells, c);
+        const double sourceArea = signedCellArea(morph.source, morph.geometry.cells, c);
         CHECK(frame.areaRatio(c) ==
-          Approx(signedCellArea(frame.positions, morph.cells, c) / sourceArea).epsilon(1e-12));
+          Approx(signedCellArea(frame.positions, morph.geometry.cells, c) / sourceArea)
+            .epsilon(1e-12));
         halfSum += 0.5 * sourceArea * frame.strainMismatch(c) * frame.strainMismatch(c);
         linearHalfSum +=
           0.5 * sourceArea * linearFrames[k].strainMismatch(c) * linearFrames[k].strainMismatch(c);
