@@ -3,7 +3,9 @@
 #include "HelperThread.h"
 
 #include <algorithm>
+#include <type_traits>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <utility>
 
@@ -11,17 +13,18 @@ namespace strainmorph
 {
 /// The factorization's working arrays as plain pointers: with the vectors behind references,
 /// gcc reloads them in the inner loops (1.4 times slower). work: a block per block (x), fill:
-/// each column's next position, L's columnStart, rows and values (single precision), and the reciprocals of the
-/// diagonal of L's diagonal blocks (2 per block: multiplications in place of divisions, whose
-/// latency held up the inner loops: the bent bar at 10k vertices with 31 frames 10 % faster,
-/// at the paper's size 15 %).
+/// each column's next position, L's columnStart, rows and values (as Scalar: float or double),
+/// and the reciprocals of the diagonal of L's diagonal blocks (2 per block: multiplications in
+/// place of divisions, whose latency held up the inner loops: the bent bar at 10k vertices with
+/// 31 frames 10 % faster, at the paper's size 15 %).
+template <typename Scalar>
 struct FactorArrays
 {
   Eigen::Matrix2d* work;
   int* fill;
   const int* columnStart;
   int* rows;
-  float* values;
+  Scalar* values;
   double* reciprocals;
 };
 
@@ -29,10 +32,13 @@ namespace
 {
 using Block = Eigen::Map<Eigen::Matrix2d>;
 using ConstBlock = Eigen::Map<const Eigen::Matrix2d>;
-using StoredBlock = Eigen::Map<Eigen::Matrix2f>;
 
-/// Block p of L, stored column-major in single precision, in double. (Eigen's product of a
-/// cast Map took the factorization 2.2 times as long as this.)
+/// Block p of L (stored column-major), in double. (In single precision, Eigen's product of a
+/// cast Map took the factorization 2.2 times as long as this copy.)
+inline ConstBlock storedBlock(const double* values, int p)
+{
+  return ConstBlock(values + 4 * static_cast<size_t>(p));
+}
 inline Eigen::Matrix2d storedBlock(const float* values, int p)
 {
   const float* l = values + 4 * static_cast<size_t>(p);
@@ -41,13 +47,22 @@ inline Eigen::Matrix2d storedBlock(const float* values, int p)
   return block;
 }
 
+/// Stores block as block p of L, rounded to Scalar.
+template <typename Scalar>
+inline void storeBlock(Scalar* values, int p, const Eigen::Matrix2d& block)
+{
+  Eigen::Map<Eigen::Matrix<Scalar, 2, 2>>(values + 4 * static_cast<size_t>(p)) =
+    block.template cast<Scalar>();
+}
+
 /// One block of row k of L in the up-looking factorization: y = L(k, j)^T from what is left of
 /// x_j (work[j], zeroed after), subtract(row, L(row, j) y) for the blocks of column j above row
 /// k, y^T y taken off d (the row's diagonal block), L(k, j) = y^T appended to column j, rounded
-/// to single precision (the later rows use it so rounded: L is then the exact factor of a
-/// matrix within single-precision rounding of A).
-template <class Subtract>
-inline void eliminateBlock(int j, int k, const FactorArrays& a, Eigen::Matrix2d& d, Subtract subtract)
+/// to Scalar (the later rows use it so rounded: in single precision, L is then the exact factor
+/// of a matrix within single-precision rounding of A).
+template <typename Scalar, class Subtract>
+inline void eliminateBlock(
+  int j, int k, const FactorArrays<Scalar>& a, Eigen::Matrix2d& d, Subtract subtract)
 {
   const double below = a.values[4 * a.columnStart[j] + 1];
   Eigen::Matrix2d y;
@@ -62,7 +77,7 @@ inline void eliminateBlock(int j, int k, const FactorArrays& a, Eigen::Matrix2d&
   d.noalias() -= y.transpose() * y;
   const int p = a.fill[j]++;
   a.rows[p] = k;
-  StoredBlock(a.values + 4 * p) = y.transpose().cast<float>();
+  storeBlock(a.values, p, y.transpose());
 }
 
 /// blockEntries' marks: no entry (a zero), and a one (the diagonal of a missing unknown).
@@ -76,8 +91,10 @@ constexpr double sharedLimit = 0.3;
 constexpr double largestParallelCost = 0.75;
 } // namespace
 
-BlockCholesky::BlockCholesky(std::vector<int> slots, HelperThread* helperThread)
+BlockCholesky::BlockCholesky(
+  std::vector<int> slots, HelperThread* helperThread, FactorPrecision factorPrecision)
   : slotOfUnknown(std::move(slots))
+  , precision(factorPrecision)
   , availableHelper(helperThread)
 {
   for (const int slot : slotOfUnknown)
@@ -384,7 +401,17 @@ void BlockCholesky::analysePattern(const Eigen::SparseMatrix<double>& lower)
     firstSharedEntry[j] = factorStart[j + 1] - sharedRows[j];
   }
   factorRow.resize(factorStart[blockCount]);
-  factorValues.resize(4 * static_cast<size_t>(factorStart[blockCount]));
+  const size_t factorSize = 4 * static_cast<size_t>(factorStart[blockCount]);
+  singlePrecision = precision == FactorPrecision::Single ||
+    (precision == FactorPrecision::Automatic && factorSize * sizeof(double) > singlePrecisionBytes);
+  if (singlePrecision)
+  {
+    singleValues.resize(factorSize);
+  }
+  else
+  {
+    doubleValues.resize(factorSize);
+  }
   pivotReciprocals.resize(2 * static_cast<size_t>(blockCount));
   const size_t sharedCount = static_cast<size_t>(blockCount - sharedStart);
   for (std::vector<double>& updates : sharedRowUpdates)
@@ -415,10 +442,11 @@ int BlockCholesky::rowPattern(int k, std::vector<int>& stack)
   return top;
 }
 
+template <typename Scalar>
 void BlockCholesky::factorizeRows(int begin, int end, const double* values,
   std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots)
 {
-  const FactorArrays a = arrays(x, next);
+  const FactorArrays<Scalar> a = arrays<Scalar>(x, next);
   Eigen::Matrix2d* const work = a.work;
   std::vector<int> stack(blockCount);
   for (int k = begin; k < end; ++k)
@@ -441,9 +469,19 @@ void BlockCholesky::factorizeRows(int begin, int end, const double* values,
   }
 }
 
-FactorArrays BlockCholesky::arrays(std::vector<Eigen::Matrix2d>& x, std::vector<int>& next)
+template <typename Scalar>
+FactorArrays<Scalar> BlockCholesky::arrays(std::vector<Eigen::Matrix2d>& x, std::vector<int>& next)
 {
-  return { x.data(), next.data(), factorStart.data(), factorRow.data(), factorValues.data(),
+  Scalar* values;
+  if constexpr (std::is_same_v<Scalar, float>)
+  {
+    values = singleValues.data();
+  }
+  else
+  {
+    values = doubleValues.data();
+  }
+  return { x.data(), next.data(), factorStart.data(), factorRow.data(), values,
     pivotReciprocals.data() };
 }
 
@@ -458,8 +496,9 @@ Eigen::Matrix2d BlockCholesky::matrixBlock(int p, const double* values) const
   return block;
 }
 
+template <typename Scalar>
 bool BlockCholesky::appendDiagonal(
-  int k, const Eigen::Matrix2d& d, const FactorArrays& a, Pivots& pivots) const
+  int k, const Eigen::Matrix2d& d, const FactorArrays<Scalar>& a, Pivots& pivots) const
 {
   // The 2 x 2 Cholesky factor of what is left of the diagonal block.
   const double first = d(0, 0);
@@ -481,19 +520,21 @@ bool BlockCholesky::appendDiagonal(
   const double l11 = std::sqrt(second);
   const int p = a.fill[k]++;
   a.rows[p] = k;
-  StoredBlock(a.values + 4 * p) << static_cast<float>(l00), 0.0f, static_cast<float>(l10),
-    static_cast<float>(l11);
+  Eigen::Matrix2d factor;
+  factor << l00, 0.0, l10, l11;
+  storeBlock(a.values, p, factor);
   a.reciprocals[2 * k] = 1.0 / l00;
   a.reciprocals[2 * k + 1] = 1.0 / l11;
   return true;
 }
 
+template <typename Scalar>
 void BlockCholesky::factorizeSharedRowsInPart(
   int part, const double* values, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next)
 {
   const int begin = part == 0 ? 0 : partEnd[0], end = partEnd[part];
   const int sharedStart = partEnd[1];
-  const FactorArrays a = arrays(x, next);
+  const FactorArrays<Scalar> a = arrays<Scalar>(x, next);
   Eigen::Matrix2d* const work = a.work;
   // Updates of the shared blocks of the row, then stored by its shared pattern (diagonal
   // block first).
@@ -545,11 +586,12 @@ void BlockCholesky::factorizeSharedRowsInPart(
   }
 }
 
+template <typename Scalar>
 void BlockCholesky::factorizeSharedRows(
   const double* values, std::vector<Eigen::Matrix2d>& x, std::vector<int>& next, Pivots& pivots)
 {
   const int sharedStart = partEnd[1];
-  const FactorArrays a = arrays(x, next);
+  const FactorArrays<Scalar> a = arrays<Scalar>(x, next);
   Eigen::Matrix2d* const work = a.work;
   const double* updates[2] = { sharedRowUpdates[0].data(), sharedRowUpdates[1].data() };
   for (int k = sharedStart; k < blockCount; ++k)
@@ -597,8 +639,14 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
   {
     analyse(lower);
   }
-  const double* const values = lower.valuePtr();
+  roundedToSingle = false; // L is written anew
+  return singlePrecision ? factorizeWith<float>(lower.valuePtr(), smallestPivotRatio)
+                         : factorizeWith<double>(lower.valuePtr(), smallestPivotRatio);
+}
 
+template <typename Scalar>
+bool BlockCholesky::factorizeWith(const double* values, double smallestPivotRatio)
+{
   // Up-looking: row k of L solves L(0:k, 0:k) Y = A(0:k, k) over its pattern, Y = L(k, 0:k)^T.
   // Row k reads and writes only blocks below k in the elimination tree, so each part's rows
   // touch that part's blocks only (x, next, marks and L's columns are shared, their entries
@@ -614,22 +662,22 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
     // writing for every row would bounce between the threads.
     const auto factorizePart = [&](int part) {
       Pivots pivots;
-      factorizeRows(part == 0 ? 0 : partEnd[0], partEnd[part], values, x, next, pivots);
+      factorizeRows<Scalar>(part == 0 ? 0 : partEnd[0], partEnd[part], values, x, next, pivots);
       if (pivots.positive)
       {
-        factorizeSharedRowsInPart(part, values, x, next);
+        factorizeSharedRowsInPart<Scalar>(part, values, x, next);
       }
       parts[part] = pivots;
     };
     helper->runBoth([&] { factorizePart(0); }, [&] { factorizePart(1); });
     if (parts[0].positive && parts[1].positive)
     {
-      factorizeSharedRows(values, x, next, shared);
+      factorizeSharedRows<Scalar>(values, x, next, shared);
     }
   }
   else
   {
-    factorizeRows(0, blockCount, values, x, next, parts[0]);
+    factorizeRows<Scalar>(0, blockCount, values, x, next, parts[0]);
   }
   if (!parts[0].positive || !parts[1].positive)
   {
@@ -640,13 +688,79 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& lower, double s
   return shared.positive && (blockCount == 0 || smallest > smallestPivotRatio * largest);
 }
 
+void BlockCholesky::roundToSingle(int firstColumn, int endColumn)
+{
+  // In chunks, each read whole before its floats are written: chunk c's floats take the bytes
+  // of the first half of its doubles' (c = 0) or of chunks read before (memcpy, since the
+  // bytes change type).
+  constexpr size_t chunk = 64;
+  unsigned char* const bytes = reinterpret_cast<unsigned char*>(
+    doubleValues.data() + 4 * static_cast<size_t>(factorStart[firstColumn]));
+  const size_t count = 4 * static_cast<size_t>(factorStart[endColumn] - factorStart[firstColumn]);
+  double read[chunk];
+  float rounded[chunk];
+  for (size_t begin = 0; begin < count; begin += chunk)
+  {
+    const size_t length = std::min(chunk, count - begin);
+    std::memcpy(read, bytes + begin * sizeof(double), length * sizeof(double));
+    std::copy(read, read + length, rounded);
+    std::memcpy(bytes + begin * sizeof(float), rounded, length * sizeof(float));
+  }
+}
+
 Eigen::VectorXd BlockCholesky::solve(const Eigen::VectorXd& rhs) const
 {
-  // Block p of L as an expression in double (a Map nests by value: nothing dangles).
-  // Returning a Matrix2d instead made the solves a sixth slower.
-  const float* const values = factorValues.data();
-  const auto block = [values](int p) {
-    return Eigen::Map<const Eigen::Matrix2f>(values + 4 * static_cast<size_t>(p)).cast<double>();
+  return solvesInSinglePrecision() ? solveWith<float>(rhs) : solveWith<double>(rhs);
+}
+
+Eigen::VectorXd BlockCholesky::solveApproximately(const Eigen::VectorXd& rhs)
+{
+  if (!solvesInSinglePrecision())
+  {
+    if (helper)
+    {
+      helper->runBoth([this] { roundToSingle(0, partEnd[0]); },
+        [this] { roundToSingle(partEnd[0], partEnd[1]); });
+    }
+    else
+    {
+      roundToSingle(0, partEnd[1]);
+    }
+    roundToSingle(partEnd[1], blockCount);
+    roundedToSingle = true;
+  }
+  return solveWith<float>(rhs);
+}
+
+namespace
+{
+/// The blocks of a range of L's columns as stored (in single precision, or in double), or as
+/// roundToSingle leaves them: packed as Scalar from the bytes of the range's first block.
+template <typename Scalar>
+struct StoredBlocks
+{
+  const unsigned char* bytes;
+  int first;
+
+  /// Block p as an expression in double (a Map nests by value: nothing dangles). Returning a
+  /// Matrix2d instead made the solves a sixth slower.
+  auto operator()(int p) const
+  {
+    return Eigen::Map<const Eigen::Matrix<Scalar, 2, 2>>(
+      reinterpret_cast<const Scalar*>(bytes) + 4 * static_cast<size_t>(p - first))
+      .template cast<double>();
+  }
+};
+} // namespace
+
+template <typename Scalar>
+Eigen::VectorXd BlockCholesky::solveWith(const Eigen::VectorXd& rhs) const
+{
+  const auto blocksFrom = [this](int column) {
+    const size_t first = 4 * static_cast<size_t>(factorStart[column]);
+    const void* bytes = singlePrecision ? static_cast<const void*>(singleValues.data() + first)
+                                        : static_cast<const void*>(doubleValues.data() + first);
+    return StoredBlocks<Scalar>{ static_cast<const unsigned char*>(bytes), factorStart[column] };
   };
   Eigen::VectorXd y = Eigen::VectorXd::Zero(2 * blockCount);
   for (size_t i = 0; i < slotOfUnknown.size(); ++i)
@@ -663,6 +777,7 @@ Eigen::VectorXd BlockCholesky::solve(const Eigen::VectorXd& rhs) const
   const int* const firstShared = firstSharedEntry.data();
   const double* const reciprocal = pivotReciprocals.data();
   const auto forwards = [=](int begin, int end, double* sharedUpdates) {
+    const StoredBlocks<Scalar> block = blocksFrom(begin);
     for (int j = begin; j < end; ++j)
     {
       const double below = block(columnStart[j]).coeff(1, 0);
@@ -683,6 +798,7 @@ Eigen::VectorXd BlockCholesky::solve(const Eigen::VectorXd& rhs) const
     }
   };
   const auto backwards = [=](int begin, int end) {
+    const StoredBlocks<Scalar> block = blocksFrom(begin);
     for (int j = end - 1; j >= begin; --j)
     {
       Eigen::Vector2d t(solution[2 * j], solution[2 * j + 1]);

@@ -5,7 +5,7 @@
 namespace strainmorph
 {
 ConjugateGradientResult solveConjugateGradient(const Eigen::SparseMatrix<double>& lower,
-  const SparseCholesky& M, const Eigen::VectorXd& b, const ConjugateGradientOptions& options,
+  SparseCholesky& M, const Eigen::VectorXd& b, const ConjugateGradientOptions& options,
   Eigen::VectorXd& x)
 {
   ConjugateGradientResult result;

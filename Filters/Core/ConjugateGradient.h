@@ -95,7 +95,7 @@ struct ConjugateGradientResult
 /// step (z alone underestimates the error where A is softer than M, as an older factorization
 /// can be). x (n) receives the last iterate, after the last step, whatever the outcome.
 ConjugateGradientResult solveConjugateGradient(const Eigen::SparseMatrix<double>& lower,
-  const SparseCholesky& M, const Eigen::VectorXd& b, const ConjugateGradientOptions& options,
+  SparseCholesky& M, const Eigen::VectorXd& b, const ConjugateGradientOptions& options,
   Eigen::VectorXd& x);
 } // namespace strainmorph
 

@@ -83,10 +83,12 @@ SparseCholesky::SparseCholesky()
 {
 }
 
-SparseCholesky::SparseCholesky(std::vector<int> slotOfUnknown, HelperThread* helper)
+SparseCholesky::SparseCholesky(
+  std::vector<int> slotOfUnknown, HelperThread* helper, FactorPrecision precision)
   : implementation(std::make_unique<Implementation>())
 {
-  implementation->block = std::make_unique<BlockCholesky>(std::move(slotOfUnknown), helper);
+  implementation->block =
+    std::make_unique<BlockCholesky>(std::move(slotOfUnknown), helper, precision);
 }
 
 SparseCholesky::~SparseCholesky() = default;
@@ -117,12 +119,23 @@ bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& lower)
 }
 
 Eigen::VectorXd SparseCholesky::solve(
-  const Eigen::SparseMatrix<double>& lower, const Eigen::VectorXd& rhs) const
+  const Eigen::SparseMatrix<double>& lower, const Eigen::VectorXd& rhs)
 {
-  Eigen::VectorXd x = solveApproximately(rhs);
+#ifdef STRAINMORPH_HAVE_CHOLMOD
+  if (implementation->supernodal)
+  {
+    return implementation->supernodal->solve(rhs);
+  }
+#endif
   if (!implementation->block)
   {
-    return x; // in double
+    return implementation->simplicial.solve(rhs);
+  }
+  BlockCholesky& block = *implementation->block;
+  Eigen::VectorXd x = block.solve(rhs);
+  if (!block.solvesInSinglePrecision())
+  {
+    return x;
   }
   // Iterative refinement: each correction takes the error down by a factor of about the
   // factor's relative error, which the corrections show (c = |d| over the previous |d|, the
@@ -132,8 +145,7 @@ Eigen::VectorXd SparseCholesky::solve(
   double previous = x.norm();
   for (int k = 0; k < maximumRefinements; ++k)
   {
-    const Eigen::VectorXd correction =
-      solveApproximately(rhs - lower.selfadjointView<Eigen::Lower>() * x);
+    const Eigen::VectorXd correction = block.solve(rhs - lower.selfadjointView<Eigen::Lower>() * x);
     x += correction;
     const double length = correction.norm();
     if (length * (length / previous) <= refinedAccuracy * x.norm())
@@ -155,7 +167,7 @@ Eigen::VectorXd SparseCholesky::solve(
   return x;
 }
 
-Eigen::VectorXd SparseCholesky::solveApproximately(const Eigen::VectorXd& rhs) const
+Eigen::VectorXd SparseCholesky::solveApproximately(const Eigen::VectorXd& rhs)
 {
 #ifdef STRAINMORPH_HAVE_CHOLMOD
   if (implementation->supernodal)
@@ -163,7 +175,7 @@ Eigen::VectorXd SparseCholesky::solveApproximately(const Eigen::VectorXd& rhs) c
     return implementation->supernodal->solve(rhs);
   }
 #endif
-  return implementation->block ? implementation->block->solve(rhs)
+  return implementation->block ? implementation->block->solveApproximately(rhs)
                                : implementation->simplicial.solve(rhs);
 }
 

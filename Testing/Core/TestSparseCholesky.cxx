@@ -219,24 +219,32 @@ TEST_CASE("the 2 x 2 block factorization solves random sparse systems paired at 
       std::shuffle(slots.begin(), slots.end(), random);
       REQUIRE(static_cast<int>(slots.size()) >= n);
       slots.resize(n);
-      SparseCholesky paired(slots);
-      REQUIRE(paired.factorize(lower));
       const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -2.0, 1.0);
       const Eigen::VectorXd expected = dense.llt().solve(b);
-      // The factor in single precision: its own solve to its rounding (these matrices are well
-      // conditioned, but not so well that single precision would pass the refined solve's
-      // bound), refined to the bound.
-      const Eigen::VectorXd single = paired.solveApproximately(b);
-      CHECK((single - expected).cwiseAbs().maxCoeff() <= 1e-5 * expected.cwiseAbs().maxCoeff());
-      CHECK((paired.solve(lower, b) - expected).cwiseAbs().maxCoeff() <=
-        1e-10 * expected.cwiseAbs().maxCoeff());
-      CHECK(paired.solveApproximately(b) == single); // a solve leaves the factor as it was
-      const Eigen::SparseMatrix<double> stiffer = 4.0 * lower;
-      REQUIRE(paired.factorize(stiffer));
-      CHECK((paired.solve(stiffer, b) - 0.25 * expected).cwiseAbs().maxCoeff() <=
-        1e-10 * expected.cwiseAbs().maxCoeff());
-      CHECK((paired.solveApproximately(b) - 0.25 * expected).cwiseAbs().maxCoeff() <=
-        1e-5 * expected.cwiseAbs().maxCoeff());
+      const double scale = expected.cwiseAbs().maxCoeff();
+      // A factor in double, exact until an approximate solve rounds it in place, and one in
+      // single precision; the approximate solves as close as single precision's rounding
+      // allows (these matrices are well conditioned, but not so well that it would pass the
+      // bound of the refined solve), the others refined to that bound.
+      for (const FactorPrecision precision : { FactorPrecision::Double, FactorPrecision::Single })
+      {
+        const bool single = precision == FactorPrecision::Single;
+        INFO("single precision " << single);
+        SparseCholesky factor(slots, nullptr, precision);
+        REQUIRE(factor.factorize(lower));
+        CHECK((factor.solve(lower, b) - expected).cwiseAbs().maxCoeff() <=
+          (single ? 1e-10 : 1e-12) * scale);
+        const Eigen::VectorXd own = factor.solveApproximately(b);
+        CHECK((own - expected).cwiseAbs().maxCoeff() <= 1e-5 * scale);
+        CHECK((factor.solve(lower, b) - expected).cwiseAbs().maxCoeff() <= 1e-10 * scale);
+        CHECK(factor.solveApproximately(b) == own); // a solve leaves the factor as it was
+        const Eigen::SparseMatrix<double> stiffer = 4.0 * lower;
+        REQUIRE(factor.factorize(stiffer));
+        CHECK((factor.solve(stiffer, b) - 0.25 * expected).cwiseAbs().maxCoeff() <=
+          (single ? 1e-10 : 1e-12) * scale);
+      }
+      SparseCholesky paired(slots);
+      REQUIRE(paired.factorize(lower));
       // Made indefinite by one negative diagonal entry: refused.
       Eigen::SparseMatrix<double> indefinite = lower;
       indefinite.coeffRef(n / 2, n / 2) = -1.0;
@@ -288,7 +296,7 @@ TEST_CASE("a solve with the single-precision block factor is refined to double p
     }
     Eigen::SparseMatrix<double> lower(n, n);
     lower.setFromTriplets(entries.begin(), entries.end());
-    SparseCholesky paired(consecutivePairs(n));
+    SparseCholesky paired(consecutivePairs(n), nullptr, FactorPrecision::Single);
     if (!paired.factorize(lower))
     {
       continue;
@@ -382,30 +390,38 @@ TEST_CASE("on two threads, the 2 x 2 block factorization solves as on one", "[ch
     HelperThread helper;
     for (const double shift : { 0.0, 1.5 })
     {
-      INFO("grid " << n << ", diagonal shifted by " << shift);
-      Eigen::SparseMatrix<double> shifted = lower;
-      for (int i = 0; i < 2 * vertices; ++i)
+      for (const FactorPrecision precision : { FactorPrecision::Single, FactorPrecision::Double })
       {
-        shifted.coeffRef(i, i) += shift;
+        const bool single = precision == FactorPrecision::Single;
+        INFO("grid " << n << ", diagonal shifted by " << shift << ", single precision " << single);
+        Eigen::SparseMatrix<double> shifted = lower;
+        for (int i = 0; i < 2 * vertices; ++i)
+        {
+          shifted.coeffRef(i, i) += shift;
+        }
+        BlockCholesky one(ordered, nullptr, precision), two(ordered, &helper, precision),
+          path(natural, &helper, precision);
+        REQUIRE(one.factorize(shifted, 1e-13));
+        REQUIRE(two.factorize(shifted, 1e-13));
+        REQUIRE(path.factorize(shifted, 1e-13));
+        CHECK(two.usesTwoThreads() == (vertices >= BlockCholesky::twoThreadBlocks));
+        CHECK_FALSE(path.usesTwoThreads());
+        CHECK(two.storesSinglePrecision() == single);
+        // The solution by Eigen's factorization, which each factor's solve is as close to as
+        // its rounding allows, as is the factor's on one thread to the others'.
+        const double bound = single ? 1e-6 : 1e-12;
+        const Eigen::VectorXd x = doubleSolution(shifted, b);
+        const Eigen::VectorXd onOne = one.solve(b);
+        CHECK((onOne - x).cwiseAbs().maxCoeff() <= bound * x.cwiseAbs().maxCoeff());
+        for (BlockCholesky* factor : { &two, &path })
+        {
+          CHECK(
+            (factor->solve(b) - onOne).cwiseAbs().maxCoeff() <= bound * x.cwiseAbs().maxCoeff());
+        }
+        // Refactorized on the same pattern after the split: still the same solutions.
+        REQUIRE(two.factorize(shifted, 1e-13));
+        CHECK((two.solve(b) - onOne).cwiseAbs().maxCoeff() <= bound * x.cwiseAbs().maxCoeff());
       }
-      BlockCholesky one(ordered), two(ordered, &helper), path(natural, &helper);
-      REQUIRE(one.factorize(shifted, 1e-13));
-      REQUIRE(two.factorize(shifted, 1e-13));
-      REQUIRE(path.factorize(shifted, 1e-13));
-      CHECK(two.usesTwoThreads() == (vertices >= BlockCholesky::twoThreadBlocks));
-      CHECK_FALSE(path.usesTwoThreads());
-      // The solution in double, against which each (single-precision) factor's solve is as
-      // close as its rounding allows, as is the factor's on one thread to the others'.
-      const Eigen::VectorXd x = doubleSolution(shifted, b);
-      const Eigen::VectorXd onOne = one.solve(b);
-      CHECK((onOne - x).cwiseAbs().maxCoeff() <= 1e-6 * x.cwiseAbs().maxCoeff());
-      for (BlockCholesky* factor : { &two, &path })
-      {
-        CHECK((factor->solve(b) - onOne).cwiseAbs().maxCoeff() <= 1e-6 * x.cwiseAbs().maxCoeff());
-      }
-      // Refactorized on the same pattern after the split: still the same solutions.
-      REQUIRE(two.factorize(shifted, 1e-13));
-      CHECK((two.solve(b) - onOne).cwiseAbs().maxCoeff() <= 1e-6 * x.cwiseAbs().maxCoeff());
     }
     // A negative pivot anywhere (in either thread's part or in the shared blocks) is refused.
     BlockCholesky two(ordered, &helper);
