@@ -3,10 +3,10 @@
 #include "HelperThread.h"
 
 #include <algorithm>
-#include <type_traits>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 #include <utility>
 
 namespace strainmorph

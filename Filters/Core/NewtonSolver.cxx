@@ -242,7 +242,9 @@ NewtonResult solveNewton(const StrainTarget& target, const NewtonOptions& option
       workspace.solvesSinceFactorization = 1;
       workspace.lastStepSolves = 1;
       step = -workspace.factorization->solve(pattern.matrix, gradient);
-      solveError = 0.0; // exact (refined): a conjugate gradient attempt given up before does not count
+      // Exact (refined, where the factor is in single precision): a conjugate gradient attempt
+      // given up before does not count.
+      solveError = 0.0;
     }
     refactorize = !options.reuseFactorization;
     ++result.iterations;

@@ -145,7 +145,8 @@ Eigen::VectorXd SparseCholesky::solve(
   double previous = x.norm();
   for (int k = 0; k < maximumRefinements; ++k)
   {
-    const Eigen::VectorXd correction = block.solve(rhs - lower.selfadjointView<Eigen::Lower>() * x);
+    const Eigen::VectorXd correction =
+      block.solve(rhs - lower.selfadjointView<Eigen::Lower>() * x);
     x += correction;
     const double length = correction.norm();
     if (length * (length / previous) <= refinedAccuracy * x.norm())
