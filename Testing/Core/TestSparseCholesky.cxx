@@ -166,9 +166,9 @@ TEST_CASE("unknowns renumbered in a fill-reducing order, and paired in 2 x 2 blo
     const Eigen::VectorXd renumberedX = ordered.solve(renumbered, renumberedB);
     for (int i = 0; i < n * n; ++i)
     {
-      CHECK(std::abs(renumberedX(order[i]) - x(i)) <= 1e-10 * x.cwiseAbs().maxCoeff());
+      CHECK(std::abs(renumberedX(order[i]) - x(i)) <= 1e-12 * x.cwiseAbs().maxCoeff());
     }
-    CHECK(relativeResidual(renumbered, renumberedX, renumberedB) < 1e-10);
+    CHECK(relativeResidual(renumbered, renumberedX, renumberedB) < 1e-12);
 
     // Pairs of unknowns far apart, the blocks in reverse order, a single unknown first: the
     // same solution (only the fill differs).
@@ -182,7 +182,7 @@ TEST_CASE("unknowns renumbered in a fill-reducing order, and paired in 2 x 2 blo
     SparseCholesky scatteredPairs(scattered);
     REQUIRE(scatteredPairs.factorize(lower));
     const Eigen::VectorXd scatteredX = scatteredPairs.solve(lower, b);
-    CHECK((scatteredX - x).cwiseAbs().maxCoeff() <= 1e-10 * x.cwiseAbs().maxCoeff());
+    CHECK((scatteredX - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
   }
 }
 
@@ -418,6 +418,12 @@ TEST_CASE("on two threads, the 2 x 2 block factorization solves as on one", "[ch
           CHECK(
             (factor->solve(b) - onOne).cwiseAbs().maxCoeff() <= bound * x.cwiseAbs().maxCoeff());
         }
+        CHECK(relativeResidual(shifted, onOne, b) < (single ? 1e-6 : 1e-12));
+        for (BlockCholesky* factor : { &one, &two, &path })
+        {
+          CHECK((factor->solveApproximately(b) - x).cwiseAbs().maxCoeff() <=
+            1e-5 * x.cwiseAbs().maxCoeff());
+        }
         // Refactorized on the same pattern after the split: still the same solutions.
         REQUIRE(two.factorize(shifted, 1e-13));
         CHECK((two.solve(b) - onOne).cwiseAbs().maxCoeff() <= bound * x.cwiseAbs().maxCoeff());
@@ -447,8 +453,7 @@ TEST_CASE("on two threads, the 2 x 2 block factorization solves as on one", "[ch
       CHECK_FALSE(two.factorize(indefinite, 1e-13));
     }
     REQUIRE(two.factorize(lower, 1e-13));
-    CHECK((two.solve(b) - doubleSolution(lower, b)).cwiseAbs().maxCoeff() <=
-      1e-6 * b.cwiseAbs().maxCoeff());
+    CHECK(relativeResidual(lower, two.solve(b), b) < (two.storesSinglePrecision() ? 1e-6 : 1e-12));
   }
 }
 
