@@ -54,6 +54,11 @@ constexpr int maximumCollapsePasses = 4;
 constexpr int maximumChords = 6;
 /// A chord is taken when it is shorter than this fraction of the boundary it cuts off.
 constexpr double bottleneckRatio = 0.35;
+/// Meshes over the point budget are made again with chords across bottlenecks of one shape
+/// only: shorter than this fraction of the boundary they cut off in that shape, and than that
+/// boundary in the other (a spiral's arm against a disc, which no chord of the disc matches).
+constexpr double oneSidedBottleneckRatio = 0.15;
+const std::string noOneSidedChord = "no bottleneck of one shape only";
 
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
 {
@@ -463,11 +468,15 @@ std::vector<double> outerArcLengths(const ShapeMesh& mesh, double& perimeter)
 
 /// Chooses a chord: an interior path between two outer-loop points, in both shapes, that is
 /// much shorter than the boundary it cuts off on either side (a bottleneck, where the paper
-/// dissects a concave shape). Returns false when no chord is shorter than maximumRatio times
-/// the boundary it separates in both shapes.
+/// dissects a concave shape): shorter than maximumRatio times the boundary it separates in both
+/// shapes, the shortest so by the larger ratio; else, when oneSidedRatio is positive, shorter
+/// than oneSidedRatio times it in one shape and than it in the other, the shortest so by the
+/// smaller ratio (oneSided tells which kind was chosen). Returns false when there is no such
+/// chord.
 bool chooseChord(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2],
-  const std::vector<std::vector<int>> neighbours[2], double maximumRatio, Points paths[2],
-  int& fromId, int& toId, std::vector<int> pathIds[2], HelperThread* helper)
+  const std::vector<std::vector<int>> neighbours[2], double maximumRatio, double oneSidedRatio,
+  Points paths[2], int& fromId, int& toId, std::vector<int> pathIds[2], bool& oneSided,
+  HelperThread* helper)
 {
   constexpr int candidateCount = 24;
   constexpr double minimumSeparation = 0.15; // of the perimeter, on both sides
@@ -475,7 +484,9 @@ bool chooseChord(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2]
   double perimeter[2];
   const std::vector<double> arc[2] = { outerArcLengths(*meshes[0], perimeter[0]),
     outerArcLengths(*meshes[1], perimeter[1]) };
-  double best = maximumRatio;
+  // Two-sided chords score their larger ratio, below maximumRatio; one-sided ones maximumRatio
+  // plus their smaller ratio, so that any two-sided chord comes first.
+  double best = maximumRatio + oneSidedRatio;
   bool found = false;
   std::vector<double> distance[2];
   std::vector<int> parent[2];
@@ -497,15 +508,19 @@ bool chooseChord(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2]
       {
         continue;
       }
-      double ratio = 0.0;
-      for (int s = 0; s < 2 && ratio < best; ++s)
+      double ratios[2];
+      for (int s = 0; s < 2; ++s)
       {
         const double along = std::abs(arc[s][b] - arc[s][a]);
         const double separated = std::min(along, perimeter[s] - along);
-        ratio = separated < minimumSeparation * perimeter[s]
+        ratios[s] = separated < minimumSeparation * perimeter[s]
           ? std::numeric_limits<double>::infinity()
-          : std::max(ratio, distance[s][b] / separated);
+          : distance[s][b] / separated;
       }
+      const double larger = std::max(ratios[0], ratios[1]);
+      const double ratio = larger < maximumRatio ? larger
+        : larger < 1.0 ? maximumRatio + std::min(ratios[0], ratios[1])
+                       : std::numeric_limits<double>::infinity();
       if (ratio < best)
       {
         best = ratio;
@@ -519,6 +534,7 @@ bool chooseChord(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2]
   }
   if (found)
   {
+    oneSided = best >= maximumRatio;
     tracePaths(meshes, bestParent, fromId, paths, pathIds);
   }
   return found;
@@ -2080,11 +2096,13 @@ InteriorLattices interiorLattices(const Shape (&shapes)[2], const IsomorphicMesh
 
 /// Meshes two normalized shapes, given by their corresponding boundaries and their interior
 /// lattice points made at spacingScale times the interior spacing (interiorLattices);
-/// patchDone(k, count) after each of the count patch pairs, false to abort.
+/// patchDone(k, count) after each of the count patch pairs, false to abort. With
+/// oneSidedChords, chords may cross bottlenecks of one shape only (chooseChord), and the
+/// meshing fails with noOneSidedChord when none does (it would mesh as without).
 Status meshCorresponding(const BoundaryCorrespondence& correspondence,
   const IsomorphicMeshOptions& options, double spacingScale, InteriorLattices lattice,
-  Eigen::Index pointBudget, IsomorphicMeshes& meshes, const std::function<bool(int, int)>& patchDone,
-  HelperThread* helper)
+  Eigen::Index pointBudget, bool oneSidedChords, IsomorphicMeshes& meshes,
+  const std::function<bool(int, int)>& patchDone, HelperThread* helper)
 {
   // Boundary vertices: the corresponding loops one after the other, the same ids in both.
   ShapeMesh initial[2];
@@ -2455,6 +2473,7 @@ Status meshCorresponding(const BoundaryCorrespondence& correspondence,
   }
   // Chords across bottlenecks of the outer boundary, so that concave shapes are dissected
   // into less concave patches.
+  bool anyOneSided = false;
   for (int chord = 0; chord < maximumChords; ++chord)
   {
     const ShapeMesh* pair[2] = { &initial[0], &initial[1] };
@@ -2462,12 +2481,19 @@ Status meshCorresponding(const BoundaryCorrespondence& correspondence,
     Points paths[2];
     std::vector<int> pathIds[2];
     Cut cut;
-    if (!chooseChord(
-          pair, block, neighbours, bottleneckRatio, paths, cut.outer, cut.hole, pathIds, helper))
+    bool oneSided = false;
+    if (!chooseChord(pair, block, neighbours, bottleneckRatio,
+          oneSidedChords ? oneSidedBottleneckRatio : 0.0, paths, cut.outer, cut.hole, pathIds,
+          oneSided, helper))
     {
       break;
     }
+    anyOneSided = anyOneSided || oneSided;
     addCut(cut, paths, pathIds);
+  }
+  if (oneSidedChords && !anyOneSided)
+  {
+    return Status::failure(noOneSidedChord);
   }
   const int cutCount = static_cast<int>(cutPoints[0].size());
   const int fixedCount = boundaryCount + cutCount;
@@ -2919,8 +2945,9 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   // loops are paired by arc length, and again with their corners matched (correspondBoundaries);
   // all of this at the aligned shift of the outer loops, and again at the least distorted one
   // when that is clearly less distorted (and no slit is needed). The best pair of meshes is
-  // kept: within the point budget first, then the less distorted (the attempts after the first
-  // report no further progress, only check for an abort).
+  // kept: within the point budget first, then the less distorted; over it, the fewer points
+  // (the attempts after the first report no further progress, only check for an abort). Over
+  // the budget, every candidate is meshed again with chords across bottlenecks of one shape.
   const bool automatic = options.targetEdgeLength == 0.0;
   // At the automatic density, coarsen the interior lattice until the meshes have at most twice
   // as many points as the two boundaries together (the paper's economy), keeping the smallest.
@@ -2960,6 +2987,7 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     BoundaryCorrespondence correspondence;
     Shape meshedShapes[2];
     bool retry = false; // reports no progress of its own
+    bool oneSidedChords = false; // meshCorresponding's
   };
   std::vector<Candidate> candidates;
   bool slitsPlaced = false;
@@ -3058,7 +3086,8 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       {
         previousLattice = lattice;
         const Status tried = meshCorresponding(candidate.correspondence, options, scale,
-          std::move(lattice), automatic ? budget : std::numeric_limits<Eigen::Index>::max(), attempt,
+          std::move(lattice), automatic ? budget : std::numeric_limits<Eigen::Index>::max(),
+          candidate.oneSidedChords, attempt,
           [&](int done, int count) { return patchDone(attemptIndex, done, count); }, innerHelper);
         if (!tried.ok && tried.message == meshingAborted)
         {
@@ -3098,53 +3127,89 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   // Each attempt of the first candidate has its share of the progress; the others only check
   // for an abort. Several candidates are meshed two at a time when there is a helper thread
   // (the helper only checks the abort flag: progress is reported from the calling thread);
-  // a single one uses the helper within each attempt instead.
+  // a single one uses the helper within each attempt instead. The fraction never goes back.
   std::atomic<bool> aborted{ false };
+  double reported = 0.0;
   const auto reportedPatchDone = [&](bool retry) {
     return [&, retry](int attemptIndex, int done, int count) {
-      const bool goOn = !progress ||
-        progress(retry ? 1.0 - 1.0 / attempts : (attemptIndex + static_cast<double>(done) / count) / attempts);
+      reported = std::max(reported,
+        retry ? 1.0 - 1.0 / attempts : (attemptIndex + static_cast<double>(done) / count) / attempts);
+      const bool goOn = !progress || progress(reported);
       aborted = aborted || !goOn;
       return goOn;
     };
   };
-  std::vector<Placed> placements(candidates.size());
-  if (helper && candidates.size() > 1)
-  {
-    std::atomic<size_t> next{ 1 }; // the calling thread takes the first candidate
-    const auto work = [&](bool reporting) {
-      for (size_t c = reporting ? 0 : next++; c < candidates.size() && !aborted; c = next++)
-      {
-        placements[c] = reporting
-          ? meshCandidate(candidates[c], nullptr, reportedPatchDone(candidates[c].retry))
-          : meshCandidate(candidates[c], nullptr, [&](int, int, int) { return !aborted; });
-      }
-    };
-    helper->runBoth([&]() { work(true); }, [&]() { work(false); });
-  }
-  else
-  {
-    for (size_t c = 0; c < candidates.size() && !aborted; ++c)
+  const auto meshAll = [&](const std::vector<Candidate>& all) {
+    std::vector<Placed> placements(all.size());
+    if (helper && all.size() > 1)
     {
-      placements[c] = meshCandidate(candidates[c], helper.get(), reportedPatchDone(candidates[c].retry));
+      std::atomic<size_t> next{ 1 }; // the calling thread takes the first candidate
+      const auto work = [&](bool reporting) {
+        for (size_t c = reporting ? 0 : next++; c < all.size() && !aborted; c = next++)
+        {
+          placements[c] = reporting
+            ? meshCandidate(all[c], nullptr, reportedPatchDone(all[c].retry))
+            : meshCandidate(all[c], nullptr, [&](int, int, int) { return !aborted; });
+        }
+      };
+      helper->runBoth([&]() { work(true); }, [&]() { work(false); });
     }
+    else
+    {
+      for (size_t c = 0; c < all.size() && !aborted; ++c)
+      {
+        placements[c] = meshCandidate(all[c], helper.get(), reportedPatchDone(all[c].retry));
+      }
+    }
+    return placements;
+  };
+  Status status = Status::failure("no meshing attempt was made");
+  bool found = false;
+  // Over the budget, fewer points are closer to it, unless their smallest angle is clearly
+  // smaller.
+  const auto closerToBudget = [&](const IsomorphicMeshes& a, const IsomorphicMeshes& b) {
+    return a.source.rows() < b.source.rows() && clearAngleGain * smallerAngle(a) >= smallerAngle(b);
+  };
+  size_t bestPlacement = 0; // of the placements last given to keepBest
+  const auto keepBest = [&](std::vector<Placed>& placements) {
+    for (size_t c = 0; c < placements.size(); ++c)
+    {
+      Placed& placed = placements[c];
+      if (placed.found &&
+        (!found || (withinBudget(placed.meshes) && !withinBudget(meshes)) ||
+          (withinBudget(placed.meshes) && betterMeshes(placed.meshes, meshes)) ||
+          (!withinBudget(meshes) && closerToBudget(placed.meshes, meshes))))
+      {
+        meshes = std::move(placed.meshes);
+        found = true;
+        bestPlacement = c;
+      }
+      if (!found && placed.status.message != noOneSidedChord)
+      {
+        status = placed.status;
+      }
+    }
+    if (found)
+    {
+      status = Status::success();
+    }
+  };
+  std::vector<Placed> placements = meshAll(candidates);
+  keepBest(placements);
+  if (found && !withinBudget(meshes) && !aborted)
+  {
+    // Over the budget: a bottleneck of one shape that no chord of the other matches (a spiral's
+    // arm against a disc) may have left a patch pair whose maps crowd. The best candidate again,
+    // with chords across such bottlenecks (not meshed again where there is none).
+    std::vector<Candidate> again(1, candidates[bestPlacement]);
+    again[0].oneSidedChords = true;
+    again[0].retry = true;
+    placements = meshAll(again);
+    keepBest(placements);
   }
   if (aborted)
   {
     return Status::failure(meshingAborted);
-  }
-  Status status = Status::failure("no meshing attempt was made");
-  bool found = false;
-  for (Placed& placed : placements)
-  {
-    if (placed.found &&
-      (!found || (withinBudget(placed.meshes) && !withinBudget(meshes)) ||
-        (withinBudget(placed.meshes) == withinBudget(meshes) && betterMeshes(placed.meshes, meshes))))
-    {
-      meshes = std::move(placed.meshes);
-      found = true;
-    }
-    status = found ? Status::success() : placed.status;
   }
   if (!found && !automatic && status.message != meshingAborted)
   {

@@ -1030,6 +1030,30 @@ TEST_CASE("optimization raises the smallest angle of star-shaped and comb-shaped
   CHECK(3 * reached >= pairs);
 }
 
+TEST_CASE("a spiral against a disc is cut across its arm to stay within the point budget",
+  "[isomorphic][slow]")
+{
+  // Two turns of a spiral arm, 240 points, against a disc of 60: across the arm the spiral's
+  // sides are close, in the disc the points they correspond to are not. Chords across
+  // bottlenecks of both shapes leave the spiral whole, its map onto the disc crowds, and its
+  // meshes took 1.5 times the point budget; cut across the arm where it is a bottleneck of the
+  // spiral alone, they are within it.
+  constexpr double pi = 3.14159265358979323846;
+  constexpr int perSide = 120;
+  Points spiral(2 * perSide, 2);
+  for (int k = 0; k < perSide; ++k)
+  {
+    const double outer = 4.0 * pi * k / (perSide - 1), inner = 4.0 * pi * (perSide - 1 - k) / (perSide - 1);
+    const double outerRadius = 1.0 + 0.3 * outer, innerRadius = 0.8 * (1.0 + 0.3 * inner) + 0.15;
+    spiral.row(k) << outerRadius * std::cos(outer), outerRadius * std::sin(outer);
+    spiral.row(perSide + k) << innerRadius * std::cos(inner), innerRadius * std::sin(inner);
+  }
+  const Shape source = shapeOf(spiral), target = shapeOf(circle(60, 5.0));
+  const IsomorphicMeshes meshes = mesh(source, target);
+  checkMeshes(source, target, meshes);
+  CHECK(std::set<int>(meshes.patchIds.begin(), meshes.patchIds.end()).size() > 1);
+}
+
 TEST_CASE("a requested density has no point budget", "[isomorphic]")
 {
   // The budget is the automatic density's aim; finer meshes asked for exceed it by design.
