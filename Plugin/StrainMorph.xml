@@ -28,12 +28,12 @@
         <DataTypeDomain name="input_type">
           <DataType value="vtkPolyData"/>
         </DataTypeDomain>
-        <Documentation>The target shape, with the same number of holes as the source.</Documentation>
+        <Documentation>The target shape: polydata like the source; a hole of one shape only opens from a zero-width slit in the other.</Documentation>
       </InputProperty>
       <DoubleVectorProperty name="TargetEdgeLength" command="SetTargetEdgeLength"
         number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>Spacing of the interior points; 0 chooses it from the boundary (at most twice as many mesh points as boundary points). Finer spacings than direct meshing manages are reached by splitting every triangle into four.</Documentation>
+        <Documentation>Spacing of the interior points; 0 chooses it from the boundary (at most twice as many mesh points as boundary points). Boundary edges longer than a requested spacing are split in both shapes alike; finer spacings than direct meshing manages are reached by splitting every triangle into four.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MergeThreshold" command="SetMergeThreshold"
         number_of_elements="1" default_values="0.5">

@@ -969,6 +969,63 @@ double interiorSpacing(const Shape& shape, double requested)
   return std::max(boundarySpacing, std::sqrt(std::abs(area) / (0.866 * static_cast<double>(count))));
 }
 
+/// Splits each boundary edge of the loop pairs longer than length in either shape into equal
+/// pieces no longer than that, in both shapes alike (and on a slit's open and closed loop with
+/// its pair): at a requested density finer than the input points, triangles along a long
+/// boundary edge would otherwise be slivers. The points added lie on the edges, so both
+/// boundaries keep their shapes; they are no input points and no anchors.
+void splitLongBoundaryEdges(BoundaryCorrespondence& correspondence, double length)
+{
+  for (size_t l = 0; l < correspondence.loops.size(); ++l)
+  {
+    LoopPair& pair = correspondence.loops[l];
+    const Eigen::Index n = pair.source.rows();
+    if (n < 2)
+    {
+      continue; // an inner anchor
+    }
+    SlitLoop* slit = nullptr;
+    for (SlitPairing& pairing : correspondence.slits)
+    {
+      slit = pairing.loop == l ? &pairing.slit : slit;
+    }
+    std::vector<Points*> loops = { &pair.source, &pair.target };
+    if (slit)
+    {
+      loops.push_back(&slit->open);
+      loops.push_back(&slit->closed);
+    }
+    std::vector<Points> split(loops.size(), Points(0, 2));
+    LoopPair result;
+    for (Eigen::Index i = 0; i < n; ++i)
+    {
+      const Eigen::Index j = (i + 1) % n;
+      const double longest = std::max((pair.source.row(j) - pair.source.row(i)).norm(),
+        (pair.target.row(j) - pair.target.row(i)).norm());
+      const int pieces = std::max(1, static_cast<int>(std::ceil(longest / length)));
+      for (int k = 0; k < pieces; ++k)
+      {
+        const double f = static_cast<double>(k) / pieces;
+        for (size_t m = 0; m < loops.size(); ++m)
+        {
+          split[m].conservativeResize(split[m].rows() + 1, 2);
+          split[m].bottomRows<1>() = (1.0 - f) * loops[m]->row(i) + f * loops[m]->row(j);
+        }
+        result.anchors.push_back(k == 0 ? pair.anchors[i] : -1);
+        result.sourceInput.push_back(k == 0 && pair.sourceInput[i]);
+        result.targetInput.push_back(k == 0 && pair.targetInput[i]);
+      }
+    }
+    for (size_t m = 0; m < loops.size(); ++m)
+    {
+      *loops[m] = std::move(split[m]);
+    }
+    pair.anchors = std::move(result.anchors);
+    pair.sourceInput = std::move(result.sourceInput);
+    pair.targetInput = std::move(result.targetInput);
+  }
+}
+
 /// A point of the merged triangulation in the n-gon, with its position in each shape.
 struct NgonPoint
 {
@@ -3018,6 +3075,10 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       if (withCorners && correspondence.cornerAnchors == 0)
       {
         break; // no corner matched: the same correspondence again
+      }
+      if (!automatic)
+      {
+        splitLongBoundaryEdges(correspondence, options.targetEdgeLength);
       }
       slitsPlaced = !correspondence.slits.empty();
       // The same correspondence again (the roomiest place is the nearest roomy one, or the

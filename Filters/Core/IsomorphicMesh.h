@@ -31,7 +31,8 @@ struct IsomorphicMeshOptions
 {
   /// Spacing of the interior points in each shape; 0 picks it so that each shape gets about as
   /// many interior points as it has boundary points, and never finer than its boundary spacing.
-  /// When the shapes cannot be meshed directly at a requested spacing, they are meshed at the
+  /// At a requested spacing, boundary edges longer than it are split into equal pieces in both
+  /// shapes alike (the boundaries keep their shapes). When the shapes cannot be meshed directly at a requested spacing, they are meshed at the
   /// automatic one and every triangle is split into four (edge midpoints, both meshes alike)
   /// until the edges are within a factor sqrt(2) of it (at most 6 times).
   double targetEdgeLength = 0.0;

@@ -1054,6 +1054,27 @@ TEST_CASE("a spiral against a disc is cut across its arm to stay within the poin
   CHECK(std::set<int>(meshes.patchIds.begin(), meshes.patchIds.end()).size() > 1);
 }
 
+TEST_CASE("a requested density finer than the input points splits long boundary edges", "[isomorphic]")
+{
+  // A square given by its 4 corners against a triangle given by its 3, at edges of a twentieth
+  // and a fortieth of the square's side: interior points that fine beside the unsplit sides made
+  // slivers along them (12.7 and 5.3 degrees). Split in both shapes alike, the sides keep their
+  // triangles well shaped.
+  Points triangle(3, 2);
+  triangle << 0.0, 0.0, 2.0, 0.0, 1.0, 1.6;
+  const Shape source = shapeOf(circle(4, std::sqrt(2.0))), target = shapeOf(triangle);
+  for (const double length : { 0.1, 0.05 })
+  {
+    INFO("target edge length " << length);
+    IsomorphicMeshOptions fine;
+    fine.targetEdgeLength = length;
+    IsomorphicMeshes meshes;
+    REQUIRE(buildIsomorphicMeshes(source, target, fine, meshes).ok);
+    checkMeshes(source, target, meshes, false);
+    CHECK(std::min(meshes.sourceMinimumAngle, meshes.targetMinimumAngle) >= 15.0);
+  }
+}
+
 TEST_CASE("a requested density has no point budget", "[isomorphic]")
 {
   // The budget is the automatic density's aim; finer meshes asked for exceed it by design.
