@@ -55,8 +55,9 @@ public:
   ///@{
   /// Spacing of the interior points; 0 (default) chooses it from the boundary so that the
   /// meshes have at most twice as many points as the two boundaries together. At a requested
-  /// spacing, longer boundary edges are split (both shapes alike); a spacing finer than direct
-  /// meshing manages is reached by splitting every triangle into four.
+  /// spacing, longer boundary edges are split (both shapes alike); the automatic meshes with
+  /// every triangle split into four until as fine are taken instead when direct meshing fails
+  /// or makes clearly sharper triangles.
   vtkSetMacro(TargetEdgeLength, double);
   vtkGetMacro(TargetEdgeLength, double);
   ///@}

@@ -33,7 +33,7 @@
       <DoubleVectorProperty name="TargetEdgeLength" command="SetTargetEdgeLength"
         number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>Spacing of the interior points; 0 chooses it from the boundary (at most twice as many mesh points as boundary points). Boundary edges longer than a requested spacing are split in both shapes alike; finer spacings than direct meshing manages are reached by splitting every triangle into four.</Documentation>
+        <Documentation>Spacing of the interior points; 0 chooses it from the boundary (at most twice as many mesh points as boundary points). Boundary edges longer than a requested spacing are split in both shapes alike; the automatic meshes with every triangle split into four until as fine are taken instead when direct meshing fails or makes clearly sharper triangles.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MergeThreshold" command="SetMergeThreshold"
         number_of_elements="1" default_values="0.5">

@@ -3272,33 +3272,47 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   {
     return Status::failure(meshingAborted);
   }
-  if (!found && !automatic && status.message != meshingAborted)
+  if (!automatic)
   {
-    // Finer than the meshing manages directly: the automatic density, then every triangle split
-    // into four until the edges are as short as requested (valid by construction).
+    // The automatic density's meshes with every triangle split into four until the edges are
+    // as short as requested (valid by construction, each triangle keeping its shape): the
+    // meshes when the meshing does not manage the spacing directly, and in place of the direct
+    // ones when their smallest angle is clearly larger (direct meshes that fine lose angle:
+    // the optimization moves each vertex a little per pass, and the map between the shapes
+    // bends within fewer triangles at the coarser spacing).
     IsomorphicMeshOptions coarse = options;
     coarse.targetEdgeLength = 0.0;
-    const double tried = 1.0 / attempts; // the share of the one direct attempt made
+    const double direct = reported; // the direct meshing's share of the progress
     const ProgressCallback rest = [&](double fraction) {
-      return !progress || progress(tried + (1.0 - tried) * fraction);
+      return !progress || progress(direct + (1.0 - direct) * fraction);
     };
-    status = buildIsomorphicMeshes(sourceShape, targetShape, coarse, meshes, rest);
-    if (status.ok)
+    IsomorphicMeshes subdivided;
+    const Status subdividedStatus = buildIsomorphicMeshes(sourceShape, targetShape, coarse, subdivided, rest);
+    if (subdividedStatus.ok)
     {
-      const double spacing = std::max(meanEdgeLength(meshes.source, meshes.triangles),
-        meanEdgeLength(meshes.target, meshes.triangles));
+      const double spacing = std::max(meanEdgeLength(subdivided.source, subdivided.triangles),
+        meanEdgeLength(subdivided.target, subdivided.triangles));
       constexpr int maximumSubdivisions = 6;
       for (int level = 0; level < maximumSubdivisions &&
            spacing / std::pow(2.0, level) > options.targetEdgeLength * std::sqrt(2.0);
            ++level)
       {
-        subdivide(meshes);
+        subdivide(subdivided);
       }
-      meshes.sourceMinimumAngle = minimumAngle(meshes.source, meshes.triangles);
-      meshes.targetMinimumAngle = minimumAngle(meshes.target, meshes.triangles);
-      meshes.pointBudget = 0;
+      subdivided.sourceMinimumAngle = minimumAngle(subdivided.source, subdivided.triangles);
+      subdivided.targetMinimumAngle = minimumAngle(subdivided.target, subdivided.triangles);
+      if (!found || smallerAngle(subdivided) > clearAngleGain * smallerAngle(meshes))
+      {
+        meshes = std::move(subdivided);
+        found = true;
+      }
     }
-    return status;
+    else if (subdividedStatus.message == meshingAborted)
+    {
+      return subdividedStatus;
+    }
+    meshes.pointBudget = 0;
+    return found ? Status::success() : subdividedStatus;
   }
   meshes.pointBudget = automatic ? budget : 0;
   if (progress && !progress(1.0))

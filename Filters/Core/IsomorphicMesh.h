@@ -32,9 +32,11 @@ struct IsomorphicMeshOptions
   /// Spacing of the interior points in each shape; 0 picks it so that each shape gets about as
   /// many interior points as it has boundary points, and never finer than its boundary spacing.
   /// At a requested spacing, boundary edges longer than it are split into equal pieces in both
-  /// shapes alike (the boundaries keep their shapes). When the shapes cannot be meshed directly at a requested spacing, they are meshed at the
-  /// automatic one and every triangle is split into four (edge midpoints, both meshes alike)
-  /// until the edges are within a factor sqrt(2) of it (at most 6 times).
+  /// shapes alike (the boundaries keep their shapes). The shapes are also meshed at the
+  /// automatic spacing with every triangle split into four (edge midpoints, both meshes alike)
+  /// until the edges are within a factor sqrt(2) of the requested one (at most 6 times), which
+  /// keeps each triangle's shape: those meshes are taken when the direct ones fail or their
+  /// smallest angle is clearly (1.25 times) smaller.
   double targetEdgeLength = 0.0;
   /// Interior points of the two shapes closer in the n-gon than this fraction of the local
   /// point spacing are merged into one.

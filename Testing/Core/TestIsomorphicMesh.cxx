@@ -132,6 +132,20 @@ std::vector<std::pair<std::string, Shape>> sampleShapes()
   }
   return shapes;
 }
+/// The mean length of the triangles' edges at positions V (an edge counted once per triangle).
+double meanEdgeLength(const Points& V, const Triangles& T)
+{
+  double sum = 0.0;
+  for (Eigen::Index t = 0; t < T.rows(); ++t)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      sum += (V.row(T(t, k)) - V.row(T(t, (k + 1) % 3))).norm();
+    }
+  }
+  return sum / static_cast<double>(3 * T.rows());
+}
+
 /// A counter-clockwise length x width rectangle from the origin, its sides cut into pieces of
 /// about spacing.
 Points rectangle(double length, double width, double spacing)
@@ -1072,6 +1086,29 @@ TEST_CASE("a requested density finer than the input points splits long boundary 
     REQUIRE(buildIsomorphicMeshes(source, target, fine, meshes).ok);
     checkMeshes(source, target, meshes, false);
     CHECK(std::min(meshes.sourceMinimumAngle, meshes.targetMinimumAngle) >= 15.0);
+  }
+}
+
+TEST_CASE("a finer requested density keeps the automatic density's angles", "[isomorphic][slow]")
+{
+  // Split into four, a triangle keeps its shape: the automatic meshes subdivided are as sharp as
+  // they were, and direct meshes at the spacing are kept only when not clearly sharper (the
+  // meshing's factor 1.25). Direct meshes of stars and combs at 0.3 times the automatic
+  // spacing had lost up to four fifths of their smallest angle (12.7 -> 2.4 degrees).
+  const auto shapes = sampleShapes();
+  for (size_t i = 2; i < shapes.size(); ++i)
+  {
+    const size_t j = 2 + (i - 1) % (shapes.size() - 2); // the next star or comb
+    INFO(shapes[i].first << " -> " << shapes[j].first);
+    IsomorphicMeshes automatic, fine;
+    REQUIRE(buildIsomorphicMeshes(shapes[i].second, shapes[j].second, {}, automatic).ok);
+    IsomorphicMeshOptions options;
+    options.targetEdgeLength = 0.3 * meanEdgeLength(automatic.source, automatic.triangles);
+    REQUIRE(buildIsomorphicMeshes(shapes[i].second, shapes[j].second, options, fine).ok);
+    checkMeshes(shapes[i].second, shapes[j].second, fine, false);
+    CHECK(fine.source.rows() > 5 * automatic.source.rows());
+    CHECK(1.25 * std::min(fine.sourceMinimumAngle, fine.targetMinimumAngle) >=
+      std::min(automatic.sourceMinimumAngle, automatic.targetMinimumAngle));
   }
 }
 
