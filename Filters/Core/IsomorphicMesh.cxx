@@ -3004,7 +3004,7 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   // when that is clearly less distorted (and no slit is needed). The best pair of meshes is
   // kept: within the point budget first, then the less distorted; over it, the fewer points
   // (the attempts after the first report no further progress, only check for an abort). Over
-  // the budget, every candidate is meshed again with chords across bottlenecks of one shape.
+  // the budget, the best candidate is meshed again with chords across bottlenecks of one shape.
   const bool automatic = options.targetEdgeLength == 0.0;
   // At the automatic density, coarsen the interior lattice until the meshes have at most twice
   // as many points as the two boundaries together (the paper's economy), keeping the smallest.
@@ -3277,9 +3277,8 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     // The automatic density's meshes with every triangle split into four until the edges are
     // as short as requested (valid by construction, each triangle keeping its shape): the
     // meshes when the meshing does not manage the spacing directly, and in place of the direct
-    // ones when their smallest angle is clearly larger (direct meshes that fine lose angle:
-    // the optimization moves each vertex a little per pass, and the map between the shapes
-    // bends within fewer triangles at the coarser spacing).
+    // ones when their smallest angle is clearly larger (direct meshes of stars and combs at 0.3
+    // times the automatic spacing lost up to four fifths of it).
     IsomorphicMeshOptions coarse = options;
     coarse.targetEdgeLength = 0.0;
     const double direct = reported; // the direct meshing's share of the progress
