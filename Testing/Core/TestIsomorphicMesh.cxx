@@ -1066,6 +1066,14 @@ TEST_CASE("a spiral against a disc is cut across its arm to stay within the poin
   const IsomorphicMeshes meshes = mesh(source, target);
   checkMeshes(source, target, meshes);
   CHECK(std::set<int>(meshes.patchIds.begin(), meshes.patchIds.end()).size() > 1);
+  // The second meshing is the same on one thread as on two.
+  IsomorphicMeshOptions oneThread;
+  oneThread.threads = 1;
+  IsomorphicMeshes alone;
+  REQUIRE(buildIsomorphicMeshes(source, target, oneThread, alone).ok);
+  CHECK(alone.source == meshes.source);
+  CHECK(alone.target == meshes.target);
+  CHECK(alone.triangles == meshes.triangles);
 }
 
 TEST_CASE("a requested density finer than the input points splits long boundary edges", "[isomorphic]")
