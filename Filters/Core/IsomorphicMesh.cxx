@@ -46,6 +46,8 @@ constexpr double clearAngleGain = 1.25;
 constexpr double clearShiftGain = 1.0;
 /// Newton steps of the map relaxation (MapRelaxation.h) before the optimization.
 constexpr int mapRelaxationSteps = 6;
+/// Passes of flips and vertex moves of the optimization.
+constexpr int optimizationPasses = 4;
 /// Rounds of splitting triangles sharper than that.
 constexpr int maximumAngleRounds = 6;
 /// Collapse passes over the points of overlaid patch pairs (later passes remove few).
@@ -1418,6 +1420,29 @@ int raiseSmallestAngles(Points& V, const Points& other, double minimumArea,
   return moved;
 }
 
+/// passes passes over both meshes of flips (of edges not in fixed) and vertex moves
+/// (relaxDistortion, raiseSmallestAngles; pinned vertices stay, a mesh's slidable boundary
+/// points slide), each mesh's minimum area its degeneracy threshold; with finish, a last flip
+/// pass.
+void optimizeMeshPair(MeshPair& mesh, const std::set<EdgeKey>& fixed, const std::vector<char>& pinned,
+  const std::vector<char> (&slidable)[2], int passes, bool finish)
+{
+  for (int pass = 0; pass < passes; ++pass)
+  {
+    flipPass(mesh, fixed, true);
+    relaxDistortion(mesh.source, mesh.target, mesh.sourceArea, mesh.triangles, pinned, slidable[0], 4);
+    relaxDistortion(mesh.target, mesh.source, mesh.targetArea, mesh.triangles, pinned, slidable[1], 4);
+    raiseSmallestAngles(
+      mesh.source, mesh.target, mesh.sourceArea, mesh.triangles, pinned, targetMinimumAngleSine);
+    raiseSmallestAngles(
+      mesh.target, mesh.source, mesh.targetArea, mesh.triangles, pinned, targetMinimumAngleSine);
+  }
+  if (finish)
+  {
+    flipPass(mesh, fixed, true);
+  }
+}
+
 /// Splits, in both meshes alike, the longest edge of each triangle whose smallest angle (in the
 /// mesh where it is smaller) has a sine below smallest, in that mesh, at its midpoint: sharpest
 /// triangles first, an edge's two triangles at most once per pass. A split border edge stays a
@@ -2762,23 +2787,9 @@ Status meshCorresponding(const BoundaryCorrespondence& correspondence,
         }
       }
     }
-    constexpr int optimizationPasses = 4;
     // passes passes of flips and vertex moves; with finish, a last flip pass.
     const auto optimizePasses = [&](MeshPair& mesh, int passes, bool finish) {
-      for (int pass = 0; pass < passes; ++pass)
-      {
-        flipPass(mesh, patchBorders, true);
-        relaxDistortion(mesh.source, mesh.target, areaScale[0], mesh.triangles, pinned, slidable[0], 4);
-        relaxDistortion(mesh.target, mesh.source, areaScale[1], mesh.triangles, pinned, slidable[1], 4);
-        raiseSmallestAngles(
-          mesh.source, mesh.target, areaScale[0], mesh.triangles, pinned, targetMinimumAngleSine);
-        raiseSmallestAngles(
-          mesh.target, mesh.source, areaScale[1], mesh.triangles, pinned, targetMinimumAngleSine);
-      }
-      if (finish)
-      {
-        flipPass(mesh, patchBorders, true);
-      }
+      optimizeMeshPair(mesh, patchBorders, pinned, slidable, passes, finish);
     };
     const auto optimizeTogether = [&]() { optimizePasses(result, optimizationPasses, true); };
     const auto smallestAngle = [](const MeshPair& mesh) {
@@ -2966,6 +2977,54 @@ void subdivide(IsomorphicMeshes& meshes)
   meshes.triangles = std::move(refined);
   meshes.patchIds = std::move(patchIds);
   meshes.anchorIds.resize(static_cast<size_t>(meshes.source.rows()), -1);
+}
+
+/// The optimization's passes (optimizeMeshPair) over finished meshes: boundary vertices and
+/// anchors pinned, the edges between patches and along the boundary not flipped. Subdivided
+/// meshes keep their coarse parents' shapes; these passes shape the children in each mesh.
+void optimizeFinished(IsomorphicMeshes& meshes)
+{
+  MeshPair pair;
+  pair.source = meshes.source;
+  pair.target = meshes.target;
+  pair.sourceArea = 1e-12 * std::pow(boundingBoxDiagonal(pair.source), 2);
+  pair.targetArea = 1e-12 * std::pow(boundingBoxDiagonal(pair.target), 2);
+  std::map<EdgeKey, std::vector<int>> edgeTriangles;
+  for (Eigen::Index t = 0; t < meshes.triangles.rows(); ++t)
+  {
+    pair.triangles.push_back(meshes.triangles.row(t).transpose());
+    for (int k = 0; k < 3; ++k)
+    {
+      edgeTriangles[edgeKey(meshes.triangles(t, k), meshes.triangles(t, (k + 1) % 3))].push_back(
+        static_cast<int>(t));
+    }
+  }
+  std::vector<char> pinned(static_cast<size_t>(pair.source.rows()), 0);
+  std::set<EdgeKey> borders;
+  for (const auto& [edge, triangles] : edgeTriangles)
+  {
+    if (triangles.size() == 1)
+    {
+      pinned[static_cast<size_t>(edge.first)] = pinned[static_cast<size_t>(edge.second)] = 1;
+    }
+    else if (meshes.patchIds[static_cast<size_t>(triangles[0])] !=
+      meshes.patchIds[static_cast<size_t>(triangles[1])])
+    {
+      borders.insert(edge);
+    }
+  }
+  for (size_t v = 0; v < meshes.anchorIds.size(); ++v)
+  {
+    pinned[v] = pinned[v] || meshes.anchorIds[v] >= 0;
+  }
+  const std::vector<char> noneSlide[2];
+  optimizeMeshPair(pair, borders, pinned, noneSlide, optimizationPasses, true);
+  meshes.source = pair.source;
+  meshes.target = pair.target;
+  for (size_t t = 0; t < pair.triangles.size(); ++t)
+  {
+    meshes.triangles.row(static_cast<Eigen::Index>(t)) = pair.triangles[t].transpose();
+  }
 }
 
 } // namespace
@@ -3275,8 +3334,9 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   if (!automatic)
   {
     // The automatic density's meshes with every triangle split into four until the edges are
-    // as short as requested (valid by construction, each triangle keeping its shape): the
-    // meshes when the meshing does not manage the spacing directly, and in place of the direct
+    // as short as requested (valid by construction, each triangle keeping its shape), then
+    // optimized again: the meshes when the meshing does not manage the spacing directly, and
+    // in place of the direct
     // ones when their smallest angle is clearly larger (direct meshes of stars and combs at 0.3
     // times the automatic spacing lost up to four fifths of it).
     IsomorphicMeshOptions coarse = options;
@@ -3292,11 +3352,16 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       const double spacing = std::max(meanEdgeLength(subdivided.source, subdivided.triangles),
         meanEdgeLength(subdivided.target, subdivided.triangles));
       constexpr int maximumSubdivisions = 6;
-      for (int level = 0; level < maximumSubdivisions &&
+      int level = 0;
+      for (; level < maximumSubdivisions &&
            spacing / std::pow(2.0, level) > options.targetEdgeLength * std::sqrt(2.0);
            ++level)
       {
         subdivide(subdivided);
+      }
+      if (options.optimize && level > 0)
+      {
+        optimizeFinished(subdivided);
       }
       subdivided.sourceMinimumAngle = minimumAngle(subdivided.source, subdivided.triangles);
       subdivided.targetMinimumAngle = minimumAngle(subdivided.target, subdivided.triangles);

@@ -35,8 +35,8 @@ struct IsomorphicMeshOptions
   /// shapes alike (the boundaries keep their shapes). The shapes are also meshed at the
   /// automatic spacing with every triangle split into four (edge midpoints, both meshes alike)
   /// until the edges are within a factor sqrt(2) of the requested one (at most 6 times), which
-  /// keeps each triangle's shape: those meshes are taken when the direct ones fail or their
-  /// smallest angle is clearly (1.25 times) smaller.
+  /// keeps each triangle's shape, then optimized again (with optimize): those meshes are taken
+  /// when the direct ones fail or their smallest angle is clearly (1.25 times) smaller.
   double targetEdgeLength = 0.0;
   /// Interior points of the two shapes closer in the n-gon than this fraction of the local
   /// point spacing are merged into one.
