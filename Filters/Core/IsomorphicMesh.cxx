@@ -3336,9 +3336,8 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     // The automatic density's meshes with every triangle split into four until the edges are
     // as short as requested (valid by construction, each triangle keeping its shape), then
     // optimized again: the meshes when the meshing does not manage the spacing directly, and
-    // in place of the direct
-    // ones when their smallest angle is clearly larger (direct meshes of stars and combs at 0.3
-    // times the automatic spacing lost up to four fifths of it).
+    // in place of the direct ones when their smallest angle is clearly larger (direct meshes of
+    // stars and combs at 0.3 times the automatic spacing lost up to four fifths of it).
     IsomorphicMeshOptions coarse = options;
     coarse.targetEdgeLength = 0.0;
     const double direct = reported; // the direct meshing's share of the progress
