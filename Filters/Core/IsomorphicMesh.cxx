@@ -998,7 +998,8 @@ void splitLongBoundaryEdges(BoundaryCorrespondence& correspondence, double lengt
       loops.push_back(&slit->closed);
     }
     std::vector<Points> split(loops.size(), Points(0, 2));
-    LoopPair result;
+    std::vector<int> anchors;
+    std::vector<bool> sourceInput, targetInput;
     for (Eigen::Index i = 0; i < n; ++i)
     {
       const Eigen::Index j = (i + 1) % n;
@@ -1013,18 +1014,18 @@ void splitLongBoundaryEdges(BoundaryCorrespondence& correspondence, double lengt
           split[m].conservativeResize(split[m].rows() + 1, 2);
           split[m].bottomRows<1>() = (1.0 - f) * loops[m]->row(i) + f * loops[m]->row(j);
         }
-        result.anchors.push_back(k == 0 ? pair.anchors[i] : -1);
-        result.sourceInput.push_back(k == 0 && pair.sourceInput[i]);
-        result.targetInput.push_back(k == 0 && pair.targetInput[i]);
+        anchors.push_back(k == 0 ? pair.anchors[i] : -1);
+        sourceInput.push_back(k == 0 && pair.sourceInput[i]);
+        targetInput.push_back(k == 0 && pair.targetInput[i]);
       }
     }
     for (size_t m = 0; m < loops.size(); ++m)
     {
       *loops[m] = std::move(split[m]);
     }
-    pair.anchors = std::move(result.anchors);
-    pair.sourceInput = std::move(result.sourceInput);
-    pair.targetInput = std::move(result.targetInput);
+    pair.anchors = std::move(anchors);
+    pair.sourceInput = std::move(sourceInput);
+    pair.targetInput = std::move(targetInput);
   }
 }
 
@@ -2989,30 +2990,24 @@ void optimizeFinished(IsomorphicMeshes& meshes)
   pair.target = meshes.target;
   pair.sourceArea = 1e-12 * std::pow(boundingBoxDiagonal(pair.source), 2);
   pair.targetArea = 1e-12 * std::pow(boundingBoxDiagonal(pair.target), 2);
-  std::map<EdgeKey, std::vector<int>> edgeTriangles;
   for (Eigen::Index t = 0; t < meshes.triangles.rows(); ++t)
   {
     pair.triangles.push_back(meshes.triangles.row(t).transpose());
-    for (int k = 0; k < 3; ++k)
-    {
-      edgeTriangles[edgeKey(meshes.triangles(t, k), meshes.triangles(t, (k + 1) % 3))].push_back(
-        static_cast<int>(t));
-    }
   }
   std::vector<char> pinned(static_cast<size_t>(pair.source.rows()), 0);
   std::set<EdgeKey> borders;
-  for (const auto& [edge, triangles] : edgeTriangles)
-  {
-    if (triangles.size() == 1)
+  EdgeIndex(pair.triangles).forEachEdge([&](const EdgeKey& edge, const EdgeIndex::Entry* first,
+                                          const EdgeIndex::Entry* last) {
+    if (last - first == 1)
     {
       pinned[static_cast<size_t>(edge.first)] = pinned[static_cast<size_t>(edge.second)] = 1;
     }
-    else if (meshes.patchIds[static_cast<size_t>(triangles[0])] !=
-      meshes.patchIds[static_cast<size_t>(triangles[1])])
+    else if (meshes.patchIds[static_cast<size_t>(first[0].second)] !=
+      meshes.patchIds[static_cast<size_t>(first[1].second)])
     {
       borders.insert(edge);
     }
-  }
+  });
   for (size_t v = 0; v < meshes.anchorIds.size(); ++v)
   {
     pinned[v] = pinned[v] || meshes.anchorIds[v] >= 0;
