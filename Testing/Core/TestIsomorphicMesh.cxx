@@ -1080,8 +1080,8 @@ TEST_CASE("a requested density finer than the input points splits long boundary 
 {
   // A square given by its 4 corners against a triangle given by its 3, at edges of a twentieth
   // and a fortieth of the square's side: interior points that fine beside the unsplit sides made
-  // slivers along them (12.7 and 5.3 degrees). Split in both shapes alike, the sides keep their
-  // triangles well shaped.
+  // slivers along them (13.6 degrees at one of the two). Split in both shapes alike, the sides
+  // keep their triangles well shaped.
   Points triangle(3, 2);
   triangle << 0.0, 0.0, 2.0, 0.0, 1.0, 1.6;
   const Shape source = shapeOf(circle(4, std::sqrt(2.0))), target = shapeOf(triangle);
@@ -1099,9 +1099,9 @@ TEST_CASE("a requested density finer than the input points splits long boundary 
 
 TEST_CASE("a finer requested density keeps the automatic density's angles", "[isomorphic][slow]")
 {
-  // Split into four, a triangle keeps its shape: the automatic meshes subdivided are as sharp as
-  // they were, and direct meshes at the spacing are kept only when not clearly sharper (the
-  // meshing's factor 1.25). Direct meshes of stars and combs at 0.3 times the automatic
+  // Split into four, a triangle keeps its shape: the automatic meshes subdivided (then optimized
+  // again) are about as sharp as they were, and direct meshes at the spacing are kept only when
+  // not clearly sharper (the meshing's factor 1.25). Direct meshes of stars and combs at 0.3 times the automatic
   // spacing had lost up to four fifths of their smallest angle (12.7 -> 2.4 degrees).
   const auto shapes = sampleShapes();
   for (size_t i = 2; i < shapes.size(); ++i)
