@@ -23,7 +23,10 @@
  * Point array `AnchorId`, cell array `PatchId`, and field data `InputBoundaryPoints`,
  * `SteinerPoints`, `Triangles`, `Patches`, `MinimumAngle` (degrees) describe each mesh. At the
  * automatic density the meshes aim at no more points than twice the boundary points of both
- * shapes; meshes above that come with a warning (very different shapes, slower morphs).
+ * shapes; meshes above that come with a warning (very different shapes, slower morphs). Meshes
+ * over it are made again with chords across bottlenecks of one shape alone, then with the two
+ * shapes' roles exchanged (the meshing is not symmetric in them), and the fewer points kept
+ * unless their smallest angle is clearly smaller.
  *
  * Inner anchors are vertex cells whose points carry an `AnchorId` >= 0: each lands on one vertex
  * of both meshes, at its exact position in each (two cuts from it to the outer boundary make it a

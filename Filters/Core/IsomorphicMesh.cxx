@@ -3022,10 +3022,19 @@ void optimizeFinished(IsomorphicMeshes& meshes)
   }
 }
 
-} // namespace
+/// Meshes made with the source and target shapes' roles exchanged, turned back.
+void exchangeRoles(IsomorphicMeshes& meshes)
+{
+  std::swap(meshes.source, meshes.target);
+  std::swap(meshes.sourceBoundaryPoints, meshes.targetBoundaryPoints);
+  std::swap(meshes.sourceMinimumAngle, meshes.targetMinimumAngle);
+}
 
-Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
-  const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes, const ProgressCallback& progress)
+/// buildIsomorphicMeshes; with exchanging, meshes still over the point budget are made again
+/// with the two shapes' roles exchanged.
+Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
+  const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes, const ProgressCallback& progress,
+  bool exchanging)
 {
   if (!(options.targetEdgeLength >= 0.0) || !std::isfinite(options.targetEdgeLength))
   {
@@ -3322,6 +3331,26 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     placements = meshAll(again);
     keepBest(placements);
   }
+  if (found && !withinBudget(meshes) && !aborted && exchanging)
+  {
+    // Still over the budget: the meshing is not symmetric in the two shapes (the target is
+    // aligned to the source, and its map from the source relaxed), and shapes over the budget
+    // one way can be within it the other. The shapes again with their roles exchanged.
+    IsomorphicMeshes exchanged;
+    const double start = reported;
+    const Status exchangedStatus = meshShapes(targetShape, sourceShape, options, exchanged,
+      [&](double fraction) { return !progress || progress(start + (1.0 - start) * fraction); },
+      false);
+    aborted = exchangedStatus.message == meshingAborted;
+    if (exchangedStatus.ok)
+    {
+      exchangeRoles(exchanged);
+      if (withinBudget(exchanged) || closerToBudget(exchanged, meshes))
+      {
+        meshes = std::move(exchanged);
+      }
+    }
+  }
   if (aborted)
   {
     return Status::failure(meshingAborted);
@@ -3378,6 +3407,14 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     return Status::failure(meshingAborted);
   }
   return status;
+}
+
+} // namespace
+
+Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
+  const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes, const ProgressCallback& progress)
+{
+  return meshShapes(sourceShape, targetShape, options, meshes, progress, true);
 }
 
 double minimumAngle(const Points& V, const Triangles& T)

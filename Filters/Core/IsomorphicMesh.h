@@ -75,7 +75,9 @@ struct IsomorphicMeshes
 };
 
 /// Builds isomorphic meshes of source and target (loops in any orientation). Every input
-/// boundary point of a shape is a vertex of its mesh at its exact position. progress is told
+/// boundary point of a shape is a vertex of its mesh at its exact position. Meshes over the
+/// point budget are made again with the shapes' roles exchanged (and turned back), the fewer
+/// points kept unless their smallest angle is clearly (1.25 times) smaller. progress is told
 /// the fraction done after each patch pair; when it returns false, meshing stops with a failure
 /// "meshing was aborted".
 Status buildIsomorphicMeshes(const Shape& source, const Shape& target,

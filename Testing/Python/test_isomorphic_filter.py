@@ -383,8 +383,8 @@ def test_meshing_reports_progress_and_can_be_aborted(data, messages):
 def test_meshes_over_the_point_budget_are_reported(data, messages):
     """At the automatic density, meshes above the point budget (twice the boundary points of both
     shapes) come with a warning that names their size and smallest angles; meshes within it
-    come without. Serif a -> Sans M and Serif g -> Sans 8 exceed it today (636 points for 288,
-    1,160 for 690): their holes meet slits in strokes much thinner than the holes."""
+    come without. Serif a -> Sans M and Serif g -> Sans 8 exceed it today (518 points for 288,
+    1,185 for 690): their holes meet slits in strokes much thinner than the holes."""
     from strainmorph import glyph_polydata
 
     pairs = [(glyph_polydata("a", "DejaVu Serif"), glyph_polydata("M")),
@@ -406,6 +406,29 @@ def test_meshes_over_the_point_budget_are_reported(data, messages):
             over += 1
             assert f"have {points} points" in warned[0] and f"target of {budget}" in warned[0]
     assert over >= 1  # else pick pairs that still exceed the budget
+
+
+def test_meshes_over_the_point_budget_one_way_are_made_the_other_way():
+    """The meshing is not symmetric in its two shapes (the target is aligned to the source, and
+    its map from the source relaxed): Serif o -> Sans Mono 3 took 525 points for a budget of
+    490, 3 -> o 490. Meshes still over the budget are made again with the shapes' roles
+    exchanged; here both orders then give the same meshes, within the budget."""
+    from strainmorph import glyph_polydata
+
+    o, three = glyph_polydata("o", "DejaVu Serif"), glyph_polydata("3", "DejaVu Sans Mono")
+    meshes = {}
+    for source, target in ((o, three), (three, o)):
+        alg = vtkIsomorphicMeshFilter()
+        alg.SetInputData(0, source)
+        alg.SetInputData(1, target)
+        alg.Update()
+        meshes[source] = alg.GetOutput(0), alg.GetOutput(1)
+        check_isomorphic(source, target, *meshes[source])
+        assert alg.GetOutput(0).GetNumberOfPoints() <= 2 * (source.GetNumberOfPoints() + target.GetNumberOfPoints())
+    (o_mesh, three_mesh), (three_back, o_back) = meshes[o], meshes[three]
+    for mesh, same in ((o_mesh, o_back), (three_mesh, three_back)):
+        assert np.array_equal(vtk_to_numpy(mesh.GetPoints().GetData()), vtk_to_numpy(same.GetPoints().GetData()))
+        assert np.array_equal(triangles_of(mesh), triangles_of(same))
 
 
 @pytest.mark.parametrize("a,b", [("A", "B"), ("S", "C")])
