@@ -3320,16 +3320,53 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   };
   std::vector<Placed> placements = meshAll(candidates);
   keepBest(placements);
+  // The candidate whose meshes are kept.
+  Candidate kept = found ? candidates[bestPlacement] : Candidate{};
   if (found && !withinBudget(meshes) && !aborted)
   {
     // Over the budget: a bottleneck of one shape that no chord of the other matches (a spiral's
     // arm against a disc) may have left a patch pair whose maps crowd. The best candidate again,
     // with chords across such bottlenecks (not meshed again where there is none).
-    std::vector<Candidate> again(1, candidates[bestPlacement]);
+    std::vector<Candidate> again(1, kept);
     again[0].oneSidedChords = true;
     again[0].retry = true;
     placements = meshAll(again);
+    bestPlacement = placements.size();
     keepBest(placements);
+    kept = bestPlacement < placements.size() ? again[0] : kept;
+  }
+  if (found && automatic && withinBudget(meshes) && smallerAngle(meshes) < targetMinimumAngle &&
+    !aborted)
+  {
+    // Within the budget but sharper than the angle target: meshCorresponding is not symmetric in
+    // the two shapes (its first optimization pass relaxes the target's map from the source), and
+    // a correspondence meshed the other way round can be less sharp. The kept candidate again
+    // with the shapes' roles exchanged in it, taken when its smallest angle is larger and its
+    // distortion not clearly larger.
+    std::vector<Candidate> again(1, kept);
+    Candidate& exchangedCandidate = again[0];
+    for (LoopPair& pair : exchangedCandidate.correspondence.loops)
+    {
+      std::swap(pair.source, pair.target);
+      std::swap(pair.sourceInput, pair.targetInput);
+    }
+    for (SlitPairing& slit : exchangedCandidate.correspondence.slits)
+    {
+      slit.shape = 1 - slit.shape;
+    }
+    std::swap(exchangedCandidate.meshedShapes[0], exchangedCandidate.meshedShapes[1]);
+    exchangedCandidate.retry = true;
+    std::vector<Placed> exchanged = meshAll(again);
+    if (exchanged[0].found)
+    {
+      IsomorphicMeshes& candidateMeshes = exchanged[0].meshes;
+      exchangeRoles(candidateMeshes);
+      if (withinBudget(candidateMeshes) && smallerAngle(candidateMeshes) > smallerAngle(meshes) &&
+        areaDistortion(candidateMeshes) < clearAngleGain * areaDistortion(meshes))
+      {
+        meshes = std::move(candidateMeshes);
+      }
+    }
   }
   if (found && !withinBudget(meshes) && !aborted && exchanging)
   {

@@ -408,6 +408,19 @@ def test_meshes_over_the_point_budget_are_reported(data, messages):
     assert over >= 1  # else pick pairs that still exceed the budget
 
 
+@pytest.mark.parametrize("a,b", [("O", "Z"), ("P", "D")])
+def test_sharp_meshes_are_made_again_the_other_way_round(data, a, b):
+    """Within the point budget but sharper than 15 degrees, the kept correspondence is meshed
+    again with the shapes' roles exchanged in it (the meshing relaxes the target's map from the
+    source, not the other way): O -> Z and P -> D then reach 15 degrees in both meshes (12.0 and
+    13.4 before)."""
+    source, target, source_mesh, target_mesh = mesh_pair(data, a, b)
+    check_isomorphic(source, target, source_mesh, target_mesh)
+    assert source_mesh.GetNumberOfPoints() <= 2 * (source.GetNumberOfPoints() + target.GetNumberOfPoints())
+    for mesh in (source_mesh, target_mesh):
+        assert mesh.GetFieldData().GetArray("MinimumAngle").GetValue(0) >= 15.0
+
+
 def test_meshes_over_the_point_budget_one_way_are_made_the_other_way():
     """The meshing is not symmetric in its two shapes (the target is aligned to the source, and
     its map from the source relaxed): Serif o -> Sans Mono 3 took 525 points for a budget of
