@@ -27,7 +27,8 @@
  * over it are made again with chords across bottlenecks of one shape alone, then with the two
  * shapes' roles exchanged (the meshing is not symmetric in them), and the fewer points kept
  * unless their smallest angle is clearly smaller; meshes within it but sharper than 15 degrees
- * are made again with the roles exchanged in the kept correspondence, and the less sharp kept.
+ * are made again with the roles exchanged in the kept correspondence, then wholly, and the less
+ * sharp kept.
  *
  * Inner anchors are vertex cells whose points carry an `AnchorId` >= 0: each lands on one vertex
  * of both meshes, at its exact position in each (two cuts from it to the outer boundary make it a

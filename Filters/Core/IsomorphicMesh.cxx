@@ -3335,8 +3335,17 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
     keepBest(placements);
     kept = bestPlacement < placements.size() ? again[0] : kept;
   }
-  if (found && automatic && withinBudget(meshes) && smallerAngle(meshes) < targetMinimumAngle &&
-    !aborted)
+  // Within the budget at the automatic density, below the angle target.
+  const auto sharp = [&](const IsomorphicMeshes& m) {
+    return automatic && withinBudget(m) && smallerAngle(m) < targetMinimumAngle;
+  };
+  // a in place of sharp meshes b: within the budget, a larger smallest angle, a distortion not
+  // clearly larger.
+  const auto lessSharp = [&](const IsomorphicMeshes& a, const IsomorphicMeshes& b) {
+    return withinBudget(a) && smallerAngle(a) > smallerAngle(b) &&
+      areaDistortion(a) < clearAngleGain * areaDistortion(b);
+  };
+  if (found && sharp(meshes) && !aborted)
   {
     // Within the budget but sharper than the angle target: meshCorresponding is not symmetric in
     // the two shapes (its first optimization pass relaxes the target's map from the source), and
@@ -3361,18 +3370,18 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
     {
       IsomorphicMeshes& candidateMeshes = exchanged[0].meshes;
       exchangeRoles(candidateMeshes);
-      if (withinBudget(candidateMeshes) && smallerAngle(candidateMeshes) > smallerAngle(meshes) &&
-        areaDistortion(candidateMeshes) < clearAngleGain * areaDistortion(meshes))
+      if (lessSharp(candidateMeshes, meshes))
       {
         meshes = std::move(candidateMeshes);
       }
     }
   }
-  if (found && !withinBudget(meshes) && !aborted && exchanging)
+  if (found && (!withinBudget(meshes) || sharp(meshes)) && !aborted && exchanging)
   {
-    // Still over the budget: the meshing is not symmetric in the two shapes (the target is
-    // aligned to the source, and its map from the source relaxed), and shapes over the budget
-    // one way can be within it the other. The shapes again with their roles exchanged.
+    // Still over the budget or sharp: the meshing is not symmetric in the two shapes (the target
+    // is aligned to the source, and its map from the source relaxed), and shapes over the budget
+    // or sharp one way can be less so the other. The shapes again with their roles exchanged,
+    // kept by the same rules.
     IsomorphicMeshes exchanged;
     const double start = reported;
     const Status exchangedStatus = meshShapes(targetShape, sourceShape, options, exchanged,
@@ -3382,7 +3391,8 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
     if (exchangedStatus.ok)
     {
       exchangeRoles(exchanged);
-      if (withinBudget(exchanged) || closerToBudget(exchanged, meshes))
+      if (withinBudget(meshes) ? lessSharp(exchanged, meshes)
+                               : withinBudget(exchanged) || closerToBudget(exchanged, meshes))
       {
         meshes = std::move(exchanged);
       }

@@ -78,8 +78,9 @@ struct IsomorphicMeshes
 /// boundary point of a shape is a vertex of its mesh at its exact position. Meshes over the
 /// point budget are made again with the shapes' roles exchanged (and turned back), the fewer
 /// points kept unless their smallest angle is clearly (1.25 times) smaller; meshes within it but
-/// sharper than 15 degrees, from the kept correspondence with the roles exchanged in it, the
-/// larger smallest angle kept unless its distortion is clearly larger. progress is told
+/// sharper than 15 degrees, from the kept correspondence with the roles exchanged in it, then
+/// wholly with the roles exchanged, the larger smallest angle kept unless its distortion is
+/// clearly larger. progress is told
 /// the fraction done after each patch pair; when it returns false, meshing stops with a failure
 /// "meshing was aborted".
 Status buildIsomorphicMeshes(const Shape& source, const Shape& target,

@@ -355,12 +355,15 @@ def test_bad_anchors(messages):
         polygon(SQUARE, anchors=[1, 2, 3, -1]), polygon(DIAMOND, anchors=[1, 3, 2, -1]), messages)
 
 
-def test_meshing_reports_progress_and_can_be_aborted(data, messages):
+@pytest.mark.parametrize("a,b", [("S", "Z"), ("Z", "A")])
+def test_meshing_reports_progress_and_can_be_aborted(data, messages, a, b):
+    """S -> Z meshes once, Z -> A (sharp) again with the roles exchanged: the progress rises to
+    1 either way."""
     from vtkmodules.vtkCommonCore import vtkCommand
 
     alg = vtkIsomorphicMeshFilter()
-    alg.SetInputData(0, read_mesh(data / "letter_S.vtp"))
-    alg.SetInputData(1, read_mesh(data / "letter_Z.vtp"))
+    alg.SetInputData(0, read_mesh(data / f"letter_{a}.vtp"))
+    alg.SetInputData(1, read_mesh(data / f"letter_{b}.vtp"))
     seen = []
     alg.AddObserver(vtkCommand.ProgressEvent, lambda caller, _event: seen.append(caller.GetProgress()))
     alg.Update()
@@ -412,8 +415,8 @@ def test_meshes_over_the_point_budget_are_reported(data, messages):
 def test_sharp_meshes_are_made_again_the_other_way_round(data, a, b):
     """Within the point budget but sharper than 15 degrees, the kept correspondence is meshed
     again with the shapes' roles exchanged in it (the meshing relaxes the target's map from the
-    source, not the other way): O -> Z and P -> D then reach 15 degrees in both meshes (12.0 and
-    13.4 before)."""
+    source, not the other way), then the shapes with their roles exchanged: O -> Z and P -> D
+    then reach 15 degrees in both meshes (12.0 and 13.4 before)."""
     source, target, source_mesh, target_mesh = mesh_pair(data, a, b)
     check_isomorphic(source, target, source_mesh, target_mesh)
     assert source_mesh.GetNumberOfPoints() <= 2 * (source.GetNumberOfPoints() + target.GetNumberOfPoints())
