@@ -3030,8 +3030,22 @@ void exchangeRoles(IsomorphicMeshes& meshes)
   std::swap(meshes.sourceMinimumAngle, meshes.targetMinimumAngle);
 }
 
-/// buildIsomorphicMeshes; with exchanging, meshes still over the point budget are made again
-/// with the two shapes' roles exchanged.
+/// A correspondence with the source and target shapes' roles exchanged.
+void exchangeRoles(BoundaryCorrespondence& correspondence)
+{
+  for (LoopPair& pair : correspondence.loops)
+  {
+    std::swap(pair.source, pair.target);
+    std::swap(pair.sourceInput, pair.targetInput);
+  }
+  for (SlitPairing& slit : correspondence.slits)
+  {
+    slit.shape = 1 - slit.shape;
+  }
+}
+
+/// buildIsomorphicMeshes; with exchanging, meshes still over the point budget or sharper than
+/// the angle target are made again with the two shapes' roles exchanged (meshShapes without).
 Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes, const ProgressCallback& progress,
   bool exchanging)
@@ -3353,18 +3367,9 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
     // with the shapes' roles exchanged in it, taken when its smallest angle is larger and its
     // distortion not clearly larger.
     std::vector<Candidate> again(1, kept);
-    Candidate& exchangedCandidate = again[0];
-    for (LoopPair& pair : exchangedCandidate.correspondence.loops)
-    {
-      std::swap(pair.source, pair.target);
-      std::swap(pair.sourceInput, pair.targetInput);
-    }
-    for (SlitPairing& slit : exchangedCandidate.correspondence.slits)
-    {
-      slit.shape = 1 - slit.shape;
-    }
-    std::swap(exchangedCandidate.meshedShapes[0], exchangedCandidate.meshedShapes[1]);
-    exchangedCandidate.retry = true;
+    exchangeRoles(again[0].correspondence);
+    std::swap(again[0].meshedShapes[0], again[0].meshedShapes[1]);
+    again[0].retry = true;
     std::vector<Placed> exchanged = meshAll(again);
     if (exchanged[0].found)
     {
