@@ -997,22 +997,29 @@ void splitLongBoundaryEdges(BoundaryCorrespondence& correspondence, double lengt
       loops.push_back(&slit->open);
       loops.push_back(&slit->closed);
     }
-    std::vector<Points> split(loops.size(), Points(0, 2));
-    std::vector<int> anchors;
-    std::vector<bool> sourceInput, targetInput;
+    // The pieces of each edge first, so that the split loops are allocated once.
+    std::vector<int> pieces(static_cast<size_t>(n));
+    Eigen::Index total = 0;
     for (Eigen::Index i = 0; i < n; ++i)
     {
       const Eigen::Index j = (i + 1) % n;
       const double longest = std::max((pair.source.row(j) - pair.source.row(i)).norm(),
         (pair.target.row(j) - pair.target.row(i)).norm());
-      const int pieces = std::max(1, static_cast<int>(std::ceil(longest / length)));
-      for (int k = 0; k < pieces; ++k)
+      pieces[i] = std::max(1, static_cast<int>(std::ceil(longest / length)));
+      total += pieces[i];
+    }
+    std::vector<Points> split(loops.size(), Points(total, 2));
+    std::vector<int> anchors;
+    std::vector<bool> sourceInput, targetInput;
+    for (Eigen::Index i = 0, row = 0; i < n; ++i)
+    {
+      const Eigen::Index j = (i + 1) % n;
+      for (int k = 0; k < pieces[i]; ++k, ++row)
       {
-        const double f = static_cast<double>(k) / pieces;
+        const double f = static_cast<double>(k) / pieces[i];
         for (size_t m = 0; m < loops.size(); ++m)
         {
-          split[m].conservativeResize(split[m].rows() + 1, 2);
-          split[m].bottomRows<1>() = (1.0 - f) * loops[m]->row(i) + f * loops[m]->row(j);
+          split[m].row(row) = (1.0 - f) * loops[m]->row(i) + f * loops[m]->row(j);
         }
         anchors.push_back(k == 0 ? pair.anchors[i] : -1);
         sourceInput.push_back(k == 0 && pair.sourceInput[i]);
