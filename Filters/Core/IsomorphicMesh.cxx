@@ -1558,46 +1558,54 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
   };
   std::vector<char> removed(mesh.triangles.size(), 0), gone(static_cast<size_t>(vertexCount), 0);
   int collapses = 0;
-  // Per vertex, reused: its star, its link's vertices (sorted, once each), a neighbour's link,
-  // and each link vertex's length from it (for the sort, computed once).
-  std::vector<int> star, neighbours, uLink;
+  // Per vertex, reused: its star, its link's vertices (once each), and each link vertex's length
+  // from it (for the sort, computed once). inLinkOf[w] is the last vertex whose link holds w;
+  // seenBy[w] the last neighbour test that met w (tests are numbered), so that the vertices two
+  // links share are counted without sorting either.
+  std::vector<int> star, neighbours;
   std::vector<double> lengthFromV(static_cast<size_t>(vertexCount));
+  std::vector<int> inLinkOf(static_cast<size_t>(vertexCount), -1), seenBy(static_cast<size_t>(vertexCount), -1);
+  int test = 0;
   for (int v = 0; v < vertexCount; ++v)
   {
     if (!spare[v])
     {
       continue;
     }
-    star.clear();
-    for (const int t : incident[v])
-    {
-      if (!removed[t])
-      {
-        star.push_back(t);
-      }
-    }
+    // Triangles removed by earlier collapses leave the incidence lists as they are met.
+    const auto dropRemoved = [&](std::vector<int>& triangles) {
+      triangles.erase(std::remove_if(triangles.begin(), triangles.end(), [&](int t) { return removed[t] != 0; }),
+        triangles.end());
+    };
+    dropRemoved(incident[v]);
+    star = incident[v];
     neighbours.clear();
-    double before = 1.0;
     for (const int t : star)
     {
-      before = std::min(before, mesh.quality(mesh.triangles[t]));
       for (int k = 0; k < 3; ++k)
       {
-        if (mesh.triangles[t](k) != v)
+        const int w = mesh.triangles[t](k);
+        if (w != v && inLinkOf[w] != v)
         {
-          neighbours.push_back(mesh.triangles[t](k));
+          inLinkOf[w] = v;
+          neighbours.push_back(w);
         }
       }
     }
-    std::sort(neighbours.begin(), neighbours.end());
-    neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
-    const size_t linkSize = neighbours.size();
+    // An interior vertex's star closes: as many link vertices as triangles.
+    if (neighbours.size() != star.size())
+    {
+      continue;
+    }
     for (const int u : neighbours)
     {
       lengthFromV[u] = length(v, u);
     }
+    // Shortest first (from the link in id order, which settles ties).
+    std::sort(neighbours.begin(), neighbours.end());
     std::sort(neighbours.begin(), neighbours.end(),
       [&](int a, int b) { return lengthFromV[a] < lengthFromV[b]; });
+    double before = -1.0; // the star's smallest angle, once a candidate needs it
     for (const int u : neighbours)
     {
       if ((mesh.source.row(u) - mesh.source.row(v)).norm() >= maximumLength ||
@@ -1607,29 +1615,38 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
       }
       // An interior vertex's link is a cycle: u and v may share only the two vertices beside
       // their edge, else the collapse would pinch the mesh.
-      uLink.clear();
+      ++test;
+      int shared = 0;
+      dropRemoved(incident[u]);
       for (const int t : incident[u])
       {
-        for (int k = 0; !removed[t] && k < 3; ++k)
+        for (int k = 0; k < 3; ++k)
         {
-          uLink.push_back(mesh.triangles[t](k));
+          const int w = mesh.triangles[t](k);
+          if (w != u && inLinkOf[w] == v && seenBy[w] != test)
+          {
+            seenBy[w] = test;
+            ++shared;
+          }
         }
       }
-      std::sort(uLink.begin(), uLink.end());
-      int shared = 0;
-      for (const int w : neighbours)
-      {
-        shared += w != u && std::binary_search(uLink.begin(), uLink.end(), w) ? 1 : 0;
-      }
-      if (shared != 2 || linkSize != star.size())
+      if (shared != 2)
       {
         continue;
       }
-      bool acceptable = true;
-      double after = 1.0;
-      for (const int t : star)
+      if (before < 0.0)
       {
-        Eigen::Vector3i moved = mesh.triangles[t];
+        before = 1.0;
+        for (const int t : star)
+        {
+          before = std::min(before, mesh.quality(mesh.triangles[t]));
+        }
+      }
+      // Every moved triangle valid in both meshes, and none sharper than the star was.
+      bool acceptable = true;
+      for (size_t i = 0; acceptable && i < star.size(); ++i)
+      {
+        Eigen::Vector3i moved = mesh.triangles[star[i]];
         if ((moved.array() == u).any())
         {
           continue;
@@ -1638,10 +1655,9 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
         {
           moved(k) = moved(k) == v ? u : moved(k);
         }
-        acceptable = acceptable && mesh.valid(moved);
-        after = acceptable ? std::min(after, mesh.quality(moved)) : after;
+        acceptable = mesh.valid(moved) && mesh.quality(moved) >= before;
       }
-      if (!acceptable || after < before)
+      if (!acceptable)
       {
         continue;
       }
@@ -2188,11 +2204,14 @@ InteriorLattices interiorLattices(const Shape (&shapes)[2], const IsomorphicMesh
 /// lattice points made at spacingScale times the interior spacing (interiorLattices);
 /// patchDone(k, count) after each of the count patch pairs, false to abort. With
 /// oneSidedChords, chords may cross bottlenecks of one shape only (chooseChord), and the
-/// meshing fails with noOneSidedChord when none does (it would mesh as without).
+/// meshing fails with noOneSidedChord when none does (it would mesh as without). Once
+/// budgetMetElsewhere is set (meshes within the point budget are known, and meshes over it can
+/// no longer be kept), meshes still over the budget after the collapses are returned valid but
+/// not optimized: the optimization keeps their point count, and would be wasted on them.
 Status meshCorresponding(const BoundaryCorrespondence& correspondence,
   const IsomorphicMeshOptions& options, double spacingScale, InteriorLattices lattice,
-  Eigen::Index pointBudget, bool oneSidedChords, IsomorphicMeshes& meshes,
-  const std::function<bool(int, int)>& patchDone, HelperThread* helper)
+  Eigen::Index pointBudget, bool oneSidedChords, const std::atomic<bool>& budgetMetElsewhere,
+  IsomorphicMeshes& meshes, const std::function<bool(int, int)>& patchDone, HelperThread* helper)
 {
   // Boundary vertices: the corresponding loops one after the other, the same ids in both.
   ShapeMesh initial[2];
@@ -2776,6 +2795,10 @@ Status meshCorresponding(const BoundaryCorrespondence& correspondence,
       std::fill(spare.begin() + fixedCount, spare.end(), 1);
       collapseSpare();
     }
+  }
+  // Meshes over the budget when others within it are known are never kept (meshShapes).
+  if (options.optimize && (result.source.rows() <= pointBudget || !budgetMetElsewhere))
+  {
     std::vector<char> pinned = pinnedBoundary();
     // The points a shape's boundary got from the other shape may slide along it (its input
     // points may not; nor may the points of a slit, whose two sides must stay together).
@@ -3053,9 +3076,10 @@ void exchangeRoles(BoundaryCorrespondence& correspondence)
 
 /// buildIsomorphicMeshes; with exchanging, meshes still over the point budget or sharper than
 /// the angle target are made again with the two shapes' roles exchanged (meshShapes without).
+/// budgetMet: the caller has meshes within the point budget already, and keeps none over it.
 Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes, const ProgressCallback& progress,
-  bool exchanging)
+  bool exchanging, bool budgetMet)
 {
   if (!(options.targetEdgeLength >= 0.0) || !std::isfinite(options.targetEdgeLength))
   {
@@ -3209,6 +3233,9 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
     bool found = false;
     Status status = Status::failure("no meshing attempt was made");
   };
+  // Set once some attempt is within the budget: then no meshes over it are kept (keepBest), and
+  // attempts still over it after their collapses skip the optimization.
+  std::atomic<bool> budgetMetElsewhere{ budgetMet };
   // One candidate meshed at the scales in turn; patchDone(attemptIndex, done, count) is told of
   // each patch meshed and says whether to go on.
   const auto meshCandidate = [&](const Candidate& candidate, HelperThread* innerHelper,
@@ -3232,8 +3259,12 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
         previousLattice = lattice;
         const Status tried = meshCorresponding(candidate.correspondence, options, scale,
           std::move(lattice), automatic ? budget : std::numeric_limits<Eigen::Index>::max(),
-          candidate.oneSidedChords, attempt,
+          candidate.oneSidedChords, budgetMetElsewhere, attempt,
           [&](int done, int count) { return patchDone(attemptIndex, done, count); }, innerHelper);
+        if (tried.ok && withinBudget(attempt))
+        {
+          budgetMetElsewhere = true;
+        }
         if (!tried.ok && tried.message == meshingAborted)
         {
           placed.status = tried;
@@ -3398,7 +3429,7 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
     const double start = reported;
     const Status exchangedStatus = meshShapes(targetShape, sourceShape, options, exchanged,
       [&](double fraction) { return !progress || progress(start + (1.0 - start) * fraction); },
-      false);
+      false, withinBudget(meshes));
     aborted = exchangedStatus.message == meshingAborted;
     if (exchangedStatus.ok)
     {
@@ -3473,7 +3504,7 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
 Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes, const ProgressCallback& progress)
 {
-  return meshShapes(sourceShape, targetShape, options, meshes, progress, true);
+  return meshShapes(sourceShape, targetShape, options, meshes, progress, true, false);
 }
 
 double minimumAngle(const Points& V, const Triangles& T)
