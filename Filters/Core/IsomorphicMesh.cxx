@@ -2204,13 +2204,13 @@ InteriorLattices interiorLattices(const Shape (&shapes)[2], const IsomorphicMesh
 /// lattice points made at spacingScale times the interior spacing (interiorLattices);
 /// patchDone(k, count) after each of the count patch pairs, false to abort. With
 /// oneSidedChords, chords may cross bottlenecks of one shape only (chooseChord), and the
-/// meshing fails with noOneSidedChord when none does (it would mesh as without). Once
-/// budgetMetElsewhere is set (meshes within the point budget are known, and meshes over it can
-/// no longer be kept), meshes still over the budget after the collapses are returned valid but
-/// not optimized: the optimization keeps their point count, and would be wasted on them.
+/// meshing fails with noOneSidedChord when none does (it would mesh as without). Meshes over
+/// the point budget after the collapses that keepable(points) says the caller cannot keep are
+/// returned valid but not optimized: over the budget the optimization keeps the point count,
+/// and would be wasted on them.
 Status meshCorresponding(const BoundaryCorrespondence& correspondence,
   const IsomorphicMeshOptions& options, double spacingScale, InteriorLattices lattice,
-  Eigen::Index pointBudget, bool oneSidedChords, const std::atomic<bool>& budgetMetElsewhere,
+  Eigen::Index pointBudget, bool oneSidedChords, const std::function<bool(Eigen::Index)>& keepable,
   IsomorphicMeshes& meshes, const std::function<bool(int, int)>& patchDone, HelperThread* helper)
 {
   // Boundary vertices: the corresponding loops one after the other, the same ids in both.
@@ -2796,8 +2796,7 @@ Status meshCorresponding(const BoundaryCorrespondence& correspondence,
       collapseSpare();
     }
   }
-  // Meshes over the budget when others within it are known are never kept (meshShapes).
-  if (options.optimize && (result.source.rows() <= pointBudget || !budgetMetElsewhere))
+  if (options.optimize && (result.source.rows() <= pointBudget || keepable(result.source.rows())))
   {
     std::vector<char> pinned = pinnedBoundary();
     // The points a shape's boundary got from the other shape may slide along it (its input
@@ -3233,8 +3232,7 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
     bool found = false;
     Status status = Status::failure("no meshing attempt was made");
   };
-  // Set once some attempt is within the budget: then no meshes over it are kept (keepBest), and
-  // attempts still over it after their collapses skip the optimization.
+  // Set once some attempt is within the budget: then no meshes over it are kept (keepBest).
   std::atomic<bool> budgetMetElsewhere{ budgetMet };
   // One candidate meshed at the scales in turn; patchDone(attemptIndex, done, count) is told of
   // each patch meshed and says whether to go on.
@@ -3243,6 +3241,11 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
     Placed placed;
     IsomorphicMeshes attempt;
     InteriorLattices previousLattice;
+    // Meshes over the budget are kept only while none within it are known (keepBest), and in
+    // place of this candidate's earlier ones only with fewer points.
+    const std::function<bool(Eigen::Index)> keepable = [&](Eigen::Index points) {
+      return !budgetMetElsewhere && (!placed.found || points < placed.meshes.source.rows());
+    };
     for (int attemptIndex = 0; attemptIndex < attempts; ++attemptIndex)
     {
       const double scale = scales[attemptIndex];
@@ -3259,7 +3262,7 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
         previousLattice = lattice;
         const Status tried = meshCorresponding(candidate.correspondence, options, scale,
           std::move(lattice), automatic ? budget : std::numeric_limits<Eigen::Index>::max(),
-          candidate.oneSidedChords, budgetMetElsewhere, attempt,
+          candidate.oneSidedChords, keepable, attempt,
           [&](int done, int count) { return patchDone(attemptIndex, done, count); }, innerHelper);
         if (tried.ok && withinBudget(attempt))
         {
