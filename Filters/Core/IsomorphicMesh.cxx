@@ -1539,9 +1539,12 @@ int splitSharpTriangles(MeshPair& mesh, std::vector<int>& patchIds, std::set<Edg
 /// vertices (renumbering the others, and spare with them; vertices before the first spare one
 /// keep their ids) and their degenerate triangles, with their patch ids; survivors gets the old
 /// id of each vertex kept, in the new order. Only edges shorter than maximumLength in both
-/// meshes collapse. Returns the number of vertices removed.
+/// meshes collapse. settled (renumbered like spare; all 0 before the first pass) marks the
+/// vertices that failed to collapse and whose star and neighbours' stars have not changed
+/// since: they would fail again, and are not tried (passes after the first with the same
+/// maximumLength). Returns the number of vertices removed.
 int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& spare,
-  double maximumLength, std::vector<int>& survivors)
+  std::vector<char>& settled, double maximumLength, std::vector<int>& survivors)
 {
   const int vertexCount = static_cast<int>(mesh.source.rows());
   std::vector<std::vector<int>> incident(static_cast<size_t>(vertexCount));
@@ -1568,10 +1571,11 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
   int test = 0;
   for (int v = 0; v < vertexCount; ++v)
   {
-    if (!spare[v])
+    if (!spare[v] || settled[v])
     {
       continue;
     }
+    settled[v] = 1; // unless it collapses
     // Triangles removed by earlier collapses leave the incidence lists as they are met.
     const auto dropRemoved = [&](std::vector<int>& triangles) {
       triangles.erase(std::remove_if(triangles.begin(), triangles.end(), [&](int t) { return removed[t] != 0; }),
@@ -1677,6 +1681,17 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
       }
       gone[v] = 1;
       ++collapses;
+      // The stars of v's link changed: they and their neighbours are tried again.
+      for (const int w : neighbours)
+      {
+        for (const int t : incident[w])
+        {
+          for (int k = 0; !removed[t] && k < 3; ++k)
+          {
+            settled[mesh.triangles[t](k)] = 0;
+          }
+        }
+      }
       break;
     }
   }
@@ -1693,12 +1708,14 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
       mesh.source.row(next) = mesh.source.row(v);
       mesh.target.row(next) = mesh.target.row(v);
       spare[next] = spare[v];
+      settled[next] = settled[v];
       ++next;
     }
   }
   mesh.source.conservativeResize(next, 2);
   mesh.target.conservativeResize(next, 2);
   spare.resize(static_cast<size_t>(next));
+  settled.resize(static_cast<size_t>(next));
   size_t kept = 0;
   for (size_t t = 0; t < mesh.triangles.size(); ++t)
   {
@@ -2148,9 +2165,10 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
     };
     std::vector<char> spare(points.size(), 1);
     std::fill(spare.begin(), spare.begin() + static_cast<std::ptrdiff_t>(walkLength), 0);
+    std::vector<char> settled(points.size(), 0);
     std::vector<int> patchOf(ngonMesh.triangles.size(), 0), survivors;
     for (int pass = 0; pass < maximumCollapsePasses && foldedCount() > 0 &&
-         collapsePass(ngonMesh, patchOf, spare, std::numeric_limits<double>::infinity(), survivors) > 0;
+         collapsePass(ngonMesh, patchOf, spare, settled, std::numeric_limits<double>::infinity(), survivors) > 0;
          ++pass)
     {
       std::vector<NgonPoint> kept;
@@ -2781,9 +2799,10 @@ Status meshCorresponding(const BoundaryCorrespondence& correspondence,
       ? 0.5 * spacingScale * options.targetEdgeLength
       : std::numeric_limits<double>::infinity();
     std::vector<int> survivors;
+    std::vector<char> settled(spare.size(), 0);
     const auto collapseSpare = [&]() {
       for (int pass = 0; pass < maximumCollapsePasses &&
-           collapsePass(result, patchIds, spare, collapsible, survivors) > 0;
+           collapsePass(result, patchIds, spare, settled, collapsible, survivors) > 0;
            ++pass)
       {
       }
