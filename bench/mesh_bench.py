@@ -11,7 +11,10 @@ inner anchors: two interior vertices (chosen at random, seeded by the pair) of i
 without them, at their places in each mesh, so that the anchors correspond as a map does. With
 --threads N, the filter meshes on N threads (default 0 = one per core, the filter's default;
 the meshes are the same). With --stars N, N star pairs instead of 3, then the slowest. The
-stars' times are the fastest of 3 runs (this machine's timings vary from run to run).
+stars' times are the fastest of 3 runs (this machine's timings vary from run to run). With
+--dense, only pairs of the sample letters whose edges are split evenly until each outline has
+about 1,000 points (every input point kept, the same shapes): the 1,000-point target on
+shapes less kind than the stars.
 Run with /usr/bin/python3 and the build's package on PYTHONPATH.
 """
 import itertools
@@ -32,6 +35,7 @@ DATA = pathlib.Path(__file__).resolve().parents[1] / "Data"
 THREADS = 0
 STARS = 3
 PAIRS = ["OD", "DO", "CS", "SC", "PO", "PD", "AD", "AP", "BB", "ZC", "SZ", "OC", "AB", "BA", "CB", "ZA"]
+DENSE_PAIRS = ["OD", "CS", "BO", "AB", "SZ", "ZA"]
 
 
 def star(n, seed):
@@ -101,6 +105,38 @@ def main():
     summarize_letter_pairs()
 
 
+def subdivided(shape, count):
+    """shape with each edge split into equal pieces, about count points in all, every point kept."""
+    xy = vtk_to_numpy(shape.GetPoints().GetData())[:, :2]
+    cells = shape.GetPolys() if shape.GetPolys().GetNumberOfCells() else shape.GetLines()
+    offsets, ids = vtk_to_numpy(cells.GetOffsetsArray()), vtk_to_numpy(cells.GetConnectivityArray())
+    loops = [xy[ids[offsets[c]:offsets[c + 1]]] for c in range(cells.GetNumberOfCells())]
+    perimeter = sum(math.dist(loop[i], loop[i - 1]) for loop in loops for i in range(len(loop)))
+    points, polys = vtkPoints(), vtkCellArray()
+    for loop in loops:
+        ring = []
+        for i in range(len(loop)):
+            a, b = loop[i], loop[(i + 1) % len(loop)]
+            pieces = max(1, round(count * math.dist(a, b) / perimeter))
+            ring += [a + (b - a) * k / pieces for k in range(pieces)]
+        polys.InsertNextCell(len(ring))
+        for x, y in ring:
+            polys.InsertCellPoint(points.InsertNextPoint(x, y, 0.0))
+    result = vtkPolyData()
+    result.SetPoints(points)
+    result.SetPolys(polys)
+    return result
+
+
+def dense_pairs():
+    print(f"{'pair':>10} {'bnd_s':>6} {'bnd_t':>6} {'points':>7} {'budget':>7} {'steiner':>8} {'triangles':>9} "
+          f"{'patches':>7} {'angle_s':>7} {'angle_t':>7} {'time_s':>8}")
+    times = [measure(f"{pair[0]} -> {pair[1]}", subdivided(read_mesh(DATA / f"letter_{pair[0]}.vtp"), 1000),
+                     subdivided(read_mesh(DATA / f"letter_{pair[1]}.vtp"), 1000)) for pair in DENSE_PAIRS]
+    print(f"\n{len(times)} letter pairs of about 1,000 points: fastest {min(times):.3f} s, "
+          f"median {statistics.median(times):.3f} s, slowest {max(times):.3f} s")
+
+
 def anchored_by_own_map(source, target, seed):
     """source and target with two inner anchors at two interior vertices of their own meshes."""
     alg, _ = mesh(source, target)
@@ -149,5 +185,7 @@ if __name__ == "__main__":
         STARS = int(sys.argv[sys.argv.index("--stars") + 1])
     if "--inner-anchors" in sys.argv[1:]:
         summarize_letter_pairs(inner_anchors=True)
+    elif "--dense" in sys.argv[1:]:
+        dense_pairs()
     else:
         main()
