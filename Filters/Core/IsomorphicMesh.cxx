@@ -1567,8 +1567,15 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
   // links share are counted without sorting either.
   std::vector<int> star, neighbours;
   std::vector<double> lengthFromV(static_cast<size_t>(vertexCount));
-  std::vector<int> inLinkOf(static_cast<size_t>(vertexCount), -1), seenBy(static_cast<size_t>(vertexCount), -1);
+  std::vector<int> inLinkOf(static_cast<size_t>(vertexCount), -1);
+  std::vector<int> seenBy(static_cast<size_t>(vertexCount), -1);
   int test = 0;
+  // Triangles removed by earlier collapses leave the incidence lists as they are met.
+  const auto dropRemoved = [&](std::vector<int>& triangles) {
+    triangles.erase(std::remove_if(triangles.begin(), triangles.end(),
+                      [&](int t) { return removed[t] != 0; }),
+      triangles.end());
+  };
   for (int v = 0; v < vertexCount; ++v)
   {
     if (!spare[v] || settled[v])
@@ -1576,11 +1583,6 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
       continue;
     }
     settled[v] = 1; // unless it collapses
-    // Triangles removed by earlier collapses leave the incidence lists as they are met.
-    const auto dropRemoved = [&](std::vector<int>& triangles) {
-      triangles.erase(std::remove_if(triangles.begin(), triangles.end(), [&](int t) { return removed[t] != 0; }),
-        triangles.end());
-    };
     dropRemoved(incident[v]);
     star = incident[v];
     neighbours.clear();
@@ -2167,8 +2169,9 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
     std::fill(spare.begin(), spare.begin() + static_cast<std::ptrdiff_t>(walkLength), 0);
     std::vector<char> settled(points.size(), 0);
     std::vector<int> patchOf(ngonMesh.triangles.size(), 0), survivors;
+    const double anyLength = std::numeric_limits<double>::infinity();
     for (int pass = 0; pass < maximumCollapsePasses && foldedCount() > 0 &&
-         collapsePass(ngonMesh, patchOf, spare, settled, std::numeric_limits<double>::infinity(), survivors) > 0;
+         collapsePass(ngonMesh, patchOf, spare, settled, anyLength, survivors) > 0;
          ++pass)
     {
       std::vector<NgonPoint> kept;
