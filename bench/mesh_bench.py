@@ -29,7 +29,7 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 
-from strainmorph import read_mesh, vtkIsomorphicMeshFilter, with_inner_anchors
+from strainmorph import outline_polydata, read_mesh, vtkIsomorphicMeshFilter, with_inner_anchors
 
 DATA = pathlib.Path(__file__).resolve().parents[1] / "Data"
 THREADS = 0
@@ -87,14 +87,15 @@ def measure(name, source, target, runs=1):
     return elapsed
 
 
-def main():
+def print_header():
     print(f"{'pair':>10} {'bnd_s':>6} {'bnd_t':>6} {'points':>7} {'budget':>7} {'steiner':>8} {'triangles':>9} "
           f"{'patches':>7} {'angle_s':>7} {'angle_t':>7} {'time_s':>8}")
     # Discard the first run's one-off costs (library loading).
-    alg = vtkIsomorphicMeshFilter()
-    alg.SetInputData(0, star(20, 0))
-    alg.SetInputData(1, star(20, 1))
-    alg.Update()
+    mesh(star(20, 0), star(20, 1))
+
+
+def main():
+    print_header()
     for pair in PAIRS:
         measure(f"{pair[0]} -> {pair[1]}", read_mesh(DATA / f"letter_{pair[0]}.vtp"), read_mesh(DATA / f"letter_{pair[1]}.vtp"))
     star_times = [measure(f"star1000 {seed}", star(1000, 2 * seed), star(1000, 2 * seed + 1), runs=3)
@@ -112,25 +113,19 @@ def subdivided(shape, count):
     offsets, ids = vtk_to_numpy(cells.GetOffsetsArray()), vtk_to_numpy(cells.GetConnectivityArray())
     loops = [xy[ids[offsets[c]:offsets[c + 1]]] for c in range(cells.GetNumberOfCells())]
     perimeter = sum(math.dist(loop[i], loop[i - 1]) for loop in loops for i in range(len(loop)))
-    points, polys = vtkPoints(), vtkCellArray()
+    rings = []
     for loop in loops:
         ring = []
         for i in range(len(loop)):
             a, b = loop[i], loop[(i + 1) % len(loop)]
             pieces = max(1, round(count * math.dist(a, b) / perimeter))
             ring += [a + (b - a) * k / pieces for k in range(pieces)]
-        polys.InsertNextCell(len(ring))
-        for x, y in ring:
-            polys.InsertCellPoint(points.InsertNextPoint(x, y, 0.0))
-    result = vtkPolyData()
-    result.SetPoints(points)
-    result.SetPolys(polys)
-    return result
+        rings.append(ring)
+    return outline_polydata(rings)
 
 
 def dense_pairs():
-    print(f"{'pair':>10} {'bnd_s':>6} {'bnd_t':>6} {'points':>7} {'budget':>7} {'steiner':>8} {'triangles':>9} "
-          f"{'patches':>7} {'angle_s':>7} {'angle_t':>7} {'time_s':>8}")
+    print_header()
     times = [measure(f"{pair[0]} -> {pair[1]}", subdivided(read_mesh(DATA / f"letter_{pair[0]}.vtp"), 1000),
                      subdivided(read_mesh(DATA / f"letter_{pair[1]}.vtp"), 1000)) for pair in DENSE_PAIRS]
     print(f"\n{len(times)} letter pairs of about 1,000 points: fastest {min(times):.3f} s, "
