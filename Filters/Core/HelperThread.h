@@ -30,6 +30,9 @@ public:
   /// Runs here on this thread and there on the helper at once, and returns when both are done.
   /// Neither may throw; one caller at a time.
   void runBoth(const std::function<void()>& here, const std::function<void()>& there);
+  /// Whether the helper has no task: during runBoth's `here`, once `there` is done (the caller
+  /// may then give it another with a nested runBoth).
+  bool idle() const { return task == nullptr; }
 
 private:
   void serve();

@@ -3257,8 +3257,10 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   // Set once some attempt is within the budget: then no meshes over it are kept (keepBest).
   std::atomic<bool> budgetMetElsewhere{ budgetMet };
   // One candidate meshed at the scales in turn; patchDone(attemptIndex, done, count) is told of
-  // each patch meshed and says whether to go on.
-  const auto meshCandidate = [&](const Candidate& candidate, HelperThread* innerHelper,
+  // each patch meshed and says whether to go on; innerHelper() gives each attempt its helper
+  // thread (or none).
+  const auto meshCandidate = [&](const Candidate& candidate,
+                               const std::function<HelperThread*()>& innerHelper,
                                const std::function<bool(int, int, int)>& patchDone) {
     Placed placed;
     IsomorphicMeshes attempt;
@@ -3275,7 +3277,8 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
       {
         break;
       }
-      InteriorLattices lattice = interiorLattices(candidate.meshedShapes, options, scale, innerHelper);
+      HelperThread* const attemptHelper = innerHelper();
+      InteriorLattices lattice = interiorLattices(candidate.meshedShapes, options, scale, attemptHelper);
       // At the automatic density a scale changes only the lattice: an attempt with the lattice
       // of the attempt before would mesh the same, and is skipped (small shapes run out of
       // lattice points early, leaving only those at their concave corners).
@@ -3285,7 +3288,7 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
         const Status tried = meshCorresponding(candidate.correspondence, options, scale,
           std::move(lattice), automatic ? budget : std::numeric_limits<Eigen::Index>::max(),
           candidate.oneSidedChords, keepable, attempt,
-          [&](int done, int count) { return patchDone(attemptIndex, done, count); }, innerHelper);
+          [&](int done, int count) { return patchDone(attemptIndex, done, count); }, attemptHelper);
         if (tried.ok && withinBudget(attempt))
         {
           budgetMetElsewhere = true;
@@ -3328,7 +3331,10 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   // Each attempt of the first candidate has its share of the progress; the others only check
   // for an abort. Several candidates are meshed two at a time when there is a helper thread
   // (the helper only checks the abort flag: progress is reported from the calling thread);
-  // a single one uses the helper within each attempt instead. The fraction never goes back.
+  // a single one uses the helper within each attempt instead, and so does the thread left with
+  // the last candidates once the other has none (the calling thread then uses the helper, idle
+  // again; the helper a thread of its own, as the calling thread only waits). The meshes do
+  // not depend on which helpers an attempt has. The fraction never goes back.
   std::atomic<bool> aborted{ false };
   double reported = 0.0;
   const auto reportedPatchDone = [&](bool retry) {
@@ -3345,21 +3351,35 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
     if (helper && all.size() > 1)
     {
       std::atomic<size_t> next{ 1 }; // the calling thread takes the first candidate
+      std::atomic<bool> callerDone{ false };
+      std::unique_ptr<HelperThread> helpersHelper; // the helper's, once the caller is done
+      const std::function<HelperThread*()> callersHelper = [&]() {
+        return helper->idle() ? helper.get() : nullptr;
+      };
+      const std::function<HelperThread*()> helperThreadsHelper = [&]() {
+        if (callerDone && !helpersHelper)
+        {
+          helpersHelper = std::make_unique<HelperThread>();
+        }
+        return helpersHelper.get();
+      };
       const auto work = [&](bool reporting) {
         for (size_t c = reporting ? 0 : next++; c < all.size() && !aborted; c = next++)
         {
           placements[c] = reporting
-            ? meshCandidate(all[c], nullptr, reportedPatchDone(all[c].retry))
-            : meshCandidate(all[c], nullptr, [&](int, int, int) { return !aborted; });
+            ? meshCandidate(all[c], callersHelper, reportedPatchDone(all[c].retry))
+            : meshCandidate(all[c], helperThreadsHelper, [&](int, int, int) { return !aborted; });
         }
+        callerDone = callerDone || reporting;
       };
       helper->runBoth([&]() { work(true); }, [&]() { work(false); });
     }
     else
     {
+      const std::function<HelperThread*()> ownHelper = [&]() { return helper.get(); };
       for (size_t c = 0; c < all.size() && !aborted; ++c)
       {
-        placements[c] = meshCandidate(all[c], helper.get(), reportedPatchDone(all[c].retry));
+        placements[c] = meshCandidate(all[c], ownHelper, reportedPatchDone(all[c].retry));
       }
     }
     return placements;
