@@ -3370,7 +3370,10 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
             ? meshCandidate(all[c], callersHelper, reportedPatchDone(all[c].retry))
             : meshCandidate(all[c], helperThreadsHelper, [&](int, int, int) { return !aborted; });
         }
-        callerDone = callerDone || reporting;
+        if (reporting)
+        {
+          callerDone = true;
+        }
       };
       helper->runBoth([&]() { work(true); }, [&]() { work(false); });
     }
