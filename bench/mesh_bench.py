@@ -87,15 +87,15 @@ def measure(name, source, target, runs=1):
     return elapsed
 
 
-def print_header():
+def start_table():
+    """Prints the table's header, then meshes a small pair so that no row pays the one-off costs."""
     print(f"{'pair':>10} {'bnd_s':>6} {'bnd_t':>6} {'points':>7} {'budget':>7} {'steiner':>8} {'triangles':>9} "
           f"{'patches':>7} {'angle_s':>7} {'angle_t':>7} {'time_s':>8}")
-    # Discard the first run's one-off costs (library loading).
     mesh(star(20, 0), star(20, 1))
 
 
 def main():
-    print_header()
+    start_table()
     for pair in PAIRS:
         measure(f"{pair[0]} -> {pair[1]}", read_mesh(DATA / f"letter_{pair[0]}.vtp"), read_mesh(DATA / f"letter_{pair[1]}.vtp"))
     star_times = [measure(f"star1000 {seed}", star(1000, 2 * seed), star(1000, 2 * seed + 1), runs=3)
@@ -125,7 +125,7 @@ def subdivided(shape, count):
 
 
 def dense_pairs():
-    print_header()
+    start_table()
     times = [measure(f"{pair[0]} -> {pair[1]}", subdivided(read_mesh(DATA / f"letter_{pair[0]}.vtp"), 1000),
                      subdivided(read_mesh(DATA / f"letter_{pair[1]}.vtp"), 1000)) for pair in DENSE_PAIRS]
     print(f"\n{len(times)} letter pairs of about 1,000 points: fastest {min(times):.3f} s, "
