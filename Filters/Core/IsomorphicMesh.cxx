@@ -15,6 +15,7 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <queue>
 #include <set>
 #include <sstream>
@@ -3547,12 +3548,657 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   return status;
 }
 
+/// A shape with the points of its straight runs removed: each loop keeps its anchors and the
+/// points that do not lie on the segment between their kept neighbours (in order along it,
+/// within straightTolerance of the shape's size); removed[l][k] holds, in order, the points of
+/// loop l between its kept points k and k + 1.
+struct StraightenedShape
+{
+  Shape shape;
+  std::vector<std::vector<Points>> removed;
+  int removedCount = 0;
+};
+
+/// How far off a segment a point may be and still count as on it, relative to the shape's
+/// bounding-box diagonal: the rounding of single-precision coordinates (6e-8), not a curve.
+constexpr double straightTolerance = 1e-6;
+
+/// shape (normalized) with its straight runs reduced to their ends.
+StraightenedShape straightened(const Shape& shape)
+{
+  StraightenedShape result;
+  result.shape = shape;
+  result.removed.resize(shape.loops.size());
+  for (size_t l = 0; l < shape.loops.size(); ++l)
+  {
+    const Points& loop = shape.loops[l];
+    const std::vector<int>& anchors = shape.anchors[l];
+    const Eigen::Index n = loop.rows();
+    const double tolerance = straightTolerance * boundingBoxDiagonal(shape.loops[0]);
+    const auto point = [&](Eigen::Index i) -> Eigen::Vector2d { return loop.row(i % n).transpose(); };
+    const auto anchored = [&](Eigen::Index i) { return !anchors.empty() && anchors[i % n] >= 0; };
+    // Whether the points strictly between i and j lie on the segment from i to j, in order.
+    const auto straight = [&](Eigen::Index i, Eigen::Index j) {
+      const Eigen::Vector2d a = point(i), ab = point(j) - a;
+      const double length2 = ab.squaredNorm();
+      double previous = 0.0;
+      for (Eigen::Index k = i + 1; k < j; ++k)
+      {
+        const Eigen::Vector2d ak = point(k) - a;
+        const double along = ak.dot(ab) / length2;
+        if (anchored(k) || !(along > previous && along < 1.0) ||
+          std::abs(cross(ab, ak)) > tolerance * std::sqrt(length2))
+        {
+          return false;
+        }
+        previous = along;
+      }
+      return true;
+    };
+    // Start at an anchor, else at the point farthest off its neighbours' segment (a corner).
+    Eigen::Index start = 0;
+    double farthest = -1.0;
+    for (Eigen::Index i = 0; i < n; ++i)
+    {
+      const Eigen::Vector2d a = point(i + n - 1), ab = point(i + 1) - a;
+      const double off = anchored(i) ? std::numeric_limits<double>::infinity()
+                                     : std::abs(cross(ab, point(i) - a)) / std::max(ab.squaredNorm(), 1e-300);
+      if (off > farthest)
+      {
+        farthest = off;
+        start = i;
+      }
+    }
+    std::vector<Eigen::Index> kept{ start };
+    while (kept.back() < start + n)
+    {
+      Eigen::Index end = kept.back() + 1;
+      while (end + 1 <= start + n && straight(kept.back(), end + 1))
+      {
+        ++end;
+      }
+      kept.push_back(end);
+    }
+    kept.pop_back(); // the start again
+    if (kept.size() < 3 || static_cast<Eigen::Index>(kept.size()) == n)
+    {
+      result.removed[l].assign(static_cast<size_t>(n), Points(0, 2));
+      continue;
+    }
+    Points& simplified = result.shape.loops[l];
+    simplified.resize(static_cast<Eigen::Index>(kept.size()), 2);
+    std::vector<int>& keptAnchors = result.shape.anchors[l];
+    keptAnchors.clear();
+    for (size_t k = 0; k < kept.size(); ++k)
+    {
+      simplified.row(static_cast<Eigen::Index>(k)) = point(kept[k]).transpose();
+      keptAnchors.push_back(anchors.empty() ? -1 : anchors[kept[k] % n]);
+      const Eigen::Index next = k + 1 < kept.size() ? kept[k + 1] : start + n;
+      Points run(next - kept[k] - 1, 2);
+      for (Eigen::Index i = kept[k] + 1; i < next; ++i)
+      {
+        run.row(i - kept[k] - 1) = point(i).transpose();
+      }
+      result.removedCount += static_cast<int>(run.rows());
+      result.removed[l].push_back(std::move(run));
+    }
+    if (anchors.empty())
+    {
+      keptAnchors.clear();
+    }
+  }
+  return result;
+}
+
+/// Puts the points that straightened() removed from both shapes back into meshes of the
+/// straightened shapes: each on the boundary edge of the mesh that holds it (at its exact
+/// position in its shape, at the same fraction of the edge in the other), the edge's triangle
+/// split into a fan. Fails when a fan triangle would not be valid in both meshes.
+Status reinsertStraightRuns(const StraightenedShape (&shapes)[2], double mergeThreshold,
+  IsomorphicMeshes& meshes, std::vector<char> (&slidable)[2])
+{
+  const Eigen::Index vertexCount = meshes.source.rows();
+  std::vector<int> next(static_cast<size_t>(vertexCount), -1);
+  std::map<std::pair<int, int>, int> owner; // boundary edge u -> v: its triangle
+  {
+    std::vector<Eigen::Vector3i> triangles;
+    for (Eigen::Index t = 0; t < meshes.triangles.rows(); ++t)
+    {
+      triangles.push_back(meshes.triangles.row(t).transpose());
+    }
+    bool pinched = false;
+    EdgeIndex(triangles).forEachEdge(
+      [&](const EdgeKey&, const EdgeIndex::Entry* first, const EdgeIndex::Entry* last) {
+        if (last - first != 1)
+        {
+          return;
+        }
+        const Eigen::Vector3i& tri = triangles[static_cast<size_t>(first->second)];
+        for (int k = 0; k < 3; ++k)
+        {
+          const int u = tri(k), v = tri((k + 1) % 3);
+          if (edgeKey(u, v) == first->first)
+          {
+            pinched = pinched || next[u] >= 0;
+            next[u] = v;
+            owner[{ u, v }] = first->second;
+          }
+        }
+      });
+    if (pinched)
+    {
+      return Status::failure("a boundary vertex of the straightened meshes is pinched");
+    }
+  }
+  struct Insertion
+  {
+    double fraction;
+    Eigen::Vector2d position[2];
+    bool exact[2];
+  };
+  std::map<std::pair<int, int>, std::vector<Insertion>> insertions;
+  Points* positions[2] = { &meshes.source, &meshes.target };
+  // Per shape: the vertices at its input points, and those on its outline (not on a slit).
+  std::vector<char> exact[2], onOutline[2];
+  for (int s = 0; s < 2; ++s)
+  {
+    exact[s].assign(static_cast<size_t>(vertexCount), 0);
+    onOutline[s].assign(static_cast<size_t>(vertexCount), 0);
+  }
+  for (int s = 0; s < 2; ++s)
+  {
+    const Points& V = *positions[s];
+    std::map<std::pair<double, double>, int> vertexAt;
+    for (Eigen::Index v = 0; v < vertexCount; ++v)
+    {
+      if (next[v] >= 0)
+      {
+        vertexAt[{ V(v, 0), V(v, 1) }] = static_cast<int>(v);
+      }
+    }
+    const Shape& shape = shapes[s].shape;
+    for (size_t l = 0; l < shape.loops.size(); ++l)
+    {
+      const Points& loop = shape.loops[l];
+      for (Eigen::Index k = 0; k < loop.rows(); ++k)
+      {
+        const Points& run = shapes[s].removed[l][static_cast<size_t>(k)];
+        const Eigen::Vector2d a = loop.row(k).transpose(), b = loop.row((k + 1) % loop.rows()).transpose();
+        const auto from = vertexAt.find({ a.x(), a.y() }), to = vertexAt.find({ b.x(), b.y() });
+        if (from == vertexAt.end() || to == vertexAt.end())
+        {
+          return Status::failure("a kept boundary point is not a vertex of the straightened meshes");
+        }
+        // The mesh's boundary vertices from a to b, and how far along ab each lies.
+        std::vector<int> chain{ from->second };
+        while (chain.back() != to->second && static_cast<Eigen::Index>(chain.size()) <= vertexCount)
+        {
+          chain.push_back(next[chain.back()]);
+        }
+        if (chain.back() != to->second)
+        {
+          return Status::failure("a boundary run of the straightened meshes is broken");
+        }
+        exact[s][chain.front()] = exact[s][chain.back()] = 1;
+        for (const int v : chain)
+        {
+          onOutline[s][v] = 1;
+        }
+        const Eigen::Vector2d ab = b - a;
+        const auto along = [&](const Eigen::Vector2d& p) { return (p - a).dot(ab) / ab.squaredNorm(); };
+        size_t e = 0;
+        for (Eigen::Index r = 0; r < run.rows(); ++r)
+        {
+          const Eigen::Vector2d p = run.row(r).transpose();
+          const double t = along(p);
+          while (e + 2 < chain.size() && along(V.row(chain[e + 1]).transpose()) <= t)
+          {
+            ++e;
+          }
+          const int u = chain[e], v = chain[e + 1];
+          const double tu = along(V.row(u).transpose()), tv = along(V.row(v).transpose());
+          const double fraction = (t - tu) / (tv - tu);
+          // On a vertex (one the other shape's point gave this one): the vertex takes its place.
+          constexpr double coincident = 1e-9;
+          if (std::abs(fraction) < coincident || std::abs(fraction - 1.0) < coincident)
+          {
+            const int at = std::abs(fraction) < coincident ? u : v;
+            positions[s]->row(at) = p.transpose();
+            exact[s][at] = 1;
+            continue;
+          }
+          if (!(fraction > 0.0 && fraction < 1.0))
+          {
+            return Status::failure("a removed point falls outside its boundary edge");
+          }
+          Insertion insertion{ fraction, {}, {} };
+          insertion.position[s] = p;
+          insertion.exact[s] = true;
+          insertion.position[1 - s] =
+            ((1.0 - fraction) * positions[1 - s]->row(u) + fraction * positions[1 - s]->row(v)).transpose();
+          insertion.exact[1 - s] = false;
+          insertions[{ u, v }].push_back(insertion);
+        }
+      }
+    }
+  }
+  std::vector<Eigen::Vector2d> added[2];
+  std::vector<Eigen::Vector3i> triangles;
+  for (Eigen::Index t = 0; t < meshes.triangles.rows(); ++t)
+  {
+    triangles.push_back(meshes.triangles.row(t).transpose());
+  }
+  // Points of the two shapes apart in what is exact: one vertex can be exact in both.
+  const auto disjoint = [](const bool (&a)[2], const bool (&b)[2]) { return !(a[0] && b[0]) && !(a[1] && b[1]); };
+  for (auto& [edge, list] : insertions)
+  {
+    std::sort(list.begin(), list.end(),
+      [](const Insertion& x, const Insertion& y) { return x.fraction < y.fraction; });
+    // Points of the two shapes closer to one another than mergeThreshold times the edge's mean
+    // spacing become one vertex, exact in both (the paper's merge of the two point sets).
+    const double mergeGap = mergeThreshold / static_cast<double>(list.size() + 1);
+    std::vector<Insertion> merged;
+    const auto mergeInto = [&](Insertion& into, const Insertion& insertion) {
+      for (int s = 0; s < 2; ++s)
+      {
+        if (insertion.exact[s])
+        {
+          into.position[s] = insertion.position[s];
+          into.exact[s] = true;
+        }
+      }
+    };
+    for (const Insertion& insertion : list)
+    {
+      if (!merged.empty() && insertion.fraction - merged.back().fraction < mergeGap &&
+        disjoint(insertion.exact, merged.back().exact))
+      {
+        mergeInto(merged.back(), insertion);
+      }
+      else
+      {
+        merged.push_back(insertion);
+      }
+    }
+    // So do a point and an end of the edge (a point of the other shape, or one that is exact in
+    // neither: a boundary edge's midpoint from the optimization).
+    const auto [u, v] = edge;
+    const auto mergedIntoEnd = [&](int end, const Insertion& insertion) {
+      Insertion at{ 0.0, { positions[0]->row(end).transpose(), positions[1]->row(end).transpose() },
+        { exact[0][end] != 0, exact[1][end] != 0 } };
+      if (!disjoint(at.exact, insertion.exact))
+      {
+        return false;
+      }
+      mergeInto(at, insertion);
+      for (int s = 0; s < 2; ++s)
+      {
+        positions[s]->row(end) = at.position[s].transpose();
+        exact[s][end] = at.exact[s];
+      }
+      return true;
+    };
+    if (!merged.empty() && merged.front().fraction < mergeGap && mergedIntoEnd(u, merged.front()))
+    {
+      merged.erase(merged.begin());
+    }
+    if (!merged.empty() && 1.0 - merged.back().fraction < mergeGap && mergedIntoEnd(v, merged.back()))
+    {
+      merged.pop_back();
+    }
+    if (merged.empty())
+    {
+      continue;
+    }
+    // The edge's triangle (u, v, c) becomes the fan (u, q1, c), (q1, q2, c), ..., (qk, v, c).
+    const int t = owner.at(edge);
+    const Eigen::Vector3i tri = triangles[static_cast<size_t>(t)];
+    const int c = tri(0) != u && tri(0) != v ? tri(0) : tri(1) != u && tri(1) != v ? tri(1) : tri(2);
+    std::vector<int> fan{ u };
+    for (const Insertion& insertion : merged)
+    {
+      fan.push_back(static_cast<int>(vertexCount + static_cast<Eigen::Index>(added[0].size())));
+      for (int s = 0; s < 2; ++s)
+      {
+        added[s].push_back(insertion.position[s]);
+        exact[s].push_back(insertion.exact[s] ? 1 : 0);
+        onOutline[s].push_back(1);
+      }
+    }
+    fan.push_back(v);
+    triangles[static_cast<size_t>(t)] = Eigen::Vector3i(u, fan[1], c);
+    for (size_t f = 1; f + 1 < fan.size(); ++f)
+    {
+      triangles.emplace_back(fan[f], fan[f + 1], c);
+      meshes.patchIds.push_back(meshes.patchIds[static_cast<size_t>(t)]);
+    }
+    // The triangle's edge (v, c), when on the boundary, is now the last piece's; (c, u) stays
+    // with the first, which keeps the triangle's index.
+    if (const auto vc = owner.find({ v, c }); vc != owner.end())
+    {
+      vc->second = static_cast<int>(triangles.size()) - 1;
+    }
+  }
+  for (int s = 0; s < 2; ++s)
+  {
+    Points& V = *positions[s];
+    V.conservativeResize(vertexCount + static_cast<Eigen::Index>(added[s].size()), 2);
+    for (size_t k = 0; k < added[s].size(); ++k)
+    {
+      V.row(vertexCount + static_cast<Eigen::Index>(k)) = added[s][k].transpose();
+    }
+  }
+  meshes.triangles.resize(static_cast<Eigen::Index>(triangles.size()), 3);
+  for (size_t t = 0; t < triangles.size(); ++t)
+  {
+    meshes.triangles.row(static_cast<Eigen::Index>(t)) = triangles[t].transpose();
+  }
+  for (int s = 0; s < 2; ++s)
+  {
+    slidable[s].resize(exact[s].size());
+    for (size_t v = 0; v < exact[s].size(); ++v)
+    {
+      slidable[s][v] = onOutline[s][v] && !exact[s][v] ? 1 : 0;
+    }
+  }
+  meshes.anchorIds.resize(static_cast<size_t>(meshes.source.rows()), -1);
+  meshes.sourceBoundaryPoints += shapes[0].removedCount;
+  meshes.targetBoundaryPoints += shapes[1].removedCount;
+  for (Eigen::Index t = 0; t < meshes.triangles.rows(); ++t)
+  {
+    const int a = meshes.triangles(t, 0), b = meshes.triangles(t, 1), c = meshes.triangles(t, 2);
+    if (!(triangleArea(meshes.source, a, b, c) > 0.0 && triangleArea(meshes.target, a, b, c) > 0.0))
+    {
+      return Status::failure("a boundary point put back inverts a triangle");
+    }
+  }
+  return Status::success();
+}
+
+/// A point to insert into a mesh pair: its position in one of the two meshes (side 0 the
+/// source, 1 the target).
+struct SidedPoint
+{
+  int side;
+  Eigen::Vector2d position;
+};
+
+/// Inserts points into the triangles that hold them, in both meshes alike: each at its
+/// barycentric coordinates in its side's mesh, which place it in the same triangle of the
+/// other, so that every triangle stays valid in both. A triangle is split into three at its
+/// first point, the others going to the child that holds them; points outside the mesh, or
+/// nearer a triangle's edge than a twentieth of the way to its opposite corner, are dropped.
+/// New vertices are not pinned and get no anchor. Returns the number inserted.
+int insertPoints(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& pinned,
+  const std::vector<SidedPoint>& points)
+{
+  constexpr double edgeClearance = 0.05;
+  Triangles faces(static_cast<Eigen::Index>(mesh.triangles.size()), 3);
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+  {
+    faces.row(static_cast<Eigen::Index>(t)) = mesh.triangles[t].transpose();
+  }
+  const TriangleLocator locators[2] = { { mesh.source, faces }, { mesh.target, faces } };
+  std::vector<std::vector<SidedPoint>> held(mesh.triangles.size());
+  for (const SidedPoint& point : points)
+  {
+    Eigen::Vector3d w;
+    const int t = locators[point.side].locate(point.position, w);
+    if (t >= 0)
+    {
+      held[static_cast<size_t>(t)].push_back(point);
+    }
+  }
+  std::vector<Eigen::Vector2d> added[2];
+  const int firstNew = static_cast<int>(mesh.source.rows());
+  const auto position = [&](int side, int v) -> Eigen::Vector2d {
+    const Points& V = side == 0 ? mesh.source : mesh.target;
+    return v < firstNew ? Eigen::Vector2d(V.row(v).transpose()) : added[side][static_cast<size_t>(v - firstNew)];
+  };
+  const size_t triangleCount = mesh.triangles.size();
+  std::vector<std::pair<size_t, std::vector<SidedPoint>>> work; // triangle index, its points
+  for (size_t t = 0; t < triangleCount; ++t)
+  {
+    if (held[t].empty())
+    {
+      continue;
+    }
+    work.emplace_back(t, std::move(held[t]));
+    while (!work.empty())
+    {
+      auto [index, inside] = std::move(work.back());
+      work.pop_back();
+      const Eigen::Vector3i tri = mesh.triangles[index];
+      const auto barycentric = [&](const SidedPoint& p) {
+        const Eigen::Vector2d a = position(p.side, tri(0)), b = position(p.side, tri(1)),
+                              c = position(p.side, tri(2)), q = p.position;
+        const double whole = cross(b - a, c - a);
+        return Eigen::Vector3d(
+          cross(b - q, c - q) / whole, cross(c - q, a - q) / whole, cross(a - q, b - q) / whole);
+      };
+      std::optional<Eigen::Vector3d> split;
+      size_t next = 0;
+      for (; next < inside.size() && !split; ++next)
+      {
+        const Eigen::Vector3d w = barycentric(inside[next]);
+        if (w.minCoeff() > edgeClearance)
+        {
+          split = w;
+        }
+      }
+      if (!split)
+      {
+        continue;
+      }
+      const int m = firstNew + static_cast<int>(added[0].size());
+      for (int side = 0; side < 2; ++side)
+      {
+        added[side].push_back((*split)(0) * position(side, tri(0)) + (*split)(1) * position(side, tri(1)) +
+          (*split)(2) * position(side, tri(2)));
+      }
+      // Child k is the one without corner (k + 2) % 3; a point lies in the child without the
+      // corner whose weight, relative to the split point's, is smallest.
+      const size_t children[3] = { index, mesh.triangles.size(), mesh.triangles.size() + 1 };
+      mesh.triangles[index] = Eigen::Vector3i(tri(0), tri(1), m);
+      mesh.triangles.emplace_back(tri(1), tri(2), m);
+      mesh.triangles.emplace_back(tri(2), tri(0), m);
+      patchIds.push_back(patchIds[index]);
+      patchIds.push_back(patchIds[index]);
+      std::vector<SidedPoint> childPoints[3];
+      for (size_t k = next; k < inside.size(); ++k)
+      {
+        int corner = 0;
+        barycentric(inside[k]).cwiseQuotient(*split).minCoeff(&corner);
+        childPoints[(corner + 1) % 3].push_back(inside[k]);
+      }
+      for (int k = 0; k < 3; ++k)
+      {
+        if (!childPoints[k].empty())
+        {
+          work.emplace_back(children[k], std::move(childPoints[k]));
+        }
+      }
+    }
+  }
+  const Eigen::Index count = static_cast<Eigen::Index>(added[0].size());
+  for (int side = 0; side < 2; ++side)
+  {
+    Points& V = side == 0 ? mesh.source : mesh.target;
+    V.conservativeResize(firstNew + count, 2);
+    for (Eigen::Index k = 0; k < count; ++k)
+    {
+      V.row(firstNew + k) = added[side][static_cast<size_t>(k)].transpose();
+    }
+  }
+  pinned.resize(static_cast<size_t>(firstNew + count), 0);
+  return static_cast<int>(count);
+}
+
+/// Meshes with boundary points put back (reinsertStraightRuns) refined: the points of lattice
+/// (source positions) at least spacing / 2 from every vertex inserted (insertPoints), quality
+/// flips, then rounds in which each triangle sharper than the angle target gets its
+/// circumcentre in the mesh where it is sharper inserted (Chew's and Ruppert's refinement, in
+/// both meshes alike) and flips, up to pointBudget points; then the optimization's passes.
+void refineReinserted(IsomorphicMeshes& meshes, const std::vector<char> (&slidable)[2],
+  const std::vector<Eigen::Vector2d>& lattice, double spacing, Eigen::Index pointBudget)
+{
+  MeshPair pair;
+  pair.source = meshes.source;
+  pair.target = meshes.target;
+  pair.sourceArea = 1e-12 * std::pow(boundingBoxDiagonal(meshes.source), 2);
+  pair.targetArea = 1e-12 * std::pow(boundingBoxDiagonal(meshes.target), 2);
+  for (Eigen::Index t = 0; t < meshes.triangles.rows(); ++t)
+  {
+    pair.triangles.push_back(meshes.triangles.row(t).transpose());
+  }
+  std::vector<char> pinned(static_cast<size_t>(pair.source.rows()), 0);
+  std::set<EdgeKey> borders;
+  EdgeIndex(pair.triangles).forEachEdge([&](const EdgeKey& edge, const EdgeIndex::Entry* first,
+                                          const EdgeIndex::Entry* last) {
+    if (last - first == 1)
+    {
+      pinned[static_cast<size_t>(edge.first)] = pinned[static_cast<size_t>(edge.second)] = 1;
+    }
+    else if (meshes.patchIds[static_cast<size_t>(first[0].second)] !=
+      meshes.patchIds[static_cast<size_t>(first[1].second)])
+    {
+      borders.insert(edge);
+    }
+  });
+  for (size_t v = 0; v < meshes.anchorIds.size(); ++v)
+  {
+    pinned[v] = pinned[v] || meshes.anchorIds[v] >= 0;
+  }
+  {
+    // Vertices bucketed by cells of the spacing, for the clearance test.
+    std::map<std::pair<long, long>, std::vector<Eigen::Vector2d>> cells;
+    const auto cellOf = [&](const Eigen::Vector2d& p) {
+      return std::pair<long, long>(std::lround(std::floor(p.x() / spacing)), std::lround(std::floor(p.y() / spacing)));
+    };
+    for (Eigen::Index v = 0; v < pair.source.rows(); ++v)
+    {
+      const Eigen::Vector2d p = pair.source.row(v).transpose();
+      cells[cellOf(p)].push_back(p);
+    }
+    const auto clear = [&](const Eigen::Vector2d& p) {
+      const auto [cx, cy] = cellOf(p);
+      for (long x = cx - 1; x <= cx + 1; ++x)
+      {
+        for (long y = cy - 1; y <= cy + 1; ++y)
+        {
+          const auto cell = cells.find({ x, y });
+          if (cell != cells.end() && std::any_of(cell->second.begin(), cell->second.end(),
+                                       [&](const Eigen::Vector2d& q) { return (q - p).norm() < 0.5 * spacing; }))
+          {
+            return false;
+          }
+        }
+      }
+      return true;
+    };
+    std::vector<SidedPoint> points;
+    for (const Eigen::Vector2d& p : lattice)
+    {
+      if (clear(p))
+      {
+        points.push_back({ 0, p });
+      }
+    }
+    insertPoints(pair, meshes.patchIds, pinned, points);
+  }
+  flipPass(pair, borders, true);
+  constexpr int maximumRounds = 40;
+  for (int round = 0; round < maximumRounds && pair.source.rows() < pointBudget; ++round)
+  {
+    if (splitSharpTriangles(pair, meshes.patchIds, borders, pinned, targetMinimumAngleSine,
+          pointBudget - pair.source.rows()) == 0)
+    {
+      break;
+    }
+    flipPass(pair, borders, true, 1);
+    smooth(pair.source, pair.sourceArea, pair.triangles, pinned);
+    smooth(pair.target, pair.targetArea, pair.triangles, pinned);
+  }
+  optimizeMeshPair(pair, borders, pinned, slidable, optimizationPasses, true);
+  meshes.source = pair.source;
+  meshes.target = pair.target;
+  meshes.triangles.resize(static_cast<Eigen::Index>(pair.triangles.size()), 3);
+  for (size_t t = 0; t < pair.triangles.size(); ++t)
+  {
+    meshes.triangles.row(static_cast<Eigen::Index>(t)) = pair.triangles[t].transpose();
+  }
+  meshes.anchorIds.resize(static_cast<size_t>(meshes.source.rows()), -1);
+  meshes.sourceMinimumAngle = minimumAngle(meshes.source, meshes.triangles);
+  meshes.targetMinimumAngle = minimumAngle(meshes.target, meshes.triangles);
+  meshes.pointBudget = pointBudget;
+}
+
 } // namespace
 
 Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes, const ProgressCallback& progress)
 {
-  return meshShapes(sourceShape, targetShape, options, meshes, progress, true, false);
+  // Outlines mostly of straight runs (densely sampled polygons) are meshed first without the
+  // runs' inner points (the same shapes, far fewer points), which are then put back.
+  Shape shapes[2] = { sourceShape, targetShape };
+  StraightenedShape straight[2];
+  int boundary = 0, removed = 0;
+  if (options.targetEdgeLength == 0.0 && normalizeShape(shapes[0], "source").ok &&
+    normalizeShape(shapes[1], "target").ok)
+  {
+    for (int s = 0; s < 2; ++s)
+    {
+      straight[s] = straightened(shapes[s]);
+      removed += straight[s].removedCount;
+      for (const Points& loop : shapes[s].loops)
+      {
+        boundary += static_cast<int>(loop.rows());
+      }
+    }
+  }
+  if (removed == 0 || 2 * removed < boundary)
+  {
+    return meshShapes(sourceShape, targetShape, options, meshes, progress, true, false);
+  }
+  const auto smallerAngle = [](const IsomorphicMeshes& m) {
+    return std::min(m.sourceMinimumAngle, m.targetMinimumAngle);
+  };
+  IsomorphicMeshes reinserted;
+  const Status coarse = meshShapes(straight[0].shape, straight[1].shape, options, reinserted,
+    [&](double fraction) { return !progress || progress(0.5 * fraction); }, true, false);
+  if (!coarse.ok && coarse.message == meshingAborted)
+  {
+    return coarse;
+  }
+  const double coarseAngle = smallerAngle(reinserted);
+  std::vector<char> slidable[2];
+  const bool putBack =
+    coarse.ok && reinsertStraightRuns(straight, options.mergeThreshold, reinserted, slidable).ok;
+  if (putBack)
+  {
+    const double spacing = interiorSpacing(shapes[0], 0.0);
+    refineReinserted(reinserted, slidable, latticePoints(shapes[0], spacing), spacing, 2 * boundary);
+  }
+  // Kept when within the budget and at the angle target, or not clearly sharper than the
+  // straightened shapes' meshes (the same shapes); else the outlines are meshed as they are
+  // too, and the larger smallest angle within the budget kept.
+  const bool withinBudget = putBack && reinserted.source.rows() <= reinserted.pointBudget;
+  if (withinBudget &&
+    (smallerAngle(reinserted) >= targetMinimumAngle || clearAngleGain * smallerAngle(reinserted) >= coarseAngle))
+  {
+    meshes = std::move(reinserted);
+    return progress && !progress(1.0) ? Status::failure(meshingAborted) : Status::success();
+  }
+  const Status direct = meshShapes(sourceShape, targetShape, options, meshes,
+    [&](double fraction) { return !progress || progress(0.5 + 0.5 * fraction); }, true, false);
+  if (putBack && direct.message != meshingAborted &&
+    (!direct.ok || (withinBudget && (meshes.source.rows() > meshes.pointBudget ||
+                                      smallerAngle(reinserted) > smallerAngle(meshes)))))
+  {
+    meshes = std::move(reinserted);
+    return Status::success();
+  }
+  return direct;
 }
 
 double minimumAngle(const Points& V, const Triangles& T)

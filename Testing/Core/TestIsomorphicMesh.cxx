@@ -164,6 +164,32 @@ Points rectangle(double length, double width, double spacing)
   }
   return loop;
 }
+
+/// loop with every edge split into pieces equal parts (the corners kept, in order).
+Points splitEdges(const Points& loop, int pieces)
+{
+  Points split(loop.rows() * pieces, 2);
+  for (Eigen::Index i = 0; i < loop.rows(); ++i)
+  {
+    for (int k = 0; k < pieces; ++k)
+    {
+      split.row(i * pieces + k) =
+        loop.row(i) + (loop.row((i + 1) % loop.rows()) - loop.row(i)) * (static_cast<double>(k) / pieces);
+    }
+  }
+  return split;
+}
+
+/// shape with every loop's edges split into pieces equal parts.
+Shape splitEdges(const Shape& shape, int pieces)
+{
+  Shape split = shape;
+  for (Points& loop : split.loops)
+  {
+    loop = splitEdges(loop, pieces);
+  }
+  return split;
+}
 } // namespace
 
 TEST_CASE("isomorphic meshes of star-shaped and comb-shaped pairs are valid", "[isomorphic]")
@@ -820,46 +846,53 @@ TEST_CASE("bad shapes are refused with a message naming the problem", "[isomorph
 TEST_CASE("meshing reports rising progress that ends at 1 and stops when told to", "[isomorphic]")
 {
   std::mt19937 random(5);
-  const Shape source = shapeOf(randomStar(60, 0.5, 1.0, random));
-  const Shape target = shapeOf(randomComb(4, random));
-  std::vector<double> fractions;
-  IsomorphicMeshes meshes;
-  const Status status = buildIsomorphicMeshes(source, target, {}, meshes, [&](double fraction) {
-    fractions.push_back(fraction);
-    return true;
-  });
-  REQUIRE(status.ok);
-  REQUIRE(fractions.size() >= 2);
-  CHECK(std::is_sorted(fractions.begin(), fractions.end()));
-  CHECK(fractions.front() > 0.0);
-  CHECK(fractions.back() == 1.0);
-
-  for (const size_t stopAfter : { size_t(1), fractions.size() - 1, fractions.size() })
+  const Shape star = shapeOf(randomStar(60, 0.5, 1.0, random));
+  const Shape comb = shapeOf(randomComb(4, random));
+  // As given, and densely sampled along straight edges (meshed from the corners first).
+  for (const auto& [source, target] :
+    { std::pair{ star, comb }, std::pair{ splitEdges(star, 10), splitEdges(comb, 10) } })
   {
-    INFO("stop after " << stopAfter << " of " << fractions.size() << " reports");
-    size_t calls = 0;
-    IsomorphicMeshes stopped;
-    const Status aborted = buildIsomorphicMeshes(source, target, {}, stopped, [&](double) {
-      return ++calls < stopAfter;
+    INFO(pointCount(source) << " -> " << pointCount(target) << " points");
+    std::vector<double> fractions;
+    IsomorphicMeshes meshes;
+    const Status status = buildIsomorphicMeshes(source, target, {}, meshes, [&](double fraction) {
+      fractions.push_back(fraction);
+      return true;
     });
-    CHECK_FALSE(aborted.ok);
-    CHECK(aborted.message == "meshing was aborted");
-    CHECK(calls == stopAfter);
+    REQUIRE(status.ok);
+    REQUIRE(fractions.size() >= 2);
+    CHECK(std::is_sorted(fractions.begin(), fractions.end()));
+    CHECK(fractions.front() > 0.0);
+    CHECK(fractions.back() == 1.0);
+
+    for (const size_t stopAfter : { size_t(1), fractions.size() - 1, fractions.size() })
+    {
+      INFO("stop after " << stopAfter << " of " << fractions.size() << " reports");
+      size_t calls = 0;
+      IsomorphicMeshes stopped;
+      const Status aborted = buildIsomorphicMeshes(source, target, {}, stopped, [&](double) {
+        return ++calls < stopAfter;
+      });
+      CHECK_FALSE(aborted.ok);
+      CHECK(aborted.message == "meshing was aborted");
+      CHECK(calls == stopAfter);
+    }
   }
 }
 
 TEST_CASE("meshes are the same on one thread and on two", "[isomorphic]")
 {
   // Pairs without holes, with holes on both sides (cuts) and with a hole on one side (a slit),
-  // with chords across combs' bottlenecks; the two-thread steps are independent, so the meshes
-  // must agree to the bit.
+  // with chords across combs' bottlenecks, and one sampled densely along straight edges; the
+  // two-thread steps are independent, so the meshes must agree to the bit.
   const auto shapes = sampleShapes();
   const Shape ring = shapeOf(circle(40, 2.0), { circle(18, 0.6, Eigen::Vector2d(0.3, -0.2)) });
   const Shape twoHoles =
     shapeOf(circle(50, 3.0), { circle(16, 0.6, Eigen::Vector2d(-1.2, 0.0)), circle(16, 0.6, Eigen::Vector2d(1.2, 0.2)) });
   std::vector<std::tuple<Shape, Shape, std::string>> pairs = { { shapes[2].second, shapes[3].second, "star -> comb" },
     { shapes[7].second, shapes[6].second, "comb -> star" }, { ring, twoHoles, "ring -> two holes" },
-    { shapes[4].second, ring, "star -> ring" } };
+    { shapes[4].second, ring, "star -> ring" },
+    { splitEdges(shapes[2].second, 6), splitEdges(ring, 6), "densely sampled star -> ring" } };
   for (const auto& [source, target, name] : pairs)
   {
     INFO(name);
@@ -905,6 +938,62 @@ TEST_CASE("meshes are the same on one thread and on two", "[isomorphic]")
   const Status refused = buildIsomorphicMeshes(shapes[0].second, shapes[1].second, negative, meshes);
   CHECK_FALSE(refused.ok);
   CHECK_THAT(refused.message, Contains("number of threads must be 0 (one per core) or positive"));
+}
+
+TEST_CASE("outlines sampled densely along straight edges are meshed from their corners, every point put back",
+  "[isomorphic]")
+{
+  // Most points on straight runs: the corners are meshed, the runs' points put back on the
+  // boundary edges of those meshes and the meshes refined. Pairs without holes, with holes in
+  // both (cuts), with a hole in one (a slit, along which no point is put back), and with a hole
+  // of 90-degree corners in one only; each at two densities.
+  std::mt19937 random(31);
+  const Shape star = shapeOf(randomStar(12, 0.5, 1.0, random));
+  const Shape comb = shapeOf(randomComb(3, random));
+  const Shape squareRing = shapeOf(circle(4, 2.0), { circle(4, 0.7, Eigen::Vector2d(0.2, 0.1)) });
+  const Shape hexagonRing = shapeOf(circle(6, 2.2), { circle(6, 0.6) });
+  const Shape square = shapeOf(circle(4, 2.0));
+  for (const int pieces : { 8, 25 })
+  {
+    for (const auto& [a, b, name] : { std::tuple{ star, comb, "star -> comb" }, std::tuple{ comb, star, "comb -> star" },
+           std::tuple{ squareRing, hexagonRing, "square ring -> hexagon ring" },
+           std::tuple{ star, squareRing, "star -> square ring" }, std::tuple{ squareRing, square, "square ring -> square" } })
+    {
+      INFO(name << ", edges in " << pieces);
+      const Shape source = splitEdges(a, pieces), target = splitEdges(b, pieces);
+      const IsomorphicMeshes meshes = mesh(source, target);
+      checkMeshes(source, target, meshes);
+      checkMorph(meshes);
+    }
+  }
+}
+
+TEST_CASE("anchors on straight runs are kept and land on one vertex in both meshes", "[isomorphic]")
+{
+  std::mt19937 random(32);
+  Shape source = shapeOf(splitEdges(randomStar(10, 0.5, 1.0, random), 12));
+  Shape target = shapeOf(splitEdges(randomComb(3, random), 12));
+  // Mid-run points: the runs are cut at them.
+  const int sourceAnchors[3] = { 5, 40, 77 };
+  const int targetAnchors[3] = { 3, 50, 100 };
+  source.anchors = { std::vector<int>(static_cast<size_t>(source.loops[0].rows()), -1) };
+  target.anchors = { std::vector<int>(static_cast<size_t>(target.loops[0].rows()), -1) };
+  for (int a = 0; a < 3; ++a)
+  {
+    source.anchors[0][sourceAnchors[a]] = 20 + a;
+    target.anchors[0][targetAnchors[a]] = 20 + a;
+  }
+  const IsomorphicMeshes meshes = mesh(source, target);
+  checkMeshes(source, target, meshes);
+  for (int a = 0; a < 3; ++a)
+  {
+    const auto found = std::find(meshes.anchorIds.begin(), meshes.anchorIds.end(), 20 + a);
+    REQUIRE(found != meshes.anchorIds.end());
+    CHECK(std::count(meshes.anchorIds.begin(), meshes.anchorIds.end(), 20 + a) == 1);
+    const Eigen::Index v = found - meshes.anchorIds.begin();
+    CHECK(meshes.source.row(v) == source.loops[0].row(sourceAnchors[a]));
+    CHECK(meshes.target.row(v) == target.loops[0].row(targetAnchors[a]));
+  }
 }
 
 TEST_CASE("a point given twice is triangulated once, under its first id", "[isomorphic]")
