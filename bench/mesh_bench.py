@@ -12,9 +12,10 @@ without them, at their places in each mesh, so that the anchors correspond as a 
 --threads N, the filter meshes on N threads (default 0 = one per core, the filter's default;
 the meshes are the same). With --stars N, N star pairs instead of 3, then the slowest. The
 stars' times are the fastest of 3 runs (this machine's timings vary from run to run). With
---dense, only pairs of the sample letters whose edges are split evenly until each outline has
-about 1,000 points (every input point kept, the same shapes): the 1,000-point target on
-shapes less kind than the stars.
+--dense, only pairs whose edges are split evenly until each outline has about 1,000 points
+(every input point kept, the same shapes): sample letters (also at 500 and 2,000 points),
+glyphs and random shapes of random_shapes_bench.py, the 1,000-point target on shapes less kind
+than the stars; then the fastest, median and slowest time and the angles.
 Run with /usr/bin/python3 and the build's package on PYTHONPATH.
 """
 import itertools
@@ -29,13 +30,17 @@ from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 
-from strainmorph import outline_polydata, read_mesh, vtkIsomorphicMeshFilter, with_inner_anchors
+from random_shapes_bench import random_shape
+from strainmorph import glyph_polydata, outline_polydata, read_mesh, vtkIsomorphicMeshFilter, with_inner_anchors
 
 DATA = pathlib.Path(__file__).resolve().parents[1] / "Data"
 THREADS = 0
 STARS = 3
 PAIRS = ["OD", "DO", "CS", "SC", "PO", "PD", "AD", "AP", "BB", "ZC", "SZ", "OC", "AB", "BA", "CB", "ZA"]
 DENSE_PAIRS = ["OD", "CS", "BO", "AB", "SZ", "ZA"]
+DENSE_OTHER_SIZES = [("A", "B", 500), ("C", "S", 500), ("O", "D", 2000), ("S", "Z", 2000)]
+DENSE_GLYPHS = [("2 Serif", "8 Serif"), ("M Serif", "6 Sans"), ("o Serif", "3 Sans Mono"), ("H Sans", "T Serif")]
+DENSE_RANDOM_SEEDS = [3031, 3035, 3040, 3047]
 
 
 def star(n, seed):
@@ -70,26 +75,27 @@ def smaller_minimum_angle(alg):
 
 
 def measure(name, source, target, runs=1):
-    """Prints a pair's row (the fastest of runs); returns that time."""
+    """Prints a pair's row (the fastest of runs); returns that time and the smaller minimum angle
+    (0 when the meshing failed)."""
     alg, elapsed = mesh(source, target)
     for _ in range(runs - 1):
         elapsed = min(elapsed, mesh(source, target)[1])
     mesh_s, mesh_t = alg.GetOutput(0), alg.GetOutput(1)
     ns, nt = source.GetNumberOfPoints(), target.GetNumberOfPoints()
     if mesh_s.GetNumberOfPoints() == 0:
-        print(f"{name:>10} {ns:6d} {nt:6d}   failed ({elapsed:.3f} s)")
-        return elapsed
+        print(f"{name:>22} {ns:6d} {nt:6d}   failed ({elapsed:.3f} s)")
+        return elapsed, 0.0
     fields_s, fields_t = mesh_s.GetFieldData(), mesh_t.GetFieldData()
     points = mesh_s.GetNumberOfPoints()
-    print(f"{name:>10} {ns:6d} {nt:6d} {points:7d} {2 * (ns + nt):7d} {fields_s.GetArray('SteinerPoints').GetValue(0):8d} "
+    print(f"{name:>22} {ns:6d} {nt:6d} {points:7d} {2 * (ns + nt):7d} {fields_s.GetArray('SteinerPoints').GetValue(0):8d} "
           f"{mesh_s.GetNumberOfCells():9d} {fields_s.GetArray('Patches').GetValue(0):7d} "
           f"{fields_s.GetArray('MinimumAngle').GetValue(0):7.1f} {fields_t.GetArray('MinimumAngle').GetValue(0):7.1f} {elapsed:8.3f}")
-    return elapsed
+    return elapsed, smaller_minimum_angle(alg)
 
 
 def start_table():
     """Prints the table's header, then meshes a small pair so that no row pays the one-off costs."""
-    print(f"{'pair':>10} {'bnd_s':>6} {'bnd_t':>6} {'points':>7} {'budget':>7} {'steiner':>8} {'triangles':>9} "
+    print(f"{'pair':>22} {'bnd_s':>6} {'bnd_t':>6} {'points':>7} {'budget':>7} {'steiner':>8} {'triangles':>9} "
           f"{'patches':>7} {'angle_s':>7} {'angle_t':>7} {'time_s':>8}")
     mesh(star(20, 0), star(20, 1))
 
@@ -98,7 +104,7 @@ def main():
     start_table()
     for pair in PAIRS:
         measure(f"{pair[0]} -> {pair[1]}", read_mesh(DATA / f"letter_{pair[0]}.vtp"), read_mesh(DATA / f"letter_{pair[1]}.vtp"))
-    star_times = [measure(f"star1000 {seed}", star(1000, 2 * seed), star(1000, 2 * seed + 1), runs=3)
+    star_times = [measure(f"star1000 {seed}", star(1000, 2 * seed), star(1000, 2 * seed + 1), runs=3)[0]
                   for seed in range(STARS)]
     threads = "one thread per core" if THREADS == 0 else f"{THREADS} thread{'s' if THREADS > 1 else ''}"
     print(f"\n{STARS} star pairs of 1,000 points on {threads}: slowest {max(star_times):.3f} s, "
@@ -125,11 +131,31 @@ def subdivided(shape, count):
 
 
 def dense_pairs():
+    """Pairs whose outlines are split evenly to about 1,000 points each (letters also to 500
+    and 2,000): sample letters, glyphs and random shapes of random_shapes_bench.py."""
+    def letter(c, count):
+        return subdivided(read_mesh(DATA / f"letter_{c}.vtp"), count)
+
+    def glyph(c, font):
+        return subdivided(glyph_polydata(c, "DejaVu " + font), 1000)
+
+    cases = [(f"{a} -> {b}", lambda a=a, b=b: (letter(a, 1000), letter(b, 1000))) for a, b in DENSE_PAIRS]
+    cases += [(f"{a} -> {b} {count}", lambda a=a, b=b, count=count: (letter(a, count), letter(b, count)))
+              for a, b, count in DENSE_OTHER_SIZES]
+    cases += [(f"{a} -> {b}", lambda a=a, b=b: (glyph(*a.split(" ", 1)), glyph(*b.split(" ", 1))))
+              for a, b in DENSE_GLYPHS]
+    for seed in DENSE_RANDOM_SEEDS:
+        def random_pair(seed=seed):
+            rng = random.Random(seed)
+            (source, _), (target, _) = random_shape(rng), random_shape(rng)
+            return subdivided(source, 1000), subdivided(target, 1000)
+        cases.append((f"random {seed}", random_pair))
     start_table()
-    times = [measure(f"{pair[0]} -> {pair[1]}", subdivided(read_mesh(DATA / f"letter_{pair[0]}.vtp"), 1000),
-                     subdivided(read_mesh(DATA / f"letter_{pair[1]}.vtp"), 1000)) for pair in DENSE_PAIRS]
-    print(f"\n{len(times)} letter pairs of about 1,000 points: fastest {min(times):.3f} s, "
-          f"median {statistics.median(times):.3f} s, slowest {max(times):.3f} s")
+    times, angles = zip(*(measure(name, *make()) for name, make in cases))
+    print(f"\n{len(times)} pairs of about 1,000 points (letters also 500 and 2,000): fastest {min(times):.3f} s, "
+          f"median {statistics.median(times):.3f} s, slowest {max(times):.3f} s, {sum(t < 0.2 for t in times)} "
+          f"under 0.2 s; smaller minimum angle median {statistics.median(angles):.1f}, "
+          f"{sum(a >= 15.0 for a in angles)} pairs >= 15")
 
 
 def anchored_by_own_map(source, target, seed):

@@ -3563,20 +3563,21 @@ struct StraightenedShape
 /// bounding-box diagonal: the rounding of single-precision coordinates (6e-8), not a curve.
 constexpr double straightTolerance = 1e-6;
 
-/// shape (normalized) with its straight runs reduced to their ends.
+/// shape (normalized: an anchor entry for every point) with its straight runs reduced to their
+/// ends.
 StraightenedShape straightened(const Shape& shape)
 {
   StraightenedShape result;
   result.shape = shape;
   result.removed.resize(shape.loops.size());
+  const double tolerance = straightTolerance * boundingBoxDiagonal(shape.loops[0]);
   for (size_t l = 0; l < shape.loops.size(); ++l)
   {
     const Points& loop = shape.loops[l];
     const std::vector<int>& anchors = shape.anchors[l];
     const Eigen::Index n = loop.rows();
-    const double tolerance = straightTolerance * boundingBoxDiagonal(shape.loops[0]);
     const auto point = [&](Eigen::Index i) -> Eigen::Vector2d { return loop.row(i % n).transpose(); };
-    const auto anchored = [&](Eigen::Index i) { return !anchors.empty() && anchors[i % n] >= 0; };
+    const auto anchored = [&](Eigen::Index i) { return anchors[i % n] >= 0; };
     // Whether the points strictly between i and j lie on the segment from i to j, in order.
     const auto straight = [&](Eigen::Index i, Eigen::Index j) {
       const Eigen::Vector2d a = point(i), ab = point(j) - a;
@@ -3632,7 +3633,7 @@ StraightenedShape straightened(const Shape& shape)
     for (size_t k = 0; k < kept.size(); ++k)
     {
       simplified.row(static_cast<Eigen::Index>(k)) = point(kept[k]).transpose();
-      keptAnchors.push_back(anchors.empty() ? -1 : anchors[kept[k] % n]);
+      keptAnchors.push_back(anchors[kept[k] % n]);
       const Eigen::Index next = k + 1 < kept.size() ? kept[k + 1] : start + n;
       Points run(next - kept[k] - 1, 2);
       for (Eigen::Index i = kept[k] + 1; i < next; ++i)
@@ -3642,10 +3643,6 @@ StraightenedShape straightened(const Shape& shape)
       result.removedCount += static_cast<int>(run.rows());
       result.removed[l].push_back(std::move(run));
     }
-    if (anchors.empty())
-    {
-      keptAnchors.clear();
-    }
   }
   return result;
 }
@@ -3653,7 +3650,10 @@ StraightenedShape straightened(const Shape& shape)
 /// Puts the points that straightened() removed from both shapes back into meshes of the
 /// straightened shapes: each on the boundary edge of the mesh that holds it (at its exact
 /// position in its shape, at the same fraction of the edge in the other), the edge's triangle
-/// split into a fan. Fails when a fan triangle would not be valid in both meshes.
+/// split into a fan; a point nearer than mergeThreshold times the edge's mean spacing to a
+/// point of the other shape, or to an end of the edge not exact in its own shape, becomes one
+/// vertex with it. slidable[s] (#V flags) marks the boundary vertices on shape s's outline that
+/// are not at its input points. Fails when a fan triangle would not be valid in both meshes.
 Status reinsertStraightRuns(const StraightenedShape (&shapes)[2], double mergeThreshold,
   IsomorphicMeshes& meshes, std::vector<char> (&slidable)[2])
 {

@@ -80,9 +80,12 @@ struct IsomorphicMeshes
 /// points kept unless their smallest angle is clearly (1.25 times) smaller; meshes within it but
 /// sharper than 15 degrees, from the kept correspondence with the roles exchanged in it, then
 /// wholly with the roles exchanged, the larger smallest angle kept unless its distortion is
-/// clearly larger. progress is told
-/// the fraction done after each patch pair; when it returns false, meshing stops with a failure
-/// "meshing was aborted".
+/// clearly larger. At the automatic density, shapes whose points lie mostly on straight runs
+/// (at least half of them on the segment between their neighbours) are meshed from the runs'
+/// ends first and the runs' points put back, kept unless clearly sharper than the ends' meshes
+/// (else the shapes are meshed as given too, the larger smallest angle within the budget
+/// kept). progress is told the fraction done after each patch pair; when it returns false,
+/// meshing stops with a failure "meshing was aborted".
 Status buildIsomorphicMeshes(const Shape& source, const Shape& target,
   const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes,
   const ProgressCallback& progress = {});
