@@ -4035,11 +4035,11 @@ int insertPoints(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
 }
 
 /// Meshes with boundary points put back (reinsertStraightRuns) refined: the points of lattice
-/// (source positions) at least spacing / 2 from every vertex inserted (insertPoints), quality
-/// flips, then rounds in which each triangle sharper than the angle target gets its
-/// circumcentre in the mesh where it is sharper inserted (Chew's and Ruppert's refinement, in
-/// both meshes alike) and flips, up to pointBudget points; then the optimization's passes.
-void refineReinserted(IsomorphicMeshes& meshes, const std::vector<char> (&slidable)[2],
+/// (positions in the mesh of side, 0 the source, 1 the target) at least spacing / 2 from every
+/// vertex there inserted (insertPoints) and quality flips; then rounds in which the triangles
+/// sharper than the angle target get their longest edge split (splitSharpTriangles), with a
+/// flip and a smoothing pass, up to pointBudget points; then the optimization's passes.
+void refineReinserted(IsomorphicMeshes& meshes, const std::vector<char> (&slidable)[2], int side,
   const std::vector<Eigen::Vector2d>& lattice, double spacing, Eigen::Index pointBudget)
 {
   MeshPair pair;
@@ -4075,9 +4075,10 @@ void refineReinserted(IsomorphicMeshes& meshes, const std::vector<char> (&slidab
     const auto cellOf = [&](const Eigen::Vector2d& p) {
       return std::pair<long, long>(std::lround(std::floor(p.x() / spacing)), std::lround(std::floor(p.y() / spacing)));
     };
-    for (Eigen::Index v = 0; v < pair.source.rows(); ++v)
+    const Points& V = side == 0 ? pair.source : pair.target;
+    for (Eigen::Index v = 0; v < V.rows(); ++v)
     {
-      const Eigen::Vector2d p = pair.source.row(v).transpose();
+      const Eigen::Vector2d p = V.row(v).transpose();
       cells[cellOf(p)].push_back(p);
     }
     const auto clear = [&](const Eigen::Vector2d& p) {
@@ -4101,7 +4102,7 @@ void refineReinserted(IsomorphicMeshes& meshes, const std::vector<char> (&slidab
     {
       if (clear(p))
       {
-        points.push_back({ 0, p });
+        points.push_back({ side, p });
       }
     }
     insertPoints(pair, meshes.patchIds, pinned, points);
@@ -4176,8 +4177,17 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     coarse.ok && reinsertStraightRuns(straight, options.mergeThreshold, reinserted, slidable).ok;
   if (putBack)
   {
-    const double spacing = interiorSpacing(shapes[0], 0.0);
-    refineReinserted(reinserted, slidable, latticePoints(shapes[0], spacing), spacing, 2 * boundary);
+    // Refined once with each shape's lattice (each suits the spacing of its own shape), on two
+    // threads when there are two; the larger smallest angle is kept.
+    const unsigned threads =
+      options.threads == 0 ? std::thread::hardware_concurrency() : static_cast<unsigned>(options.threads);
+    const std::unique_ptr<HelperThread> helper = threads >= 2 ? std::make_unique<HelperThread>() : nullptr;
+    IsomorphicMeshes refined[2] = { reinserted, reinserted };
+    forBothShapes(helper.get(), [&](int side) {
+      const double spacing = interiorSpacing(shapes[side], 0.0);
+      refineReinserted(refined[side], slidable, side, latticePoints(shapes[side], spacing), spacing, 2 * boundary);
+    });
+    reinserted = std::move(refined[smallerAngle(refined[1]) > smallerAngle(refined[0]) ? 1 : 0]);
   }
   // Kept when within the budget and at the angle target, or not clearly sharper than the
   // straightened shapes' meshes (the same shapes); else the outlines are meshed as they are
