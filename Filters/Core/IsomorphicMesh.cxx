@@ -3032,10 +3032,9 @@ void subdivide(IsomorphicMeshes& meshes)
   meshes.anchorIds.resize(static_cast<size_t>(meshes.source.rows()), -1);
 }
 
-/// The optimization's passes (optimizeMeshPair) over finished meshes: boundary vertices and
-/// anchors pinned, the edges between patches and along the boundary not flipped. Subdivided
-/// meshes keep their coarse parents' shapes; these passes shape the children in each mesh.
-void optimizeFinished(IsomorphicMeshes& meshes)
+/// Finished meshes as a mesh pair to refine or optimize; pinned (#V flags) gets the boundary
+/// vertices and the anchors, borders the edges between patches (not to be flipped).
+MeshPair finishedPair(const IsomorphicMeshes& meshes, std::vector<char>& pinned, std::set<EdgeKey>& borders)
 {
   MeshPair pair;
   pair.source = meshes.source;
@@ -3046,8 +3045,8 @@ void optimizeFinished(IsomorphicMeshes& meshes)
   {
     pair.triangles.push_back(meshes.triangles.row(t).transpose());
   }
-  std::vector<char> pinned(static_cast<size_t>(pair.source.rows()), 0);
-  std::set<EdgeKey> borders;
+  pinned.assign(static_cast<size_t>(pair.source.rows()), 0);
+  borders.clear();
   EdgeIndex(pair.triangles).forEachEdge([&](const EdgeKey& edge, const EdgeIndex::Entry* first,
                                           const EdgeIndex::Entry* last) {
     if (last - first == 1)
@@ -3064,14 +3063,32 @@ void optimizeFinished(IsomorphicMeshes& meshes)
   {
     pinned[v] = pinned[v] || meshes.anchorIds[v] >= 0;
   }
-  const std::vector<char> noneSlide[2];
-  optimizeMeshPair(pair, borders, pinned, noneSlide, optimizationPasses, true);
+  return pair;
+}
+
+/// A mesh pair's positions and triangles back into meshes.
+void storePair(const MeshPair& pair, IsomorphicMeshes& meshes)
+{
   meshes.source = pair.source;
   meshes.target = pair.target;
+  meshes.triangles.resize(static_cast<Eigen::Index>(pair.triangles.size()), 3);
   for (size_t t = 0; t < pair.triangles.size(); ++t)
   {
     meshes.triangles.row(static_cast<Eigen::Index>(t)) = pair.triangles[t].transpose();
   }
+}
+
+/// The optimization's passes (optimizeMeshPair) over finished meshes: boundary vertices and
+/// anchors pinned, the edges between patches and along the boundary not flipped. Subdivided
+/// meshes keep their coarse parents' shapes; these passes shape the children in each mesh.
+void optimizeFinished(IsomorphicMeshes& meshes)
+{
+  std::vector<char> pinned;
+  std::set<EdgeKey> borders;
+  MeshPair pair = finishedPair(meshes, pinned, borders);
+  const std::vector<char> noneSlide[2];
+  optimizeMeshPair(pair, borders, pinned, noneSlide, optimizationPasses, true);
+  storePair(pair, meshes);
 }
 
 /// Meshes made with the source and target shapes' roles exchanged, turned back.
@@ -4042,33 +4059,9 @@ int insertPoints(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
 void refineReinserted(IsomorphicMeshes& meshes, const std::vector<char> (&slidable)[2], int side,
   const std::vector<Eigen::Vector2d>& lattice, double spacing, Eigen::Index pointBudget)
 {
-  MeshPair pair;
-  pair.source = meshes.source;
-  pair.target = meshes.target;
-  pair.sourceArea = 1e-12 * std::pow(boundingBoxDiagonal(meshes.source), 2);
-  pair.targetArea = 1e-12 * std::pow(boundingBoxDiagonal(meshes.target), 2);
-  for (Eigen::Index t = 0; t < meshes.triangles.rows(); ++t)
-  {
-    pair.triangles.push_back(meshes.triangles.row(t).transpose());
-  }
-  std::vector<char> pinned(static_cast<size_t>(pair.source.rows()), 0);
+  std::vector<char> pinned;
   std::set<EdgeKey> borders;
-  EdgeIndex(pair.triangles).forEachEdge([&](const EdgeKey& edge, const EdgeIndex::Entry* first,
-                                          const EdgeIndex::Entry* last) {
-    if (last - first == 1)
-    {
-      pinned[static_cast<size_t>(edge.first)] = pinned[static_cast<size_t>(edge.second)] = 1;
-    }
-    else if (meshes.patchIds[static_cast<size_t>(first[0].second)] !=
-      meshes.patchIds[static_cast<size_t>(first[1].second)])
-    {
-      borders.insert(edge);
-    }
-  });
-  for (size_t v = 0; v < meshes.anchorIds.size(); ++v)
-  {
-    pinned[v] = pinned[v] || meshes.anchorIds[v] >= 0;
-  }
+  MeshPair pair = finishedPair(meshes, pinned, borders);
   {
     // Vertices bucketed by cells of the spacing, for the clearance test.
     std::map<std::pair<long, long>, std::vector<Eigen::Vector2d>> cells;
@@ -4121,13 +4114,7 @@ void refineReinserted(IsomorphicMeshes& meshes, const std::vector<char> (&slidab
     smooth(pair.target, pair.targetArea, pair.triangles, pinned);
   }
   optimizeMeshPair(pair, borders, pinned, slidable, optimizationPasses, true);
-  meshes.source = pair.source;
-  meshes.target = pair.target;
-  meshes.triangles.resize(static_cast<Eigen::Index>(pair.triangles.size()), 3);
-  for (size_t t = 0; t < pair.triangles.size(); ++t)
-  {
-    meshes.triangles.row(static_cast<Eigen::Index>(t)) = pair.triangles[t].transpose();
-  }
+  storePair(pair, meshes);
   meshes.anchorIds.resize(static_cast<size_t>(meshes.source.rows()), -1);
   meshes.sourceMinimumAngle = minimumAngle(meshes.source, meshes.triangles);
   meshes.targetMinimumAngle = minimumAngle(meshes.target, meshes.triangles);

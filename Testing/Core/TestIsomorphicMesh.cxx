@@ -658,30 +658,38 @@ TEST_CASE("loops in any orientation and scale give valid meshes", "[isomorphic]"
   }
 }
 
-TEST_CASE("anchors land on one vertex in both meshes", "[isomorphic]")
+/// Anchor ids 10, 11, ... on the given points of source's and target's outer loops land on one
+/// vertex each, at those points' exact positions in both meshes.
+void checkAnchorsLand(Shape source, Shape target, const std::vector<int>& sourceAnchors,
+  const std::vector<int>& targetAnchors)
 {
-  std::mt19937 random(8);
-  Shape source = shapeOf(randomStar(40, 0.5, 1.0, random));
-  Shape target = shapeOf(randomComb(4, random));
-  const int sourceAnchors[3] = { 0, 13, 27 };
-  const int targetAnchors[3] = { 2, 7, 12 };
-  source.anchors = { std::vector<int>(40, -1) };
+  source.anchors = { std::vector<int>(static_cast<size_t>(source.loops[0].rows()), -1) };
   target.anchors = { std::vector<int>(static_cast<size_t>(target.loops[0].rows()), -1) };
-  for (int a = 0; a < 3; ++a)
+  for (size_t a = 0; a < sourceAnchors.size(); ++a)
   {
-    source.anchors[0][sourceAnchors[a]] = 10 + a;
-    target.anchors[0][targetAnchors[a]] = 10 + a;
+    source.anchors[0][static_cast<size_t>(sourceAnchors[a])] = 10 + static_cast<int>(a);
+    target.anchors[0][static_cast<size_t>(targetAnchors[a])] = 10 + static_cast<int>(a);
   }
   const IsomorphicMeshes meshes = mesh(source, target);
   checkMeshes(source, target, meshes);
-  for (int a = 0; a < 3; ++a)
+  for (size_t a = 0; a < sourceAnchors.size(); ++a)
   {
-    const auto found = std::find(meshes.anchorIds.begin(), meshes.anchorIds.end(), 10 + a);
+    const int id = 10 + static_cast<int>(a);
+    const auto found = std::find(meshes.anchorIds.begin(), meshes.anchorIds.end(), id);
     REQUIRE(found != meshes.anchorIds.end());
+    CHECK(std::count(meshes.anchorIds.begin(), meshes.anchorIds.end(), id) == 1);
     const Eigen::Index v = found - meshes.anchorIds.begin();
     CHECK(meshes.source.row(v) == source.loops[0].row(sourceAnchors[a]));
     CHECK(meshes.target.row(v) == target.loops[0].row(targetAnchors[a]));
   }
+}
+
+TEST_CASE("anchors land on one vertex in both meshes", "[isomorphic]")
+{
+  std::mt19937 random(8);
+  const Shape source = shapeOf(randomStar(40, 0.5, 1.0, random));
+  const Shape target = shapeOf(randomComb(4, random));
+  checkAnchorsLand(source, target, { 0, 13, 27 }, { 2, 7, 12 });
 }
 
 TEST_CASE("inner anchors land on one vertex at their exact positions in both meshes", "[isomorphic]")
@@ -971,29 +979,10 @@ TEST_CASE("outlines sampled densely along straight edges are meshed from their c
 TEST_CASE("anchors on straight runs are kept and land on one vertex in both meshes", "[isomorphic]")
 {
   std::mt19937 random(32);
-  Shape source = shapeOf(splitEdges(randomStar(10, 0.5, 1.0, random), 12));
-  Shape target = shapeOf(splitEdges(randomComb(3, random), 12));
-  // Mid-run points: the runs are cut at them.
-  const int sourceAnchors[3] = { 5, 40, 77 };
-  const int targetAnchors[3] = { 3, 50, 100 };
-  source.anchors = { std::vector<int>(static_cast<size_t>(source.loops[0].rows()), -1) };
-  target.anchors = { std::vector<int>(static_cast<size_t>(target.loops[0].rows()), -1) };
-  for (int a = 0; a < 3; ++a)
-  {
-    source.anchors[0][sourceAnchors[a]] = 20 + a;
-    target.anchors[0][targetAnchors[a]] = 20 + a;
-  }
-  const IsomorphicMeshes meshes = mesh(source, target);
-  checkMeshes(source, target, meshes);
-  for (int a = 0; a < 3; ++a)
-  {
-    const auto found = std::find(meshes.anchorIds.begin(), meshes.anchorIds.end(), 20 + a);
-    REQUIRE(found != meshes.anchorIds.end());
-    CHECK(std::count(meshes.anchorIds.begin(), meshes.anchorIds.end(), 20 + a) == 1);
-    const Eigen::Index v = found - meshes.anchorIds.begin();
-    CHECK(meshes.source.row(v) == source.loops[0].row(sourceAnchors[a]));
-    CHECK(meshes.target.row(v) == target.loops[0].row(targetAnchors[a]));
-  }
+  const Shape source = shapeOf(splitEdges(randomStar(10, 0.5, 1.0, random), 12));
+  const Shape target = shapeOf(splitEdges(randomComb(3, random), 12));
+  // Points inside the runs: the runs are cut at them.
+  checkAnchorsLand(source, target, { 5, 40, 77 }, { 3, 50, 100 });
 }
 
 TEST_CASE("a point given twice is triangulated once, under its first id", "[isomorphic]")
