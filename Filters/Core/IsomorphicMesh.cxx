@@ -3579,6 +3579,9 @@ struct StraightenedShape
 /// How far off a segment a point may be and still count as on it, relative to the shape's
 /// bounding-box diagonal: the rounding of single-precision coordinates (6e-8), not a curve.
 constexpr double straightTolerance = 1e-6;
+/// At most this many points of a straight run are left out in one piece (each extension checks
+/// the whole run: quadratic in its length).
+constexpr Eigen::Index maximumStraightRun = 256;
 
 /// shape (normalized: an anchor entry for every point) with its straight runs reduced to their
 /// ends.
@@ -3631,7 +3634,7 @@ StraightenedShape straightened(const Shape& shape)
     while (kept.back() < start + n)
     {
       Eigen::Index end = kept.back() + 1;
-      while (end + 1 <= start + n && straight(kept.back(), end + 1))
+      while (end + 1 <= start + n && end + 1 - kept.back() <= maximumStraightRun && straight(kept.back(), end + 1))
       {
         ++end;
       }
