@@ -3115,6 +3115,14 @@ void exchangeRoles(BoundaryCorrespondence& correspondence)
 
 /// buildIsomorphicMeshes; with exchanging, meshes still over the point budget or sharper than
 /// the angle target are made again with the two shapes' roles exchanged (meshShapes without).
+/// A helper thread when the options (threads >= 0) allow two or more threads (0: one per core).
+std::unique_ptr<HelperThread> helperThreadFor(const IsomorphicMeshOptions& options)
+{
+  const unsigned threads =
+    options.threads == 0 ? std::thread::hardware_concurrency() : static_cast<unsigned>(options.threads);
+  return threads >= 2 ? std::make_unique<HelperThread>() : nullptr;
+}
+
 /// budgetMet: the caller has meshes within the point budget already, and keeps none over it.
 Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes, const ProgressCallback& progress,
@@ -3133,9 +3141,7 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   {
     return failureOf("the number of threads must be 0 (one per core) or positive, not ", options.threads);
   }
-  const unsigned threads =
-    options.threads == 0 ? std::thread::hardware_concurrency() : static_cast<unsigned>(options.threads);
-  const std::unique_ptr<HelperThread> helper = threads >= 2 ? std::make_unique<HelperThread>() : nullptr;
+  const std::unique_ptr<HelperThread> helper = helperThreadFor(options);
   Shape shapes[2] = { sourceShape, targetShape };
   for (int s = 0; s < 2; ++s)
   {
@@ -4169,9 +4175,7 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   {
     // Refined once with each shape's lattice (each suits the spacing of its own shape), on two
     // threads when there are two; the larger smallest angle is kept.
-    const unsigned threads =
-      options.threads == 0 ? std::thread::hardware_concurrency() : static_cast<unsigned>(options.threads);
-    const std::unique_ptr<HelperThread> helper = threads >= 2 ? std::make_unique<HelperThread>() : nullptr;
+    const std::unique_ptr<HelperThread> helper = helperThreadFor(options);
     IsomorphicMeshes refined[2] = { reinserted, reinserted };
     forBothShapes(helper.get(), [&](int side) {
       const double spacing = interiorSpacing(shapes[side], 0.0);
