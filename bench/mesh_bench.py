@@ -14,8 +14,9 @@ the meshes are the same). With --stars N, N star pairs instead of 3, then the sl
 stars' times are the fastest of 3 runs (this machine's timings vary from run to run). With
 --dense, only pairs whose edges are split evenly until each outline has about 1,000 points
 (every input point kept, the same shapes): sample letters (also at 500 and 2,000 points),
-glyphs and random shapes of random_shapes_bench.py, the 1,000-point target on shapes less kind
-than the stars; then the fastest, median and slowest time and the angles.
+glyphs and random shapes of random_shapes_bench.py, and smooth wavy outlines sampled at 1,000
+points (as contours traced from images are: curves, not straight runs), the 1,000-point target
+on shapes less kind than the stars; then the fastest, median and slowest time and the angles.
 Run with /usr/bin/python3 and the build's package on PYTHONPATH.
 """
 import itertools
@@ -41,6 +42,7 @@ DENSE_PAIRS = ["OD", "CS", "BO", "AB", "SZ", "ZA"]
 DENSE_OTHER_SIZES = [("A", "B", 500), ("C", "S", 500), ("O", "D", 2000), ("S", "Z", 2000)]
 DENSE_GLYPHS = [("2 Serif", "8 Serif"), ("M Serif", "6 Sans"), ("o Serif", "3 Sans Mono"), ("H Sans", "T Serif")]
 DENSE_RANDOM_SEEDS = [3031, 3035, 3040, 3047]
+DENSE_WAVY_SEEDS = [1, 2, 3, 4, 5, 6]
 
 
 def star(n, seed):
@@ -53,6 +55,24 @@ def star(n, seed):
         angle = 2 * math.pi * k / n
         r = 1.0 + sum(a * math.sin(m * angle + p) for m, a, p in harmonics)
         polys.InsertCellPoint(points.InsertNextPoint(r * math.cos(2 * math.pi * k / n), r * math.sin(2 * math.pi * k / n), 0))
+    shape = vtkPolyData()
+    shape.SetPoints(points)
+    shape.SetPolys(polys)
+    return shape
+
+
+def wavy(rng, n, amplitude):
+    """A smooth wavy outline of n points: radius 1 plus 2-4 harmonics of orders 2-8 and amplitudes
+    0.05 to amplitude, stretched along x by 0.5-2."""
+    harmonics = [(rng.randint(2, 8), rng.uniform(0.05, amplitude), rng.uniform(0, 2 * math.pi))
+                 for _ in range(rng.randint(2, 4))]
+    stretch = rng.uniform(0.5, 2.0)
+    points, polys = vtkPoints(), vtkCellArray()
+    polys.InsertNextCell(n)
+    for k in range(n):
+        angle = 2 * math.pi * k / n
+        r = max(0.3, 1 + sum(a * math.sin(m * angle + p) for m, a, p in harmonics))
+        polys.InsertCellPoint(points.InsertNextPoint(stretch * r * math.cos(angle), r * math.sin(angle), 0))
     shape = vtkPolyData()
     shape.SetPoints(points)
     shape.SetPolys(polys)
@@ -132,7 +152,8 @@ def subdivided(shape, count):
 
 def dense_pairs():
     """Pairs whose outlines are split evenly to about 1,000 points each (letters also to 500
-    and 2,000): sample letters, glyphs and random shapes of random_shapes_bench.py."""
+    and 2,000): sample letters, glyphs and random shapes of random_shapes_bench.py; and smooth
+    wavy pairs of 1,000 points."""
     def letter(c, count):
         return subdivided(read_mesh(DATA / f"letter_{c}.vtp"), count)
 
@@ -150,6 +171,11 @@ def dense_pairs():
             (source, _), (target, _) = random_shape(rng), random_shape(rng)
             return subdivided(source, 1000), subdivided(target, 1000)
         cases.append((f"random {seed}", random_pair))
+    for seed in DENSE_WAVY_SEEDS:
+        def wavy_pair(seed=seed):
+            rng = random.Random(seed)
+            return wavy(rng, 1000, 0.6), wavy(rng, 1000, 0.6)
+        cases.append((f"wavy {seed}", wavy_pair))
     start_table()
     times, angles = zip(*(measure(name, *make()) for name, make in cases))
     print(f"\n{len(times)} pairs of about 1,000 points (letters also 500 and 2,000): fastest {min(times):.3f} s, "

@@ -3571,11 +3571,12 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   return status;
 }
 
-/// A shape with the points of its straight runs removed: each loop keeps its anchors and the
-/// points that do not lie on the segment between their kept neighbours (in order along it,
-/// within straightTolerance of the shape's size); removed[l][k] holds, in order, the points of
-/// loop l between its kept points k and k + 1.
-struct StraightenedShape
+/// A shape with the points of its runs removed, a run being points in order along the segment
+/// between their kept neighbours (its chord) and on it (within straightTolerance of the shape's
+/// size) or, at least minimumCurvedRun of them, close to it (curvedRunSlope); each loop keeps
+/// its anchors. removed[l][k] holds, in order, the points of loop l between its kept points k
+/// and k + 1.
+struct SimplifiedShape
 {
   Shape shape;
   std::vector<std::vector<Points>> removed;
@@ -3585,15 +3586,23 @@ struct StraightenedShape
 /// How far off a segment a point may be and still count as on it, relative to the shape's
 /// bounding-box diagonal: the rounding of single-precision coordinates (6e-8), not a curve.
 constexpr double straightTolerance = 1e-6;
-/// At most this many points of a straight run are left out in one piece (each extension checks
-/// the whole run: quadratic in its length).
-constexpr Eigen::Index maximumStraightRun = 256;
+/// A curved run's points lie off its chord by at most this times their distance from its nearer
+/// end (tan 5 degrees): seen from either end, within 5 degrees of the chord, so that the fans
+/// that put them back (reinsertRemovedPoints) keep their orientation beside triangles of
+/// larger angles there. Sagitta at most 2.2 % of the chord.
+constexpr double curvedRunSlope = 0.08748866352592401;
+/// Fewer points of a curve are not left out: a curve sampled at a point or two per 5 degrees
+/// of turning (the sample letters, glyphs) gains little from it, and is meshed as given.
+constexpr Eigen::Index minimumCurvedRun = 3;
+/// At most this many points of a run are left out in one piece (each extension checks the
+/// whole run: quadratic in its length).
+constexpr Eigen::Index maximumRun = 256;
 
-/// shape (normalized: an anchor entry for every point) with its straight runs reduced to their
-/// ends.
-StraightenedShape straightened(const Shape& shape)
+/// shape (normalized: an anchor entry for every point) with its runs reduced to their ends: the
+/// straight runs, and with curved the curved ones too.
+SimplifiedShape simplified(const Shape& shape, bool curved)
 {
-  StraightenedShape result;
+  SimplifiedShape result;
   result.shape = shape;
   result.removed.resize(shape.loops.size());
   const double tolerance = straightTolerance * boundingBoxDiagonal(shape.loops[0]);
@@ -3604,8 +3613,9 @@ StraightenedShape straightened(const Shape& shape)
     const Eigen::Index n = loop.rows();
     const auto point = [&](Eigen::Index i) -> Eigen::Vector2d { return loop.row(i % n).transpose(); };
     const auto anchored = [&](Eigen::Index i) { return anchors[i % n] >= 0; };
-    // Whether the points strictly between i and j lie on the segment from i to j, in order.
-    const auto straight = [&](Eigen::Index i, Eigen::Index j) {
+    // Whether the points strictly between i and j lie in order along the segment from i to j
+    // and on it, or (curved) close to it.
+    const auto alongChord = [&](Eigen::Index i, Eigen::Index j, bool curved) {
       const Eigen::Vector2d a = point(i), ab = point(j) - a;
       const double length2 = ab.squaredNorm();
       double previous = 0.0;
@@ -3613,8 +3623,10 @@ StraightenedShape straightened(const Shape& shape)
       {
         const Eigen::Vector2d ak = point(k) - a;
         const double along = ak.dot(ab) / length2;
+        const double off = std::abs(cross(ab, ak));
         if (anchored(k) || !(along > previous && along < 1.0) ||
-          std::abs(cross(ab, ak)) > tolerance * std::sqrt(length2))
+          (off > tolerance * std::sqrt(length2) &&
+            !(curved && off <= curvedRunSlope * length2 * std::min(along, 1.0 - along))))
         {
           return false;
         }
@@ -3639,12 +3651,16 @@ StraightenedShape straightened(const Shape& shape)
     std::vector<Eigen::Index> kept{ start };
     while (kept.back() < start + n)
     {
-      Eigen::Index end = kept.back() + 1;
-      while (end + 1 <= start + n && end + 1 - kept.back() <= maximumStraightRun && straight(kept.back(), end + 1))
-      {
-        ++end;
-      }
-      kept.push_back(end);
+      const auto runEnd = [&](bool curved) {
+        Eigen::Index end = kept.back() + 1;
+        while (end + 1 <= start + n && end + 1 - kept.back() <= maximumRun && alongChord(kept.back(), end + 1, curved))
+        {
+          ++end;
+        }
+        return end;
+      };
+      const Eigen::Index curvedEnd = curved ? runEnd(true) : kept.back();
+      kept.push_back(curvedEnd - kept.back() - 1 >= minimumCurvedRun ? curvedEnd : runEnd(false));
     }
     kept.pop_back(); // the start again
     if (kept.size() < 3 || static_cast<Eigen::Index>(kept.size()) == n)
@@ -3652,13 +3668,13 @@ StraightenedShape straightened(const Shape& shape)
       result.removed[l].assign(static_cast<size_t>(n), Points(0, 2));
       continue;
     }
-    Points& simplified = result.shape.loops[l];
-    simplified.resize(static_cast<Eigen::Index>(kept.size()), 2);
+    Points& outline = result.shape.loops[l];
+    outline.resize(static_cast<Eigen::Index>(kept.size()), 2);
     std::vector<int>& keptAnchors = result.shape.anchors[l];
     keptAnchors.clear();
     for (size_t k = 0; k < kept.size(); ++k)
     {
-      simplified.row(static_cast<Eigen::Index>(k)) = point(kept[k]).transpose();
+      outline.row(static_cast<Eigen::Index>(k)) = point(kept[k]).transpose();
       keptAnchors.push_back(anchors[kept[k] % n]);
       const Eigen::Index next = k + 1 < kept.size() ? kept[k + 1] : start + n;
       Points run(next - kept[k] - 1, 2);
@@ -3673,25 +3689,28 @@ StraightenedShape straightened(const Shape& shape)
   return result;
 }
 
-/// Puts the points that straightened() removed from both shapes back into meshes of the
-/// straightened shapes: each on the boundary edge of the mesh that holds it (at its exact
+/// Puts the points that simplified() removed from both shapes back into meshes of the
+/// simplified shapes: each on the boundary edge of the mesh that holds it (at its exact
 /// position in its shape, at the same fraction of the edge in the other), the edge's triangle
 /// split into a fan; a point nearer than mergeThreshold times the edge's mean spacing to a
 /// point of the other shape, or to an end of the edge not exact in its own shape, becomes one
-/// vertex with it. slidable[s] (#V flags) marks the boundary vertices on shape s's outline that
-/// are not at its input points. Fails when a fan triangle would not be valid in both meshes.
-Status reinsertStraightRuns(const StraightenedShape (&shapes)[2], double mergeThreshold,
+/// vertex with it. Then each boundary vertex on a chord of a shape that is not at its input
+/// points goes onto that shape's outline, at the same fraction of the chord (the outline
+/// between the removed points' own fractions). slidable[s] (#V flags) marks the boundary
+/// vertices on shape s's outline that are not at its input points. Fails when a triangle would
+/// not be valid in both meshes.
+Status reinsertRemovedPoints(const std::array<SimplifiedShape, 2>& shapes, double mergeThreshold,
   IsomorphicMeshes& meshes, std::vector<char> (&slidable)[2])
 {
   const Eigen::Index vertexCount = meshes.source.rows();
   std::vector<int> next(static_cast<size_t>(vertexCount), -1);
   std::map<std::pair<int, int>, int> owner; // boundary edge u -> v: its triangle
+  std::vector<Eigen::Vector3i> triangles;
+  for (Eigen::Index t = 0; t < meshes.triangles.rows(); ++t)
   {
-    std::vector<Eigen::Vector3i> triangles;
-    for (Eigen::Index t = 0; t < meshes.triangles.rows(); ++t)
-    {
-      triangles.push_back(meshes.triangles.row(t).transpose());
-    }
+    triangles.push_back(meshes.triangles.row(t).transpose());
+  }
+  {
     bool pinched = false;
     EdgeIndex(triangles).forEachEdge(
       [&](const EdgeKey&, const EdgeIndex::Entry* first, const EdgeIndex::Entry* last) {
@@ -3713,7 +3732,7 @@ Status reinsertStraightRuns(const StraightenedShape (&shapes)[2], double mergeTh
       });
     if (pinched)
     {
-      return Status::failure("a boundary vertex of the straightened meshes is pinched");
+      return Status::failure("a boundary vertex of the simplified shapes' meshes is pinched");
     }
   }
   struct Insertion
@@ -3723,6 +3742,15 @@ Status reinsertStraightRuns(const StraightenedShape (&shapes)[2], double mergeTh
     bool exact[2];
   };
   std::map<std::pair<int, int>, std::vector<Insertion>> insertions;
+  // Each kept edge a -> b of each shape, from the vertex at a to the one at b, and the points
+  // removed between them.
+  struct Chord
+  {
+    int shape, from, to;
+    Eigen::Vector2d a, b;
+    const Points* removed;
+  };
+  std::vector<Chord> chords;
   Points* positions[2] = { &meshes.source, &meshes.target };
   // Per shape: the vertices at its input points, and those on its outline (not on a slit).
   std::vector<char> exact[2], onOutline[2];
@@ -3753,7 +3781,7 @@ Status reinsertStraightRuns(const StraightenedShape (&shapes)[2], double mergeTh
         const auto from = vertexAt.find({ a.x(), a.y() }), to = vertexAt.find({ b.x(), b.y() });
         if (from == vertexAt.end() || to == vertexAt.end())
         {
-          return Status::failure("a kept boundary point is not a vertex of the straightened meshes");
+          return Status::failure("a kept boundary point is not a vertex of the simplified shapes' meshes");
         }
         // The mesh's boundary vertices from a to b, and how far along ab each lies.
         std::vector<int> chain{ from->second };
@@ -3763,9 +3791,10 @@ Status reinsertStraightRuns(const StraightenedShape (&shapes)[2], double mergeTh
         }
         if (chain.back() != to->second)
         {
-          return Status::failure("a boundary run of the straightened meshes is broken");
+          return Status::failure("a boundary run of the simplified shapes' meshes is broken");
         }
         exact[s][chain.front()] = exact[s][chain.back()] = 1;
+        chords.push_back({ s, chain.front(), chain.back(), a, b, &run });
         for (const int v : chain)
         {
           onOutline[s][v] = 1;
@@ -3809,11 +3838,6 @@ Status reinsertStraightRuns(const StraightenedShape (&shapes)[2], double mergeTh
     }
   }
   std::vector<Eigen::Vector2d> added[2];
-  std::vector<Eigen::Vector3i> triangles;
-  for (Eigen::Index t = 0; t < meshes.triangles.rows(); ++t)
-  {
-    triangles.push_back(meshes.triangles.row(t).transpose());
-  }
   // Points of the two shapes apart in what is exact: one vertex can be exact in both.
   const auto disjoint = [](const bool (&a)[2], const bool (&b)[2]) { return !(a[0] && b[0]) && !(a[1] && b[1]); };
   for (auto& [edge, list] : insertions)
@@ -3892,6 +3916,11 @@ Status reinsertStraightRuns(const StraightenedShape (&shapes)[2], double mergeTh
       }
     }
     fan.push_back(v);
+    next.resize(static_cast<size_t>(vertexCount) + added[0].size(), -1);
+    for (size_t f = 0; f + 1 < fan.size(); ++f)
+    {
+      next[static_cast<size_t>(fan[f])] = fan[f + 1];
+    }
     triangles[static_cast<size_t>(t)] = Eigen::Vector3i(u, fan[1], c);
     for (size_t f = 1; f + 1 < fan.size(); ++f)
     {
@@ -3912,6 +3941,61 @@ Status reinsertStraightRuns(const StraightenedShape (&shapes)[2], double mergeTh
     for (size_t k = 0; k < added[s].size(); ++k)
     {
       V.row(vertexCount + static_cast<Eigen::Index>(k)) = added[s][k].transpose();
+    }
+  }
+  // The vertices on a chord that are not at input points of its shape go onto the shape's
+  // outline there: the polyline through the chord's removed points, each at its fraction of
+  // the chord (on a straight run, within rounding of where they are).
+  for (const Chord& chord : chords)
+  {
+    if (chord.removed->rows() == 0)
+    {
+      continue;
+    }
+    Points& V = *positions[chord.shape];
+    const Eigen::Vector2d ab = chord.b - chord.a;
+    const auto along = [&](const Eigen::Vector2d& p) { return (p - chord.a).dot(ab) / ab.squaredNorm(); };
+    std::vector<double> fractions{ 0.0 };
+    std::vector<Eigen::Vector2d> outline{ chord.a };
+    for (Eigen::Index r = 0; r < chord.removed->rows(); ++r)
+    {
+      outline.push_back(chord.removed->row(r).transpose());
+      fractions.push_back(along(outline.back()));
+    }
+    fractions.push_back(1.0);
+    outline.push_back(chord.b);
+    for (int v = next[static_cast<size_t>(chord.from)]; v != chord.to; v = next[static_cast<size_t>(v)])
+    {
+      if (exact[chord.shape][static_cast<size_t>(v)])
+      {
+        continue;
+      }
+      const double f = std::clamp(along(V.row(v).transpose()), 0.0, 1.0);
+      const size_t piece = static_cast<size_t>(
+        std::clamp<std::ptrdiff_t>(std::upper_bound(fractions.begin(), fractions.end(), f) - fractions.begin(), 1,
+          static_cast<std::ptrdiff_t>(fractions.size()) - 1));
+      const double w = (f - fractions[piece - 1]) / (fractions[piece] - fractions[piece - 1]);
+      V.row(v) = ((1.0 - w) * outline[piece - 1] + w * outline[piece]).transpose();
+    }
+  }
+  // A fan's apex close to a curve bent towards it can end up beyond it: a few passes that move
+  // interior vertices to their neighbours' centroid where that mends their star.
+  std::vector<char> fixed(next.size(), 0);
+  for (size_t v = 0; v < next.size(); ++v)
+  {
+    fixed[v] = next[v] >= 0 || (v < meshes.anchorIds.size() && meshes.anchorIds[v] >= 0) ? 1 : 0;
+  }
+  constexpr int repairPasses = 5;
+  for (int s = 0; s < 2; ++s)
+  {
+    const Points& V = *positions[s];
+    const auto folded = [&]() {
+      return std::any_of(triangles.begin(), triangles.end(),
+        [&](const Eigen::Vector3i& t) { return !(triangleArea(V, t(0), t(1), t(2)) > 0.0); });
+    };
+    for (int pass = 0; pass < repairPasses && folded(); ++pass)
+    {
+      smooth(*positions[s], 0.0, triangles, fixed, true);
     }
   }
   meshes.triangles.resize(static_cast<Eigen::Index>(triangles.size()), 3);
@@ -4060,7 +4144,7 @@ int insertPoints(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
   return static_cast<int>(count);
 }
 
-/// Meshes with boundary points put back (reinsertStraightRuns) refined: the points of lattice
+/// Meshes with boundary points put back (reinsertRemovedPoints) refined: the points of lattice
 /// (positions in the mesh of side, 0 the source, 1 the target) at least spacing / 2 from every
 /// vertex there inserted (insertPoints) and quality flips; then rounds in which the triangles
 /// sharper than the angle target get their longest edge split (splitSharpTriangles), with a
@@ -4135,59 +4219,83 @@ void refineReinserted(IsomorphicMeshes& meshes, const std::vector<char> (&slidab
 Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes, const ProgressCallback& progress)
 {
-  // Outlines mostly of straight runs (densely sampled polygons) are meshed first without the
-  // runs' inner points (the same shapes, far fewer points), which are then put back.
+  // Outlines mostly of runs on or close to a chord (densely sampled polygons and curves) are
+  // meshed first without the runs' inner points (far fewer points), which are then put back:
+  // with the straight runs left out, and with the curved ones too where that leaves out more.
   Shape shapes[2] = { sourceShape, targetShape };
-  StraightenedShape straight[2];
-  int boundary = 0, removed = 0;
+  std::vector<std::array<SimplifiedShape, 2>> simplifications;
+  int boundary = 0;
   if (options.targetEdgeLength == 0.0 && normalizeShape(shapes[0], "source").ok &&
     normalizeShape(shapes[1], "target").ok)
   {
     for (int s = 0; s < 2; ++s)
     {
-      straight[s] = straightened(shapes[s]);
-      removed += straight[s].removedCount;
       for (const Points& loop : shapes[s].loops)
       {
         boundary += static_cast<int>(loop.rows());
       }
     }
+    int fewest = 0;
+    for (const bool curved : { false, true })
+    {
+      std::array<SimplifiedShape, 2> simple = { simplified(shapes[0], curved), simplified(shapes[1], curved) };
+      const int removed = simple[0].removedCount + simple[1].removedCount;
+      if (removed > fewest && 2 * removed >= boundary)
+      {
+        simplifications.push_back(std::move(simple));
+        fewest = removed;
+      }
+    }
   }
-  if (removed == 0 || 2 * removed < boundary)
+  if (simplifications.empty())
   {
     return meshShapes(sourceShape, targetShape, options, meshes, progress, true, false);
   }
   const auto smallerAngle = [](const IsomorphicMeshes& m) {
     return std::min(m.sourceMinimumAngle, m.targetMinimumAngle);
   };
+  // Each simplification in turn (until one reaches the angle target) meshed, its points put
+  // back and the meshes refined, once with each shape's lattice (each suits the spacing of its
+  // own shape), on two threads when there are two; the larger smallest angle within the budget
+  // kept, and the simplified shapes' meshes' largest.
   IsomorphicMeshes reinserted;
-  const Status coarse = meshShapes(straight[0].shape, straight[1].shape, options, reinserted,
-    [&](double fraction) { return !progress || progress(0.5 * fraction); }, true, false);
-  if (!coarse.ok && coarse.message == meshingAborted)
+  bool putBack = false;
+  double coarseAngle = 0.0;
+  const std::unique_ptr<HelperThread> helper = helperThreadFor(options);
+  const double share = 0.5 / static_cast<double>(simplifications.size());
+  for (size_t k = 0; k < simplifications.size() && !(putBack && smallerAngle(reinserted) >= targetMinimumAngle); ++k)
   {
-    return coarse;
-  }
-  const double coarseAngle = smallerAngle(reinserted);
-  std::vector<char> slidable[2];
-  const bool putBack =
-    coarse.ok && reinsertStraightRuns(straight, options.mergeThreshold, reinserted, slidable).ok;
-  if (putBack)
-  {
-    // Refined once with each shape's lattice (each suits the spacing of its own shape), on two
-    // threads when there are two; the larger smallest angle is kept.
-    const std::unique_ptr<HelperThread> helper = helperThreadFor(options);
-    IsomorphicMeshes refined[2] = { reinserted, reinserted };
+    const std::array<SimplifiedShape, 2>& simple = simplifications[k];
+    IsomorphicMeshes coarse;
+    const Status meshed = meshShapes(simple[0].shape, simple[1].shape, options, coarse,
+      [&](double fraction) { return !progress || progress(share * (static_cast<double>(k) + fraction)); }, true,
+      false);
+    if (!meshed.ok && meshed.message == meshingAborted)
+    {
+      return meshed;
+    }
+    coarseAngle = std::max(coarseAngle, meshed.ok ? smallerAngle(coarse) : 0.0);
+    std::vector<char> slidable[2];
+    if (!meshed.ok || !reinsertRemovedPoints(simple, options.mergeThreshold, coarse, slidable).ok)
+    {
+      continue;
+    }
+    IsomorphicMeshes refined[2] = { coarse, coarse };
     forBothShapes(helper.get(), [&](int side) {
       const double spacing = interiorSpacing(shapes[side], 0.0);
       refineReinserted(refined[side], slidable, side, latticePoints(shapes[side], spacing), spacing, 2 * boundary);
     });
-    reinserted = std::move(refined[smallerAngle(refined[1]) > smallerAngle(refined[0]) ? 1 : 0]);
+    IsomorphicMeshes& better = refined[smallerAngle(refined[1]) > smallerAngle(refined[0]) ? 1 : 0];
+    if (better.source.rows() <= better.pointBudget && (!putBack || smallerAngle(better) > smallerAngle(reinserted)))
+    {
+      reinserted = std::move(better);
+      putBack = true;
+    }
   }
-  // Kept when within the budget and at the angle target, or not clearly sharper than the
-  // straightened shapes' meshes (the same shapes); else the outlines are meshed as they are
-  // too, and the larger smallest angle within the budget kept.
-  const bool withinBudget = putBack && reinserted.source.rows() <= reinserted.pointBudget;
-  if (withinBudget &&
+  // Kept when at the angle target, or not clearly sharper than the simplified shapes' meshes
+  // (the best of them); else the outlines are meshed as they are too, and the larger smallest
+  // angle within the budget kept.
+  if (putBack &&
     (smallerAngle(reinserted) >= targetMinimumAngle || clearAngleGain * smallerAngle(reinserted) >= coarseAngle))
   {
     meshes = std::move(reinserted);
@@ -4196,8 +4304,7 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   const Status direct = meshShapes(sourceShape, targetShape, options, meshes,
     [&](double fraction) { return !progress || progress(0.5 + 0.5 * fraction); }, true, false);
   if (putBack && direct.message != meshingAborted &&
-    (!direct.ok || (withinBudget && (meshes.source.rows() > meshes.pointBudget ||
-                                      smallerAngle(reinserted) > smallerAngle(meshes)))))
+    (!direct.ok || meshes.source.rows() > meshes.pointBudget || smallerAngle(reinserted) > smallerAngle(meshes)))
   {
     meshes = std::move(reinserted);
     return Status::success();

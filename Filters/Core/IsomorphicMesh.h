@@ -80,12 +80,14 @@ struct IsomorphicMeshes
 /// points kept unless their smallest angle is clearly (1.25 times) smaller; meshes within it but
 /// sharper than 15 degrees, from the kept correspondence with the roles exchanged in it, then
 /// wholly with the roles exchanged, the larger smallest angle kept unless its distortion is
-/// clearly larger. At the automatic density, shapes whose points lie mostly on straight runs
-/// (at least half of them on the segment between their neighbours) are meshed from the runs'
-/// ends first and the runs' points put back, kept unless clearly sharper than the ends' meshes
-/// (else the shapes are meshed as given too, the larger smallest angle within the budget
-/// kept). progress is told the fraction done after each patch pair; when it returns false,
-/// meshing stops with a failure "meshing was aborted".
+/// clearly larger. At the automatic density, shapes whose points lie mostly on runs (at least
+/// half of them on the segment between their kept neighbours, or, three or more in a row,
+/// within 5 degrees of it seen from its nearer end) are meshed from the runs' ends first and
+/// the runs' points put back, the boundary bent onto the curves: straight runs first, then
+/// curved ones too where that leaves out more and the first did not reach 15 degrees. Kept
+/// unless clearly sharper than the ends' meshes (else the shapes are meshed as given too, the
+/// larger smallest angle within the budget kept). progress is told the fraction done after
+/// each patch pair; when it returns false, meshing stops with a failure "meshing was aborted".
 Status buildIsomorphicMeshes(const Shape& source, const Shape& target,
   const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes,
   const ProgressCallback& progress = {});

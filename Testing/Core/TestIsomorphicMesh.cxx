@@ -22,6 +22,8 @@ using Catch::Matchers::Contains;
 
 namespace
 {
+constexpr double pi = 3.14159265358979323846;
+
 double shapeArea(const Shape& shape)
 {
   double area = std::abs(polygonArea(shape.loops[0]));
@@ -190,6 +192,31 @@ Shape splitEdges(const Shape& shape, int pieces)
   }
   return split;
 }
+
+/// A smooth wavy outline of n points (counter-clockwise): radius 1 plus three random harmonics
+/// of orders 2-6 and amplitudes up to amplitude, stretched by stretch along x.
+Points wavy(int n, double amplitude, double stretch, std::mt19937& random)
+{
+  std::uniform_int_distribution<int> order(2, 6);
+  std::uniform_real_distribution<double> size(0.2 * amplitude, amplitude), phase(0.0, 2.0 * pi);
+  std::vector<std::tuple<int, double, double>> harmonics;
+  for (int k = 0; k < 3; ++k)
+  {
+    harmonics.emplace_back(order(random), size(random), phase(random));
+  }
+  Points loop(n, 2);
+  for (int i = 0; i < n; ++i)
+  {
+    const double angle = 2.0 * pi * i / n;
+    double radius = 1.0;
+    for (const auto& [m, a, p] : harmonics)
+    {
+      radius += a * std::sin(m * angle + p);
+    }
+    loop.row(i) << stretch * radius * std::cos(angle), radius * std::sin(angle);
+  }
+  return loop;
+}
 } // namespace
 
 TEST_CASE("isomorphic meshes of star-shaped and comb-shaped pairs are valid", "[isomorphic]")
@@ -332,7 +359,6 @@ TEST_CASE("matched corners pair a square's corners with a rectangle's", "[isomor
 /// image; ends gets the stroke's four end corners.
 Points sStroke(double width, bool mirrored, Points& ends)
 {
-  constexpr double pi = 3.14159265358979323846;
   constexpr int perTurn = 40;
   std::vector<Eigen::Vector2d> centre;
   for (int k = 0; k <= perTurn; ++k) // the upper turn, counter-clockwise from 30 degrees
@@ -461,7 +487,6 @@ TEST_CASE("a slit whose hole lands outside the shape goes to the roomy point nea
 /// turned by angle.
 Points annularSector(double angle)
 {
-  constexpr double pi = 3.14159265358979323846;
   const int outerPoints = 70, innerPoints = 48;
   Points c(outerPoints + innerPoints, 2);
   for (int k = 0; k < outerPoints; ++k)
@@ -976,6 +1001,33 @@ TEST_CASE("outlines sampled densely along straight edges are meshed from their c
   }
 }
 
+TEST_CASE("densely sampled curved outlines are meshed from coarser ones, every point put back on them",
+  "[isomorphic]")
+{
+  // Smooth outlines of hundreds of points: runs of points close to their chords are left out,
+  // the coarser outlines meshed, the points put back and the meshes bent onto the curves, so
+  // that the mesh boundary is the input boundary (the areas agree). Pairs without holes, with
+  // holes in both (a cut), with a hole in one only (a slit), and a stretched one; each at two
+  // densities.
+  std::mt19937 random(33);
+  for (const int n : { 300, 900 })
+  {
+    INFO(n << " points on each outline");
+    const Shape a = shapeOf(wavy(n, 0.3, 1.0, random)), b = shapeOf(wavy(n, 0.3, 1.6, random));
+    const Shape ringA = shapeOf(wavy(n, 0.15, 1.0, random), { circle(n / 3, 0.3, Eigen::Vector2d(0.1, 0.0)) });
+    const Shape ringB = shapeOf(wavy(n, 0.15, 1.3, random), { circle(n / 3, 0.25, Eigen::Vector2d(-0.1, 0.1)) });
+    for (const auto& [source, target, name] : { std::tuple{ a, b, "wavy -> stretched wavy" },
+           std::tuple{ ringA, ringB, "ring -> ring" }, std::tuple{ ringA, a, "ring -> wavy" },
+           std::tuple{ b, ringB, "stretched wavy -> ring" } })
+    {
+      INFO(name);
+      const IsomorphicMeshes meshes = mesh(source, target);
+      checkMeshes(source, target, meshes);
+      checkMorph(meshes);
+    }
+  }
+}
+
 TEST_CASE("anchors on straight runs are kept and land on one vertex in both meshes", "[isomorphic]")
 {
   std::mt19937 random(32);
@@ -1130,7 +1182,6 @@ TEST_CASE("a spiral against a disc is cut across its arm to stay within the poin
   // bottlenecks of both shapes leave the spiral whole, its map onto the disc crowds, and its
   // meshes took 1.5 times the point budget; cut across the arm where it is a bottleneck of the
   // spiral alone, they are within it.
-  constexpr double pi = 3.14159265358979323846;
   constexpr int perSide = 120;
   Points spiral(2 * perSide, 2);
   for (int k = 0; k < perSide; ++k)
