@@ -881,9 +881,11 @@ TEST_CASE("meshing reports rising progress that ends at 1 and stops when told to
   std::mt19937 random(5);
   const Shape star = shapeOf(randomStar(60, 0.5, 1.0, random));
   const Shape comb = shapeOf(randomComb(4, random));
-  // As given, and densely sampled along straight edges (meshed from the corners first).
-  for (const auto& [source, target] :
-    { std::pair{ star, comb }, std::pair{ splitEdges(star, 10), splitEdges(comb, 10) } })
+  const Shape wavySource = shapeOf(wavy(600, 0.3, 1.0, random)), wavyTarget = shapeOf(wavy(600, 0.3, 1.5, random));
+  // As given, densely sampled along straight edges (meshed from the corners first), and
+  // densely sampled curves (meshed from coarser outlines first).
+  for (const auto& [source, target] : { std::pair{ star, comb },
+         std::pair{ splitEdges(star, 10), splitEdges(comb, 10) }, std::pair{ wavySource, wavyTarget } })
   {
     INFO(pointCount(source) << " -> " << pointCount(target) << " points");
     std::vector<double> fractions;
@@ -916,16 +918,19 @@ TEST_CASE("meshing reports rising progress that ends at 1 and stops when told to
 TEST_CASE("meshes are the same on one thread and on two", "[isomorphic]")
 {
   // Pairs without holes, with holes on both sides (cuts) and with a hole on one side (a slit),
-  // with chords across combs' bottlenecks, and one sampled densely along straight edges; the
-  // two-thread steps are independent, so the meshes must agree to the bit.
+  // with chords across combs' bottlenecks, one sampled densely along straight edges and one
+  // along curves; the two-thread steps are independent, so the meshes must agree to the bit.
   const auto shapes = sampleShapes();
+  std::mt19937 random(34);
   const Shape ring = shapeOf(circle(40, 2.0), { circle(18, 0.6, Eigen::Vector2d(0.3, -0.2)) });
   const Shape twoHoles =
     shapeOf(circle(50, 3.0), { circle(16, 0.6, Eigen::Vector2d(-1.2, 0.0)), circle(16, 0.6, Eigen::Vector2d(1.2, 0.2)) });
   std::vector<std::tuple<Shape, Shape, std::string>> pairs = { { shapes[2].second, shapes[3].second, "star -> comb" },
     { shapes[7].second, shapes[6].second, "comb -> star" }, { ring, twoHoles, "ring -> two holes" },
     { shapes[4].second, ring, "star -> ring" },
-    { splitEdges(shapes[2].second, 6), splitEdges(ring, 6), "densely sampled star -> ring" } };
+    { splitEdges(shapes[2].second, 6), splitEdges(ring, 6), "densely sampled star -> ring" },
+    { shapeOf(wavy(600, 0.3, 1.4, random)), shapeOf(wavy(600, 0.2, 1.0, random), { circle(200, 0.3) }),
+      "densely sampled wavy -> wavy ring" } };
   for (const auto& [source, target, name] : pairs)
   {
     INFO(name);
