@@ -1033,13 +1033,15 @@ TEST_CASE("densely sampled curved outlines are meshed from coarser ones, every p
   }
 }
 
-TEST_CASE("anchors on straight runs are kept and land on one vertex in both meshes", "[isomorphic]")
+TEST_CASE("anchors on straight and curved runs are kept and land on one vertex in both meshes", "[isomorphic]")
 {
   std::mt19937 random(32);
   const Shape source = shapeOf(splitEdges(randomStar(10, 0.5, 1.0, random), 12));
   const Shape target = shapeOf(splitEdges(randomComb(3, random), 12));
   // Points inside the runs: the runs are cut at them.
   checkAnchorsLand(source, target, { 5, 40, 77 }, { 3, 50, 100 });
+  checkAnchorsLand(shapeOf(wavy(800, 0.3, 1.0, random)), shapeOf(wavy(800, 0.3, 1.5, random)), { 7, 301, 555 },
+    { 90, 350, 700 });
 }
 
 TEST_CASE("a point given twice is triangulated once, under its first id", "[isomorphic]")
