@@ -4235,15 +4235,15 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
         boundary += static_cast<int>(loop.rows());
       }
     }
-    int fewest = 0;
+    int mostRemoved = 0;
     for (const bool curved : { false, true })
     {
       std::array<SimplifiedShape, 2> simple = { simplified(shapes[0], curved), simplified(shapes[1], curved) };
       const int removed = simple[0].removedCount + simple[1].removedCount;
-      if (removed > fewest && 2 * removed >= boundary)
+      if (removed > mostRemoved && 2 * removed >= boundary)
       {
         simplifications.push_back(std::move(simple));
-        fewest = removed;
+        mostRemoved = removed;
       }
     }
   }
@@ -4256,14 +4256,15 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   };
   // Each simplification in turn (until one reaches the angle target) meshed, its points put
   // back and the meshes refined, once with each shape's lattice (each suits the spacing of its
-  // own shape), on two threads when there are two; the larger smallest angle within the budget
-  // kept, and the simplified shapes' meshes' largest.
+  // own shape), on two threads when there are two. The meshes of the larger smallest angle
+  // within the budget are kept; coarseAngle is the largest smallest angle of the simplified
+  // shapes' own meshes.
   IsomorphicMeshes reinserted;
-  bool putBack = false;
+  bool found = false; // reinserted holds meshes within the budget
   double coarseAngle = 0.0;
   const std::unique_ptr<HelperThread> helper = helperThreadFor(options);
   const double share = 0.5 / static_cast<double>(simplifications.size());
-  for (size_t k = 0; k < simplifications.size() && !(putBack && smallerAngle(reinserted) >= targetMinimumAngle); ++k)
+  for (size_t k = 0; k < simplifications.size() && !(found && smallerAngle(reinserted) >= targetMinimumAngle); ++k)
   {
     const std::array<SimplifiedShape, 2>& simple = simplifications[k];
     IsomorphicMeshes coarse;
@@ -4286,16 +4287,16 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       refineReinserted(refined[side], slidable, side, latticePoints(shapes[side], spacing), spacing, 2 * boundary);
     });
     IsomorphicMeshes& better = refined[smallerAngle(refined[1]) > smallerAngle(refined[0]) ? 1 : 0];
-    if (better.source.rows() <= better.pointBudget && (!putBack || smallerAngle(better) > smallerAngle(reinserted)))
+    if (better.source.rows() <= better.pointBudget && (!found || smallerAngle(better) > smallerAngle(reinserted)))
     {
       reinserted = std::move(better);
-      putBack = true;
+      found = true;
     }
   }
   // Kept when at the angle target, or not clearly sharper than the simplified shapes' meshes
   // (the best of them); else the outlines are meshed as they are too, and the larger smallest
   // angle within the budget kept.
-  if (putBack &&
+  if (found &&
     (smallerAngle(reinserted) >= targetMinimumAngle || clearAngleGain * smallerAngle(reinserted) >= coarseAngle))
   {
     meshes = std::move(reinserted);
@@ -4303,7 +4304,7 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   }
   const Status direct = meshShapes(sourceShape, targetShape, options, meshes,
     [&](double fraction) { return !progress || progress(0.5 + 0.5 * fraction); }, true, false);
-  if (putBack && direct.message != meshingAborted &&
+  if (found && direct.message != meshingAborted &&
     (!direct.ok || meshes.source.rows() > meshes.pointBudget || smallerAngle(reinserted) > smallerAngle(meshes)))
   {
     meshes = std::move(reinserted);
