@@ -1831,11 +1831,12 @@ void overlayPatchPair(const Disk (&disks)[2], const Points (&embeddings)[2],
   flipPass(ngonMesh, {}, false);
 }
 
-/// Moves each vertex from fixedCount on of one mesh V that is a corner of a triangle at or
+/// Moves each vertex not pinned (#V flags) of one mesh V that is a corner of a triangle at or
 /// below minimumArea to the centroid of its star's kernel (where every triangle of the star is
 /// above minimumArea), when that kernel is not empty; a few sweeps, since one vertex's move can
 /// open its neighbour's kernel. A move never makes a triangle invalid. Returns the vertices moved.
-int untangle(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& triangles, int fixedCount)
+int untangle(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& triangles,
+  const std::vector<char>& pinned)
 {
   constexpr int sweeps = 4;
   const VertexLists<std::pair<int, int>> star = starCorners(static_cast<size_t>(V.rows()), triangles);
@@ -1843,8 +1844,12 @@ int untangle(Points& V, double minimumArea, const std::vector<Eigen::Vector3i>& 
   for (int sweep = 0; sweep < sweeps; ++sweep)
   {
     int movedInSweep = 0;
-    for (int v = fixedCount; v < V.rows(); ++v)
+    for (int v = 0; v < V.rows(); ++v)
     {
+      if (pinned[v])
+      {
+        continue;
+      }
       const bool tangled = std::any_of(star[v].begin(), star[v].end(),
         [&](const std::pair<int, int>& e) { return triangleArea(V, v, e.first, e.second) <= minimumArea; });
       if (!tangled)
@@ -2094,9 +2099,10 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
     }
     flipPass(ngonMesh, {}, false);
     // Interior points may leave their mean-value places: each shape's own stars untangled.
-    const int walkCount = static_cast<int>(walkLength);
-    if (untangle(ngonMesh.source, areaScale[0], ngonMesh.triangles, walkCount) +
-        untangle(ngonMesh.target, areaScale[1], ngonMesh.triangles, walkCount) > 0)
+    std::vector<char> walk(points.size(), 0);
+    std::fill(walk.begin(), walk.begin() + static_cast<std::ptrdiff_t>(walkLength), 1);
+    if (untangle(ngonMesh.source, areaScale[0], ngonMesh.triangles, walk) +
+        untangle(ngonMesh.target, areaScale[1], ngonMesh.triangles, walk) > 0)
     {
       for (size_t k = walkLength; k < points.size(); ++k)
       {
@@ -3978,25 +3984,16 @@ Status reinsertRemovedPoints(const std::array<SimplifiedShape, 2>& shapes, doubl
       V.row(v) = ((1.0 - w) * outline[piece - 1] + w * outline[piece]).transpose();
     }
   }
-  // A fan's apex close to a curve bent towards it can end up beyond it: a few passes that move
-  // interior vertices to their neighbours' centroid where that mends their star.
+  // A vertex close to a curve bent towards it can end up beyond it: the interior vertices of
+  // folded triangles go into their stars' kernels.
   std::vector<char> fixed(next.size(), 0);
   for (size_t v = 0; v < next.size(); ++v)
   {
     fixed[v] = next[v] >= 0 || (v < meshes.anchorIds.size() && meshes.anchorIds[v] >= 0) ? 1 : 0;
   }
-  constexpr int repairPasses = 5;
-  for (int s = 0; s < 2; ++s)
+  for (Points* V : positions)
   {
-    const Points& V = *positions[s];
-    const auto folded = [&]() {
-      return std::any_of(triangles.begin(), triangles.end(),
-        [&](const Eigen::Vector3i& t) { return !(triangleArea(V, t(0), t(1), t(2)) > 0.0); });
-    };
-    for (int pass = 0; pass < repairPasses && folded(); ++pass)
-    {
-      smooth(*positions[s], 0.0, triangles, fixed, true);
-    }
+    untangle(*V, 0.0, triangles, fixed);
   }
   meshes.triangles.resize(static_cast<Eigen::Index>(triangles.size()), 3);
   for (size_t t = 0; t < triangles.size(); ++t)
