@@ -1013,7 +1013,8 @@ TEST_CASE("densely sampled curved outlines are meshed from coarser ones, every p
   // the coarser outlines meshed, the points put back and the meshes bent onto the curves, so
   // that the mesh boundary is the input boundary (the areas agree). Pairs without holes, with
   // holes in both (a cut), with a hole in one only (a slit), and a stretched one; each at two
-  // densities.
+  // densities (at 300 points two of the ring pairs, whose 100-point holes leave out too few
+  // points, are meshed as given).
   std::mt19937 random(33);
   for (const int n : { 300, 900 })
   {
