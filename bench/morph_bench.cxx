@@ -146,7 +146,7 @@ void run(int nx, int ny, int frames)
 
   // One full Newton step on the same mesh: assembly, factorization, solve (fastest of as many
   // runs as the morph had, at most).
-  const StrainField strain = interpolateStrains(options.interpolation, morph.targetStrain, 0.5);
+  const StrainField strain = interpolateStrains(morph.targetPath, 0.5);
   const StrainTarget problem = frameObjective(morph, strain);
   const Points& middle = morph.steps[frames / 2]->local; // solved above
   Eigen::VectorXd gradient;

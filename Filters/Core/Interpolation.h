@@ -25,6 +25,24 @@ enum class Interpolation
 /// The interpolated strain at time t for target strain target.
 StrainVector interpolateStrain(Interpolation mode, const StrainVector& target, double t);
 
+/// A target strain field with what its interpolation computes the same at every time computed
+/// once (the right stretch for PrincipalStretch, the line stretches and the shear angle for
+/// Modified): a morph interpolates it at every frame.
+struct StrainPath
+{
+  Interpolation mode = Interpolation::PrincipalStretch;
+  /// The target strain, #rows by 3.
+  StrainField target;
+  /// Per row, the time-independent part of the interpolation (#rows by 3; empty for Linear).
+  StrainField invariant;
+};
+
+/// The path from zero strain to target (#rows by 3) in mode.
+StrainPath strainPath(Interpolation mode, const StrainField& target);
+
+/// interpolateStrain at time t applied to every row of the path's target (#rows by 3).
+StrainField interpolateStrains(const StrainPath& path, double t);
+
 /// interpolateStrain applied to every row of target (#rows by 3).
 StrainField interpolateStrains(Interpolation mode, const StrainField& target, double t);
 

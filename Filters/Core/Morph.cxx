@@ -196,7 +196,7 @@ FrameSolution solveAt(Morph& morph, const History& history, double t)
   FrameSolution solution;
   solution.time = t;
   solution.local = warmStart(morph, history, t);
-  const StrainField strain = interpolateStrains(morph.options.interpolation, morph.targetStrain, t);
+  const StrainField strain = interpolateStrains(morph.targetPath, t);
   const StrainTarget target = frameObjective(morph, strain);
   NewtonOptions newton;
   newton.stepTolerance = morph.stepTolerance;
@@ -255,9 +255,8 @@ SolverWork giveEndSlope(Morph& morph, FrameSolution& end)
   // strain interpolation's curvature, O(dt), and by rounding, about 1e-16 / dt relative.
   constexpr double slopeTimeStep = 1e-6;
   const double dt = end.time == 0.0 ? slopeTimeStep : -slopeTimeStep;
-  const Interpolation mode = morph.options.interpolation;
-  const StrainField here = interpolateStrains(mode, morph.targetStrain, end.time);
-  const StrainField ahead = interpolateStrains(mode, morph.targetStrain, end.time + dt);
+  const StrainField here = interpolateStrains(morph.targetPath, end.time);
+  const StrainField ahead = interpolateStrains(morph.targetPath, end.time + dt);
   forgetEarlierSolves(morph.workspace);
   pathSlope(frameObjective(morph, here), frameObjective(morph, ahead), dt, morph.workspace,
     end.local, end.slope);
@@ -523,7 +522,7 @@ Morph blockSolver(const Morph& morph, int blockStart, int blockEnd)
   block.sourceFrame = morph.sourceFrame;
   block.targetFrame = morph.targetFrame;
   block.geometry = morph.geometry;
-  block.targetStrain = morph.targetStrain;
+  block.targetPath = morph.targetPath;
   block.minimumCornerArea = morph.minimumCornerArea;
   block.stepTolerance = morph.stepTolerance;
   block.workspace =
@@ -667,7 +666,7 @@ const FrameSolution* solution(Morph& morph, double t, const ProgressCallback& pr
 
 StrainField interpolatedTarget(const Morph& morph, double t)
 {
-  return interpolateStrains(morph.options.interpolation, morph.targetStrain, t);
+  return interpolateStrains(morph.targetPath, t);
 }
 } // namespace
 
@@ -693,7 +692,7 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
     return status;
   }
 
-  morph = Morph{};
+  morph = Morph();
   morph.options = options;
   morph.source = source;
   morph.target = target;
@@ -703,7 +702,7 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
   const Points sourceLocal = toFrame(source, morph.sourceFrame);
   const Points targetLocal = toFrame(target, morph.targetFrame);
   morph.geometry = buildReferenceGeometry(sourceLocal, orientedCells);
-  morph.targetStrain = quadratureStrains(morph.geometry, targetLocal);
+  morph.targetPath = strainPath(options.interpolation, quadratureStrains(morph.geometry, targetLocal));
   morph.minimumCornerArea.resize(orientedCells.rows());
   for (Eigen::Index c = 0; c < orientedCells.rows(); ++c)
   {
@@ -736,7 +735,7 @@ double stepError(Morph& morph, int k)
     return std::numeric_limits<double>::quiet_NaN();
   }
   const StrainField strain =
-    interpolateStrains(morph.options.interpolation, morph.targetStrain, stepTime(morph, k));
+    interpolateStrains(morph.targetPath, stepTime(morph, k));
   NewtonOptions exact;
   exact.stepTolerance = 0.01 * morph.stepTolerance;
   exact.maximumIterations = morph.options.maximumIterations;

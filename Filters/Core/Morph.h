@@ -156,8 +156,8 @@ struct Morph
   /// Source in its frame: the reference shape of all strains; its cells are the morph's,
   /// reordered counter-clockwise if the input was clockwise.
   ReferenceGeometry geometry;
-  /// Target strain at every quadrature point, #Q by 3.
-  StrainField targetStrain;
+  /// Target strain at every quadrature point (#Q by 3), with its interpolation's invariants.
+  StrainPath targetPath;
   /// Per cell, the smallest corner area any frame may give it: a small fraction of the smaller
   /// of its source and target ones, so that no frame comes near degenerate cells.
   Eigen::VectorXd minimumCornerArea;

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 using namespace strainmorph;
 using namespace strainmorph::test;
@@ -85,6 +86,32 @@ TEST_CASE("every interpolation starts at zero strain and ends at the target", "[
   }
   CHECK((interpolateStrain(Interpolation::Linear, targets[0], 0.25) - 0.25 * targets[0]).norm() <
     1e-15);
+}
+
+TEST_CASE("a strain path made once interpolates every row as interpolateStrain does", "[interpolation]")
+{
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> normal(-0.45, 2.0), shear(-3.0, 3.0);
+  StrainField targets(200, 3);
+  for (Eigen::Index i = 0; i < targets.rows(); ++i)
+  {
+    targets.row(i) << normal(random), normal(random), shear(random);
+  }
+  for (const Interpolation mode :
+    { Interpolation::Linear, Interpolation::Modified, Interpolation::PrincipalStretch })
+  {
+    const StrainPath path = strainPath(mode, targets);
+    for (const double t : { 0.0, 1e-6, 0.3, 0.5, 0.97, 1.0 })
+    {
+      const StrainField along = interpolateStrains(path, t);
+      REQUIRE(along.rows() == targets.rows());
+      for (Eigen::Index i = 0; i < targets.rows(); ++i)
+      {
+        // The same arithmetic in the same order: equal to the last bit.
+        CHECK(along.row(i).transpose() == interpolateStrain(mode, targets.row(i).transpose(), t));
+      }
+    }
+  }
 }
 
 TEST_CASE("Modified interpolation makes stretches and the shear angle linear", "[interpolation]")
