@@ -692,7 +692,7 @@ Status createMorph(const Points& source, const Points& target, const Cells& cell
     return status;
   }
 
-  morph = Morph();
+  morph = Morph(); // not Morph{}: GCC 12 then warns, wrongly, of an uninitialized Eigen member
   morph.options = options;
   morph.source = source;
   morph.target = target;
