@@ -49,6 +49,10 @@ constexpr double clearShiftGain = 1.0;
 constexpr int mapRelaxationSteps = 6;
 /// Passes of flips and vertex moves of the optimization.
 constexpr int optimizationPasses = 4;
+/// The interior lattices of meshes with boundary points put back, at these times the interior
+/// spacing: the coarser one leaves more of the point budget to the splits next to a dense
+/// boundary, the finer one suits shapes whose interior takes the budget's points better.
+constexpr std::array<double, 2> reinsertedLatticeScales = { 1.0, 1.5 };
 /// Rounds of splitting triangles sharper than that.
 constexpr int maximumAngleRounds = 6;
 /// Collapse passes over the points of overlaid patch pairs (later passes remove few).
@@ -4253,7 +4257,8 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   };
   // Each simplification in turn (until one reaches the angle target) meshed, its points put
   // back and the meshes refined, once with each shape's lattice (each suits the spacing of its
-  // own shape), on two threads when there are two. The meshes of the larger smallest angle
+  // own shape) at each lattice scale until one reaches the angle target, on two threads when
+  // there are two. The meshes of the largest smallest angle
   // within the budget are kept; coarseAngle is the largest smallest angle of the simplified
   // shapes' own meshes.
   IsomorphicMeshes reinserted;
@@ -4278,12 +4283,25 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
     {
       continue;
     }
-    IsomorphicMeshes refined[2] = { coarse, coarse };
-    forBothShapes(helper.get(), [&](int side) {
-      const double spacing = interiorSpacing(shapes[side], 0.0);
-      refineReinserted(refined[side], slidable, side, latticePoints(shapes[side], spacing), spacing, 2 * boundary);
-    });
-    IsomorphicMeshes& better = refined[smallerAngle(refined[1]) > smallerAngle(refined[0]) ? 1 : 0];
+    const auto sharper = [&](const IsomorphicMeshes& a, const IsomorphicMeshes& b) {
+      return smallerAngle(a) < smallerAngle(b);
+    };
+    std::vector<IsomorphicMeshes> refined;
+    for (const double scale : reinsertedLatticeScales)
+    {
+      if (!refined.empty() &&
+        smallerAngle(*std::max_element(refined.begin(), refined.end(), sharper)) >= targetMinimumAngle)
+      {
+        break;
+      }
+      refined.insert(refined.end(), 2, coarse);
+      IsomorphicMeshes* const pair = &refined[refined.size() - 2];
+      forBothShapes(helper.get(), [&](int side) {
+        const double spacing = scale * interiorSpacing(shapes[side], 0.0);
+        refineReinserted(pair[side], slidable, side, latticePoints(shapes[side], spacing), spacing, 2 * boundary);
+      });
+    }
+    IsomorphicMeshes& better = *std::max_element(refined.begin(), refined.end(), sharper);
     if (better.source.rows() <= better.pointBudget && (!found || smallerAngle(better) > smallerAngle(reinserted)))
     {
       reinserted = std::move(better);
