@@ -50,9 +50,10 @@ constexpr int mapRelaxationSteps = 6;
 /// Passes of flips and vertex moves of the optimization.
 constexpr int optimizationPasses = 4;
 /// The interior lattices of meshes with boundary points put back, at these times the interior
-/// spacing: the coarser one leaves more of the point budget to the splits next to a dense
-/// boundary, the finer one suits shapes whose interior takes the budget's points better.
-constexpr std::array<double, 2> reinsertedLatticeScales = { 1.0, 1.5 };
+/// spacing, in turn while the meshes stay under the angle target: coarser ones leave more of
+/// the point budget to the splits next to a dense boundary, finer ones suit shapes whose
+/// interior uses the budget's points better.
+constexpr std::array<double, 3> reinsertedLatticeScales = { 1.0, 1.5, 2.0 };
 /// Rounds of splitting triangles sharper than that.
 constexpr int maximumAngleRounds = 6;
 /// Collapse passes over the points of overlaid patch pairs (later passes remove few).
