@@ -25,9 +25,9 @@ enum class Interpolation
 /// The interpolated strain at time t for target strain target.
 StrainVector interpolateStrain(Interpolation mode, const StrainVector& target, double t);
 
-/// A target strain field with what its interpolation computes the same at every time computed
-/// once (the right stretch for PrincipalStretch, the line stretches and the shear angle for
-/// Modified): a morph interpolates it at every frame.
+/// A target strain field and the parts of its interpolation that do not depend on time (the
+/// right stretch for PrincipalStretch, the line stretches and the shear angle for Modified),
+/// computed once: a morph interpolates the field at every frame.
 struct StrainPath
 {
   Interpolation mode = Interpolation::PrincipalStretch;

@@ -4259,9 +4259,8 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   // Each simplification in turn (until one reaches the angle target) meshed, its points put
   // back and the meshes refined, once with each shape's lattice (each suits the spacing of its
   // own shape) at each lattice scale until one reaches the angle target, on two threads when
-  // there are two. The meshes of the largest smallest angle
-  // within the budget are kept; coarseAngle is the largest smallest angle of the simplified
-  // shapes' own meshes.
+  // there are two. The meshes of the largest smallest angle within the budget are kept;
+  // coarseAngle is the largest smallest angle of the simplified shapes' own meshes.
   IsomorphicMeshes reinserted;
   bool found = false; // reinserted holds meshes within the budget
   double coarseAngle = 0.0;
