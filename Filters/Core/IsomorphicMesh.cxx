@@ -612,6 +612,33 @@ public:
     return first != last;
   }
 
+  /// The index with the entries removed (each present) taken out and added put in: the same
+  /// as an index built anew from the triangles so changed, in one merge.
+  void replace(std::vector<Entry> removed, std::vector<Entry> added)
+  {
+    std::sort(removed.begin(), removed.end());
+    std::sort(added.begin(), added.end());
+    std::vector<Entry> kept;
+    kept.reserve(entries.size() - removed.size() + added.size());
+    auto gone = removed.cbegin();
+    auto next = added.cbegin();
+    for (const Entry& entry : entries)
+    {
+      if (gone != removed.cend() && *gone == entry)
+      {
+        ++gone;
+        continue;
+      }
+      for (; next != added.cend() && *next < entry; ++next)
+      {
+        kept.push_back(*next);
+      }
+      kept.push_back(entry);
+    }
+    kept.insert(kept.end(), next, added.cend());
+    entries.swap(kept);
+  }
+
   /// Calls f(edge, first, last) for every edge in order, with its entries [first, last).
   template <typename F>
   void forEachEdge(F f) const
@@ -851,37 +878,36 @@ int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve, int m
   int flips = 0;
   // An edge refused for its two triangles alone is refused again while neither changes: a pass
   // after the first looks only at the edges of triangles the last pass flipped, and at those
-  // refused for what else the last pass did (sorted, as the edges are visited).
-  std::vector<char> flippedLastPass(mesh.triangles.size(), 1);
+  // refused for what else the last pass did, in edge order. The index of the edges is made
+  // once and updated after each pass with the triangles it flipped (flips within a pass see
+  // the index as it was at its start).
+  EdgeIndex edges(mesh.triangles);
+  std::vector<char> touched(mesh.triangles.size(), 0);
+  // Flips keep the vertices where they are: a triangle's qualities hold until it flips.
+  std::vector<Eigen::Vector2d> qualities(mesh.triangles.size(), Eigen::Vector2d::Constant(-1.0));
+  std::vector<int> flippedLastPass; // triangle ids
   std::vector<EdgeKey> deferred;
+  const auto addEdges = [](const Eigen::Vector3i& t, int id, std::vector<EdgeIndex::Entry>& to) {
+    for (int k = 0; k < 3; ++k)
+    {
+      to.emplace_back(edgeKey(t(k), t((k + 1) % 3)), id);
+    }
+  };
   for (int pass = 0; pass < maximumPasses; ++pass)
   {
     int passFlips = 0;
-    const EdgeIndex edges(mesh.triangles);
-    std::vector<char> touched(mesh.triangles.size(), 0);
-    std::vector<Eigen::Vector2d> qualities(mesh.triangles.size(), Eigen::Vector2d::Constant(-1.0));
     std::vector<EdgeKey> deferredNext;
-    auto nextDeferred = deferred.cbegin();
-    edges.forEachEdge([&](const EdgeKey& edge, const EdgeIndex::Entry* first,
-                        const EdgeIndex::Entry* last) {
+    std::vector<int> flippedNow;
+    std::vector<EdgeIndex::Entry> removed, added;
+    // Looks at edge, with its triangles [first, last); wasDeferred: refused last pass for what
+    // else that pass did.
+    const auto consider = [&](const EdgeKey& edge, const EdgeIndex::Entry* first,
+                            const EdgeIndex::Entry* last) {
       if (last - first != 2)
       {
-        if (last - first > 2)
-        {
-          deferredNext.push_back(edge); // may have two triangles once the others flip
-        }
         return;
       }
       const int owners[2] = { first[0].second, first[1].second };
-      while (nextDeferred != deferred.cend() && *nextDeferred < edge)
-      {
-        ++nextDeferred;
-      }
-      const bool wasDeferred = nextDeferred != deferred.cend() && *nextDeferred == edge;
-      if (!flippedLastPass[owners[0]] && !flippedLastPass[owners[1]] && !wasDeferred)
-      {
-        return;
-      }
       if (touched[owners[0]] || touched[owners[1]])
       {
         deferredNext.push_back(edge);
@@ -915,7 +941,6 @@ int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve, int m
         {
           return;
         }
-        // Untouched triangles keep their qualities through a pass: each is computed once.
         for (const int owner : owners)
         {
           if (qualities[owner](0) < 0.0)
@@ -939,17 +964,55 @@ int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve, int m
         deferredNext.push_back(edge);
         return;
       }
+      addEdges(s, owners[0], removed);
+      addEdges(t, owners[1], removed);
+      addEdges(a, owners[0], added);
+      addEdges(b, owners[1], added);
       mesh.triangles[owners[0]] = a;
       mesh.triangles[owners[1]] = b;
-      touched[owners[0]] = touched[owners[1]] = 1;
+      for (const int owner : owners)
+      {
+        touched[owner] = 1;
+        qualities[owner] = Eigen::Vector2d::Constant(-1.0);
+        flippedNow.push_back(owner);
+      }
       ++passFlips;
-    });
+    };
+    if (pass == 0)
+    {
+      edges.forEachEdge(consider);
+    }
+    else
+    {
+      // The edges of the triangles flipped last pass and the deferred ones, in edge order.
+      std::vector<EdgeKey> candidates = deferred;
+      for (const int t : flippedLastPass)
+      {
+        const Eigen::Vector3i& tri = mesh.triangles[t];
+        for (int k = 0; k < 3; ++k)
+        {
+          candidates.push_back(edgeKey(tri(k), tri((k + 1) % 3)));
+        }
+      }
+      std::sort(candidates.begin(), candidates.end());
+      candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+      for (const EdgeKey& edge : candidates)
+      {
+        const auto [first, last] = edges.owners(edge);
+        consider(edge, first, last);
+      }
+    }
     flips += passFlips;
     if (passFlips == 0)
     {
       break;
     }
-    flippedLastPass.swap(touched);
+    edges.replace(std::move(removed), std::move(added));
+    for (const int t : flippedNow)
+    {
+      touched[t] = 0;
+    }
+    flippedLastPass.swap(flippedNow);
     deferred.swap(deferredNext);
   }
   return flips;
