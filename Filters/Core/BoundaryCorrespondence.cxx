@@ -19,6 +19,12 @@ namespace
 constexpr int alignmentSamples = 128;
 /// The weight of inner anchor pairs in the alignment, as a fraction of the outline's.
 constexpr double pointWeight = 0.25;
+/// With ShiftChoice::Unturned, a turn theta of the fit costs this times its points' squared norms
+/// times (1 - cos theta) on top of its residual, among the shifts: shapes given in the same
+/// orientation whose outlines fit about as well turned (an O against a D, nearly symmetric under
+/// half a turn) are matched unturned, while a shape given turned (its fit there close to exact)
+/// keeps its turn.
+constexpr double turnCost = 0.05;
 /// A loop turning by more than this at a point (radians, 50 degrees) has a corner there.
 constexpr double cornerTurn = 0.8726646259971648;
 /// Corners farther apart than this fraction of the perimeter, or differing in turn by more than
@@ -92,7 +98,8 @@ Points normalized(const Points& loop, const Normalization& n)
 
 /// The normalized arc length on target that best matches point 0 of source, over cyclic shifts
 /// (all of them, or only the one nearest onlyShift when that is not negative), with the best
-/// rotation (or the given one when rotation is fixed). Both loops are normalized.
+/// rotation (or the given one when rotation is fixed); with unturned, a turn costs turnCost.
+/// Both loops are normalized.
 /// Corresponding points sourcePoints and targetPoints (#A by 2 each, normalized alike) weigh in
 /// the fit together a quarter as much as the loop: enough for inner anchors to fix the turn of a
 /// nearly round outline, too little to override an outline that has a clear best turn (with
@@ -100,7 +107,7 @@ Points normalized(const Points& loop, const Normalization& n)
 /// 5.8 times the point budget, with a quarter 1.2 times).
 double bestShift(const Points& source, const Points& target, bool rotate, double& angle,
   const Points& sourcePoints = Points(0, 2), const Points& targetPoints = Points(0, 2),
-  double onlyShift = -1.0)
+  double onlyShift = -1.0, bool unturned = false)
 {
   const Points p = resample(source);
   const Points q = resample(target);
@@ -135,9 +142,10 @@ double bestShift(const Points& source, const Points& target, bool rotate, double
     }
     const double theta = rotate ? std::atan2(crossSum, dot) : angle;
     const double residual = squares - 2.0 * (std::cos(theta) * dot + std::sin(theta) * crossSum);
-    if (residual < best)
+    const double score = residual + (unturned ? turnCost * squares * (1.0 - std::cos(theta)) : 0.0);
+    if (score < best)
     {
-      best = residual;
+      best = score;
       bestShift = shift;
       bestAngle = theta;
     }
@@ -588,7 +596,7 @@ Status correspondBoundaries(const Shape& source, const Shape& target,
   double angle = 0.0;
   double outerShift = bestShift(normalized(source.loops[0], sourceFrame),
     normalized(target.loops[0], targetFrame), true, angle, normalized(innerSource, sourceFrame),
-    normalized(innerTarget, targetFrame));
+    normalized(innerTarget, targetFrame), -1.0, shiftChoice == ShiftChoice::Unturned);
   correspondence.shiftGain = 0.0;
   const bool outerAnchored = std::any_of(sourceAnchors.begin(), sourceAnchors.end(),
     [](const auto& anchor) { return anchor.second.first == 0; });
@@ -604,6 +612,7 @@ Status correspondBoundaries(const Shape& source, const Shape& target,
       normalized(target.loops[0], targetFrame), true, angle, normalized(innerSource, sourceFrame),
       normalized(innerTarget, targetFrame), static_cast<double>(least) / distortionShifts);
   }
+  correspondence.turn = angle;
 
   // Pair loops: by anchors where a hole has them, else by centroid position after alignment,
   // nearest pairs first.

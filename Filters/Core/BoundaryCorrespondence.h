@@ -58,6 +58,9 @@ struct BoundaryCorrespondence
   /// With ShiftChoice::LeastDistorted, how much less distorted the outer loops' boundary map is
   /// at the shift taken than at the aligned one (in mean log energy density; 0 otherwise).
   double shiftGain = 0.0;
+  /// The turn of the similarity that aligns the target's outer loop to the source's at the
+  /// shift taken (radians, in [-pi, pi]): about the turn the morph makes.
+  double turn = 0.0;
 };
 
 /// How the cyclic shift of two outer loops without anchors is chosen.
@@ -71,7 +74,11 @@ enum class ShiftChoice
   /// log of the symmetric Dirichlet energy density of its triangles (inverted ones counting as a
   /// density of 10^4), both ways, over 256 shifts. This follows strokes rather than positions:
   /// an S and a Z, bending the other way, get their stroke ends matched.
-  LeastDistorted
+  LeastDistorted,
+  /// As Aligned, with a turn of the fit costing a little over the shifts, so that shapes given
+  /// in the same orientation whose outlines fit about as well turned (an O against a D, nearly
+  /// symmetric under half a turn) are matched unturned rather than spun by the morph.
+  Unturned
 };
 
 /// Appends to pair the points strictly between the ends of two corresponding open polylines

@@ -45,6 +45,15 @@ constexpr double clearAngleGain = 1.25;
 /// The outer loops are meshed again at their least distorted shift when its boundary map is less
 /// distorted than the aligned shift's by this much (mean log energy density, ShiftChoice).
 constexpr double clearShiftGain = 1.0;
+/// Shapes that the aligned shift turns by more than this (radians, 45 degrees) are also meshed
+/// at the unturned shift (ShiftChoice::Unturned; slits at their nearest roomy place, no corners
+/// matched) when that turns them at least unturnedGain (30 degrees) less. Its meshes are kept
+/// when within the point budget, at the angle target where the best of the others are (else
+/// with at most a tenth less of their smallest angle: unturnedAngleLoss), and not clearly more
+/// distorted: the morph then does not spin the shape.
+constexpr double spinningTurn = 0.7853981633974483;
+constexpr double unturnedGain = 0.5235987755982988;
+constexpr double unturnedAngleLoss = 1.1;
 /// Newton steps of the map relaxation (MapRelaxation.h) before the optimization.
 constexpr int mapRelaxationSteps = 6;
 /// Passes of flips and vertex moves of the optimization.
@@ -3275,8 +3284,12 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   };
   std::vector<Candidate> candidates;
   bool slitsPlaced = false;
-  for (const ShiftChoice shiftChoice : { ShiftChoice::Aligned, ShiftChoice::LeastDistorted })
+  double alignedTurn = 0.0; // of the aligned shift
+  size_t firstUnturned = 0; // the unturned candidates come last
+  for (const ShiftChoice shiftChoice :
+    { ShiftChoice::Aligned, ShiftChoice::LeastDistorted, ShiftChoice::Unturned })
   {
+    firstUnturned = shiftChoice == ShiftChoice::Unturned ? candidates.size() : firstUnturned;
     for (const auto& [placement, withCorners] :
       { std::pair{ SlitPlacement::NearestRoomy, false }, std::pair{ SlitPlacement::Roomiest, false },
         std::pair{ SlitPlacement::Spine, false }, std::pair{ SlitPlacement::NearestRoomy, true },
@@ -3298,6 +3311,15 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
         (correspondence.shiftGain < clearShiftGain || !correspondence.slits.empty()))
       {
         break; // the aligned shift is about as good, or the slits matter more than the outlines
+      }
+      alignedTurn =
+        shiftChoice == ShiftChoice::Aligned && candidates.empty() ? correspondence.turn : alignedTurn;
+      if (shiftChoice == ShiftChoice::Unturned &&
+        (placement != SlitPlacement::NearestRoomy || withCorners ||
+          std::abs(alignedTurn) <= spinningTurn ||
+          std::abs(correspondence.turn) >= std::abs(alignedTurn) - unturnedGain))
+      {
+        break; // one unturned candidate, where the aligned shift turns the shapes much more
       }
       if (withCorners && correspondence.cornerAnchors == 0)
       {
@@ -3517,7 +3539,42 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
     }
   };
   std::vector<Placed> placements = meshAll(candidates);
+  // The unturned candidates' meshes replace the best of the others when comparable with them
+  // (spinningTurn's rules), or when the others have none.
+  const auto unturnedBegin = placements.begin() + static_cast<std::ptrdiff_t>(firstUnturned);
+  std::vector<Placed> unturned(
+    std::make_move_iterator(unturnedBegin), std::make_move_iterator(placements.end()));
+  placements.resize(firstUnturned);
   keepBest(placements);
+  const auto comparable = [&](const IsomorphicMeshes& m) {
+    const double angle = smallerAngle(meshes);
+    return withinBudget(m) && withinBudget(meshes) &&
+      (angle >= targetMinimumAngle ? smallerAngle(m) >= targetMinimumAngle
+                                   : unturnedAngleLoss * smallerAngle(m) >= angle) &&
+      areaDistortion(m) < clearAngleGain * areaDistortion(meshes);
+  };
+  if (!found)
+  {
+    keepBest(unturned);
+    bestPlacement += firstUnturned;
+  }
+  else
+  {
+    std::optional<size_t> replacement;
+    for (size_t u = 0; u < unturned.size(); ++u)
+    {
+      if (unturned[u].found && comparable(unturned[u].meshes) &&
+        (!replacement || betterMeshes(unturned[u].meshes, unturned[*replacement].meshes)))
+      {
+        replacement = u;
+      }
+    }
+    if (replacement)
+    {
+      meshes = std::move(unturned[*replacement].meshes);
+      bestPlacement = firstUnturned + *replacement;
+    }
+  }
   // The candidate whose meshes are kept.
   Candidate kept = found ? candidates[bestPlacement] : Candidate{};
   if (found && !withinBudget(meshes) && !aborted)

@@ -338,6 +338,55 @@ def test_inner_anchors_turn_the_boundary_correspondence(data):
             assert tuple(loop_points(mesh)[ids.index(20 + a)]) == pytest.approx(inner[name][a])
 
 
+def best_fit_turn(source_mesh, target_mesh):
+    """The turn in degrees of the least-squares rotation taking the source mesh's points, about
+    their centroid, onto the target mesh's: about the turn of the morph between them."""
+    p, q = (loop_points(m) - loop_points(m).mean(axis=0) for m in (source_mesh, target_mesh))
+    h = p.T @ q
+    return float(np.degrees(np.arctan2(h[0, 1] - h[1, 0], h[0, 0] + h[1, 1])))
+
+
+def turned_copy(shape, degrees, scale=1.5, offset=(20.0, -7.0)):
+    """shape (loops as polygons) turned by degrees about the origin, scaled and moved."""
+    c, s = np.cos(np.radians(degrees)), np.sin(np.radians(degrees))
+    xy = loop_points(shape) @ np.array([[c, s], [-s, c]]) * scale + np.asarray(offset)
+    copy = vtkPolyData()
+    copy.DeepCopy(shape)
+    points = vtkPoints()
+    points.SetDataTypeToDouble()
+    for x, y in xy:
+        points.InsertNextPoint(x, y, 0.0)
+    copy.SetPoints(points)
+    return copy
+
+
+@pytest.mark.parametrize("a,b", [("O", "D"), ("D", "O"), ("A", "O"), ("O", "A")])
+def test_shapes_given_upright_are_not_spun(data, a, b):
+    """Nearly symmetric shapes fit about as well turned (an O against a D, half a turn round):
+    the correspondence is the unturned one, so that the morph does not spin the letter (the
+    aligned fit alone turned these pairs by 87-180 degrees)."""
+    source, target, source_mesh, target_mesh = mesh_pair(data, a, b)
+    check_isomorphic(source, target, source_mesh, target_mesh)
+    assert abs(best_fit_turn(source_mesh, target_mesh)) < 30.0
+
+
+@pytest.mark.parametrize("letter", "PSZ")
+@pytest.mark.parametrize("degrees", [90.0, 180.0, -120.0])
+def test_a_shape_given_turned_keeps_its_turn(data, letter, degrees):
+    """A letter against a turned, scaled and moved copy of itself: the meshes' map is that
+    similarity, turn included, whatever the cost of turning in the alignment."""
+    source = read_mesh(data / f"letter_{letter}.vtp")
+    target = turned_copy(source, degrees)
+    alg = vtkIsomorphicMeshFilter()
+    alg.SetInputData(0, source)
+    alg.SetTargetData(target)
+    alg.Update()
+    source_mesh, target_mesh = alg.GetOutput(0), alg.GetOutput(1)
+    check_isomorphic(source, target, source_mesh, target_mesh)
+    turn = best_fit_turn(source_mesh, target_mesh)
+    assert abs((turn - degrees + 180.0) % 360.0 - 180.0) < 1.0
+
+
 def test_open_polyline(messages):
     points, lines = vtkPoints(), vtkCellArray()
     ids = [points.InsertNextPoint(x, y, 0.0) for x, y in SQUARE]
