@@ -8,8 +8,11 @@
  * isomorphic meshes).
  *
  * Inputs are vtkPolyData whose closed boundary loops are polygon cells, or polylines that close
- * (their last point repeats the first, by id or position) or chain into closed loops: one outer
- * loop and any number of holes, in any orientation. An optional integer point array `AnchorId`
+ * (their last point repeats the first, by id or position) or chain into closed loops, in any
+ * order and direction (a contour's two-point lines): one outer loop and any number of holes, in
+ * any orientation. Polygons (or triangle strips) that share edges are a mesh of the shape: its
+ * boundary is the outline, and its interior points with an AnchorId are inner anchors. Points at
+ * one position are one point, and a loop given twice (as a polygon and a polyline) counts once. An optional integer point array `AnchorId`
  * marks corresponding boundary points (equal ids >= 0 on both shapes; -1 = none). Without
  * anchors the correspondence is found automatically: the target is aligned to the source by a
  * similarity and each loop pair is matched by the best cyclic arc-length shift; holes are paired

@@ -1,5 +1,7 @@
 #include "vtkStrainMorphConversion.h"
 
+#include "OutlineLoops.h"
+
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
 #include "vtkCellType.h"
@@ -12,7 +14,6 @@
 #include "vtkPoints.h"
 
 #include <cmath>
-#include <list>
 #include <sstream>
 #include <vector>
 
@@ -129,118 +130,85 @@ Status readShape(vtkPolyData* polydata, const char* name, Shape& shape, double& 
   }
   z = zMin;
   vtkDataArray* anchorArray = polydata->GetPointData()->GetArray("AnchorId");
-  auto anchorOf = [anchorArray](vtkIdType p) {
-    return anchorArray ? static_cast<int>(anchorArray->GetComponent(p, 0)) : -1;
-  };
-  auto samePosition = [polydata](vtkIdType a, vtkIdType b) {
-    double pa[3], pb[3];
-    polydata->GetPoint(a, pa);
-    polydata->GetPoint(b, pb);
-    return a == b || (pa[0] == pb[0] && pa[1] == pb[1]);
-  };
-
-  std::vector<std::vector<vtkIdType>> loops;
-  auto addLoop = [&](std::vector<vtkIdType> ids) {
-    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-    while (ids.size() > 1 && samePosition(ids.front(), ids.back()))
-    {
-      ids.pop_back();
-    }
-    loops.push_back(ids);
-  };
-  vtkIdType n;
-  const vtkIdType* ids;
-  for (auto it = vtk::TakeSmartPointer(polydata->GetPolys()->NewIterator()); !it->IsDoneWithTraversal();
-       it->GoToNextCell())
+  Points positions(pointCount, 2);
+  for (vtkIdType p = 0; p < pointCount; ++p)
   {
-    it->GetCurrentCell(n, ids);
-    addLoop(std::vector<vtkIdType>(ids, ids + n));
+    const double* x = polydata->GetPoint(p);
+    positions.row(p) << x[0], x[1];
   }
-  std::list<std::vector<vtkIdType>> open;
-  for (auto it = vtk::TakeSmartPointer(polydata->GetLines()->NewIterator()); !it->IsDoneWithTraversal();
-       it->GoToNextCell())
-  {
-    it->GetCurrentCell(n, ids);
-    std::vector<vtkIdType> line(ids, ids + n);
-    if (line.size() > 2 && samePosition(line.front(), line.back()))
+  const auto idLists = [](vtkCellArray* cells) {
+    PointIdLists lists;
+    vtkIdType n;
+    const vtkIdType* ids;
+    for (auto it = vtk::TakeSmartPointer(cells->NewIterator()); !it->IsDoneWithTraversal(); it->GoToNextCell())
     {
-      addLoop(line);
+      it->GetCurrentCell(n, ids);
+      lists.emplace_back(ids, ids + n);
     }
-    else if (!line.empty())
+    return lists;
+  };
+  // Triangle strips are polygons too: triangle k is points k, k + 1, k + 2.
+  PointIdLists polygons = idLists(polydata->GetPolys());
+  for (const std::vector<long long>& strip : idLists(polydata->GetStrips()))
+  {
+    for (size_t k = 0; k + 2 < strip.size(); ++k)
     {
-      open.push_back(line);
+      polygons.push_back({ strip[k], strip[k + 1], strip[k + 2] });
     }
   }
-  // Chain open polylines that share end points until they close.
-  while (!open.empty())
+  OutlineLoops outline;
+  const Status found = findOutlineLoops(positions, polygons, idLists(polydata->GetLines()), outline);
+  if (!found.ok)
   {
-    std::vector<vtkIdType> chain = open.front();
-    open.pop_front();
-    bool grown = true;
-    while (grown && !(chain.size() > 2 && samePosition(chain.front(), chain.back())))
-    {
-      grown = false;
-      for (auto it = open.begin(); it != open.end(); ++it)
-      {
-        if (samePosition(it->front(), chain.back()))
-        {
-          chain.insert(chain.end(), it->begin() + 1, it->end());
-        }
-        else if (samePosition(it->back(), chain.back()))
-        {
-          chain.insert(chain.end(), it->rbegin() + 1, it->rend());
-        }
-        else
-        {
-          continue;
-        }
-        open.erase(it);
-        grown = true;
-        break;
-      }
-    }
-    if (!(chain.size() > 2 && samePosition(chain.front(), chain.back())))
-    {
-      message << "has an open loop: the polyline from point " << chain.front() << " to point "
-              << chain.back() << " does not close";
-      return Status::failure(message.str());
-    }
-    addLoop(chain);
+    message << found.message;
+    return Status::failure(message.str());
   }
-  if (loops.empty())
+  if (outline.loops.empty())
   {
     message << "has no boundary loop (give polygons or closed polylines)";
     return Status::failure(message.str());
   }
+  // A position's anchor: the largest AnchorId of the points there.
+  std::vector<int> anchorAt(static_cast<size_t>(pointCount), -1);
+  for (vtkIdType p = 0; anchorArray && p < pointCount; ++p)
+  {
+    int& anchor = anchorAt[static_cast<size_t>(outline.representative[static_cast<size_t>(p)])];
+    anchor = std::max(anchor, static_cast<int>(anchorArray->GetComponent(p, 0)));
+  }
   shape = Shape{};
-  for (const std::vector<vtkIdType>& loop : loops)
+  for (const std::vector<long long>& loop : outline.loops)
   {
     Points points(static_cast<Eigen::Index>(loop.size()), 2);
     std::vector<int> anchors(loop.size(), -1);
     for (size_t k = 0; k < loop.size(); ++k)
     {
-      const double* x = polydata->GetPoint(loop[k]);
-      points.row(static_cast<Eigen::Index>(k)) << x[0], x[1];
-      anchors[k] = anchorOf(loop[k]);
+      points.row(static_cast<Eigen::Index>(k)) = positions.row(loop[k]);
+      anchors[k] = anchorAt[static_cast<size_t>(loop[k])];
     }
     shape.loops.push_back(points);
     shape.anchors.push_back(anchors);
   }
-  for (auto it = vtk::TakeSmartPointer(polydata->GetVerts()->NewIterator()); !it->IsDoneWithTraversal();
-       it->GoToNextCell())
+  // Inner anchors: anchored points of vertex cells, and anchored interior points of a mesh.
+  std::vector<long long> inner;
+  for (const std::vector<long long>& vertices : idLists(polydata->GetVerts()))
   {
-    it->GetCurrentCell(n, ids);
-    for (vtkIdType k = 0; k < n; ++k)
+    for (const long long p : vertices)
     {
-      if (anchorOf(ids[k]) < 0)
-      {
-        continue;
-      }
-      const double* x = polydata->GetPoint(ids[k]);
-      shape.innerAnchors.conservativeResize(shape.innerAnchors.rows() + 1, 2);
-      shape.innerAnchors.bottomRows<1>() << x[0], x[1];
-      shape.innerAnchorIds.push_back(anchorOf(ids[k]));
+      inner.push_back(outline.representative[static_cast<size_t>(p)]);
     }
+  }
+  inner.insert(inner.end(), outline.interiorPoints.begin(), outline.interiorPoints.end());
+  std::vector<char> taken(static_cast<size_t>(pointCount), 0);
+  for (const long long p : inner)
+  {
+    if (anchorAt[static_cast<size_t>(p)] < 0 || taken[static_cast<size_t>(p)])
+    {
+      continue;
+    }
+    taken[static_cast<size_t>(p)] = 1;
+    shape.innerAnchors.conservativeResize(shape.innerAnchors.rows() + 1, 2);
+    shape.innerAnchors.bottomRows<1>() = positions.row(p);
+    shape.innerAnchorIds.push_back(anchorAt[static_cast<size_t>(p)]);
   }
   return Status::success();
 }

@@ -36,7 +36,8 @@ Status readPlanarMesh(vtkPointSet* dataset, const char* name, VtkPlanarMesh& mes
 
 /// Reads the boundary loops of a shape from polydata (named name in messages): polygon cells
 /// (last point may repeat the first), and line or polyline cells that close or chain into closed
-/// loops. The point array AnchorId, when present, gives the loops' anchors, and vertex cells
+/// loops; polygons and triangle strips that share edges are a mesh, whose boundary is read
+/// (findOutlineLoops), its anchored interior points inner anchors. The point array AnchorId, when present, gives the loops' anchors, and vertex cells
 /// whose points have an AnchorId >= 0 the inner anchors. Points must share one z, returned in z.
 /// Fails on open loops and non-planar points.
 Status readShape(vtkPolyData* polydata, const char* name, Shape& shape, double& z);

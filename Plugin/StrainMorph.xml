@@ -4,8 +4,9 @@
       <Documentation
         long_help="Two triangle meshes with identical connectivity over two shapes."
         short_help="Mesh two shapes alike.">
-        Meshes a source shape and a target shape (polygons or closed polylines: one outer loop
-        and holes) with the same triangles, so that Strain Interpolation Morph can morph one into
+        Meshes a source shape and a target shape (polygons or closed polylines, in pieces in any
+        order, as Contour gives them, or a mesh of the shape, whose boundary is taken: one outer
+        loop and holes) with the same triangles, so that Strain Interpolation Morph can morph one into
         the other. Boundary points keep their exact positions; an integer point array AnchorId
         marks corresponding points (without it the correspondence is found automatically).
         Output port 0 is the source mesh, port 1 the target mesh.
@@ -18,7 +19,7 @@
         <DataTypeDomain name="input_type">
           <DataType value="vtkPolyData"/>
         </DataTypeDomain>
-        <Documentation>The source shape: polydata whose polygons or closed polylines are its boundary loops.</Documentation>
+        <Documentation>The source shape: polydata whose polygons or closed polylines (or line pieces that chain into them) are its boundary loops, or a mesh of polygons whose boundary is.</Documentation>
       </InputProperty>
       <InputProperty name="Target" port_index="1" command="SetInputConnection">
         <ProxyGroupDomain name="groups">

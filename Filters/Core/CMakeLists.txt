@@ -17,6 +17,7 @@ set(strainmorph_core_sources
   HelperThread.cxx
   Mesh.cxx
   MeshValidation.cxx
+  OutlineLoops.cxx
   Morph.cxx
   NewtonSolver.cxx
   ReferenceGeometry.cxx

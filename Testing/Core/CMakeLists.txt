@@ -12,6 +12,7 @@ set(strainmorph_core_test_sources
   TestMeshes.cxx
   TestMorph.cxx
   TestNewton.cxx
+  TestOutlineLoops.cxx
   TestShapes.cxx
   TestSparseCholesky.cxx
   TestStrain.cxx

@@ -8,11 +8,13 @@ import xml.etree.ElementTree as ElementTree
 
 from paraview import servermanager
 from paraview.simple import (
+    Disk,
     ExtractSelection,
     IDSelectionSource,
     LoadPlugin,
     OutputPort,
     PlotDataOverTime,
+    PolyLineSource,
     SaveData,
     XMLPolyDataReader,
 )
@@ -83,4 +85,21 @@ series = os.path.join(output, "plugin_series.pvd")
 SaveData(series, proxy=morph, WriteTimeSteps=1)
 entries = [d for d in ElementTree.parse(series).getroot().iter("DataSet")]
 assert [float(d.get("timestep")) for d in entries] == times, [d.get("timestep") for d in entries]
+# ParaView's own sources as shapes: Disk, a quad mesh of an annulus (its boundary is the
+# outline: the outer rim and the hole), against a closed Poly Line (a square, whose hole opens
+# from a slit).
+annulus = Disk(InnerRadius=0.4, OuterRadius=1.0, RadialResolution=3, CircumferentialResolution=32)
+square = PolyLineSource(Points=[-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0], Closed=1)
+source_meshes = IsomorphicMeshes(Source=annulus, Target=square)  # noqa: F821
+annulus_mesh = servermanager.Fetch(source_meshes, arg1=None, arg2=None, idx=0)
+square_mesh = servermanager.Fetch(source_meshes, arg1=None, arg2=None, idx=1)
+assert annulus_mesh.GetNumberOfPoints() == square_mesh.GetNumberOfPoints() > 0
+assert annulus_mesh.GetFieldData().GetArray("InputBoundaryPoints").GetValue(0) == 64
+assert annulus_mesh.GetFieldData().GetArray("MinimumAngle").GetValue(0) > 0.0
+rims = 0
+for p in range(annulus_mesh.GetNumberOfPoints()):
+    x, y, _ = annulus_mesh.GetPoint(p)
+    rims += min(abs((x * x + y * y) ** 0.5 - r) for r in (0.4, 1.0)) < 1e-6
+assert rims >= 64, rims
+
 print(f"plugin test passed: {len(times)} frames, {frame.GetNumberOfPoints()} points")
