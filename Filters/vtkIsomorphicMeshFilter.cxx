@@ -90,11 +90,17 @@ void vtkIsomorphicMeshFilter::SetTargetData(vtkDataObject* target)
   this->SetInputData(1, target);
 }
 
+int vtkIsomorphicMeshFilter::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
+  return 1;
+}
+
 int vtkIsomorphicMeshFilter::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  vtkPolyData* inputs[2] = { vtkPolyData::GetData(inputVector[0], 0),
-    vtkPolyData::GetData(inputVector[1], 0) };
+  vtkPointSet* inputs[2] = { vtkPointSet::GetData(inputVector[0], 0),
+    vtkPointSet::GetData(inputVector[1], 0) };
   if (!inputs[0] || !inputs[1])
   {
     vtkErrorMacro(<< "both a source (port 0) and a target (port 1) shape are required");

@@ -7,16 +7,17 @@
  * other, after Yan, Hu & Martin, "Morphing based on strain field interpolation" (from objects to
  * isomorphic meshes).
  *
- * Inputs are vtkPolyData whose closed boundary loops are polygon cells, or polylines that close
- * (their last point repeats the first, by id or position) or chain into closed loops, in any
- * order and direction (a contour's two-point lines): one outer loop and any number of holes, in
- * any orientation. Polygons (or triangle strips) that share edges are a mesh of the shape: its
- * boundary is the outline, and its interior points with an AnchorId are inner anchors. Points at
- * one position are one point, and a loop given twice (as a polygon and a polyline) counts once. An optional integer point array `AnchorId`
- * marks corresponding boundary points (equal ids >= 0 on both shapes; -1 = none). Without
- * anchors the correspondence is found automatically: the target is aligned to the source by a
- * similarity and each loop pair is matched by the best cyclic arc-length shift; holes are paired
- * by position. The shapes are meshed again with the loops' corners (turns over 50 degrees) that
+ * Inputs are vtkPolyData (or vtkUnstructuredGrid) whose closed boundary loops are polygon
+ * cells, or polylines that close (their last point repeats the first, by id or position) or
+ * chain into closed loops, in any order and direction (a contour's two-point lines): one outer
+ * loop and any number of holes, in any orientation. Polygons (triangles, quads, pixels, triangle
+ * strips) that share edges are a mesh of the shape: its boundary is the outline, and its
+ * interior points with an AnchorId are inner anchors. Points at one position are one point, and
+ * a loop given twice (as a polygon and a polyline) counts once. An optional integer point array
+ * `AnchorId` marks corresponding boundary points (equal ids >= 0 on both shapes; -1 = none).
+ * Without anchors the correspondence is found automatically: the target is aligned to the source
+ * by a similarity and each loop pair is matched by the best cyclic arc-length shift; holes are
+ * paired by position. The shapes are meshed again with the loops' corners (turns over 50 degrees) that
  * lie close along the aligned loops and turn alike paired as anchors, and the better meshes are
  * kept.
  *
@@ -99,6 +100,8 @@ protected:
   vtkIsomorphicMeshFilter();
   ~vtkIsomorphicMeshFilter() override = default;
 
+  /// Both inputs are vtkPointSet: polydata, or unstructured grids of the same cells.
+  int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   double TargetEdgeLength = 0.0;

@@ -103,11 +103,11 @@ Status readPlanarMesh(vtkPointSet* dataset, const char* name, VtkPlanarMesh& mes
   return Status::success();
 }
 
-Status readShape(vtkPolyData* polydata, const char* name, Shape& shape, double& z)
+Status readShape(vtkPointSet* dataset, const char* name, Shape& shape, double& z)
 {
   std::ostringstream message;
   message << "the " << name << " shape ";
-  const vtkIdType pointCount = polydata->GetNumberOfPoints();
+  const vtkIdType pointCount = dataset->GetNumberOfPoints();
   if (pointCount == 0)
   {
     message << "is empty";
@@ -115,10 +115,10 @@ Status readShape(vtkPolyData* polydata, const char* name, Shape& shape, double& 
   }
   double zMin = 0.0, zMax = 0.0;
   double bounds[6];
-  polydata->GetBounds(bounds);
+  dataset->GetBounds(bounds);
   for (vtkIdType p = 0; p < pointCount; ++p)
   {
-    const double zp = polydata->GetPoint(p)[2];
+    const double zp = dataset->GetPoint(p)[2];
     zMin = p == 0 ? zp : std::min(zMin, zp);
     zMax = p == 0 ? zp : std::max(zMax, zp);
   }
@@ -129,35 +129,56 @@ Status readShape(vtkPolyData* polydata, const char* name, Shape& shape, double& 
     return Status::failure(message.str());
   }
   z = zMin;
-  vtkDataArray* anchorArray = polydata->GetPointData()->GetArray("AnchorId");
+  vtkDataArray* anchorArray = dataset->GetPointData()->GetArray("AnchorId");
   Points positions(pointCount, 2);
   for (vtkIdType p = 0; p < pointCount; ++p)
   {
-    const double* x = polydata->GetPoint(p);
+    const double* x = dataset->GetPoint(p);
     positions.row(p) << x[0], x[1];
   }
-  const auto idLists = [](vtkCellArray* cells) {
-    PointIdLists lists;
-    vtkIdType n;
-    const vtkIdType* ids;
-    for (auto it = vtk::TakeSmartPointer(cells->NewIterator()); !it->IsDoneWithTraversal(); it->GoToNextCell())
-    {
-      it->GetCurrentCell(n, ids);
-      lists.emplace_back(ids, ids + n);
-    }
-    return lists;
-  };
-  // Triangle strips are polygons too: triangle k is points k, k + 1, k + 2.
-  PointIdLists polygons = idLists(polydata->GetPolys());
-  for (const std::vector<long long>& strip : idLists(polydata->GetStrips()))
+  // Each cell by its kind: polygons (triangle strips as their triangles), polylines, vertices.
+  PointIdLists polygons, lines, vertices;
+  vtkNew<vtkIdList> cellPoints;
+  for (vtkIdType c = 0; c < dataset->GetNumberOfCells(); ++c)
   {
-    for (size_t k = 0; k + 2 < strip.size(); ++k)
+    dataset->GetCellPoints(c, cellPoints);
+    const vtkIdType* ids = cellPoints->GetPointer(0);
+    std::vector<long long> points(ids, ids + cellPoints->GetNumberOfIds());
+    switch (const int type = dataset->GetCellType(c))
     {
-      polygons.push_back({ strip[k], strip[k + 1], strip[k + 2] });
+      case VTK_TRIANGLE:
+      case VTK_QUAD:
+      case VTK_POLYGON:
+        polygons.push_back(std::move(points));
+        break;
+      case VTK_PIXEL: // its points in rows, not round
+        std::swap(points[2], points[3]);
+        polygons.push_back(std::move(points));
+        break;
+      case VTK_TRIANGLE_STRIP:
+        for (size_t k = 0; k + 2 < points.size(); ++k)
+        {
+          polygons.push_back({ points[k], points[k + 1], points[k + 2] });
+        }
+        break;
+      case VTK_LINE:
+      case VTK_POLY_LINE:
+        lines.push_back(std::move(points));
+        break;
+      case VTK_VERTEX:
+      case VTK_POLY_VERTEX:
+        vertices.push_back(std::move(points));
+        break;
+      case VTK_EMPTY_CELL:
+        break;
+      default:
+        message << "has a " << cellTypeName(type) << " (cell " << c
+                << "): give polygons, lines or a mesh of polygons";
+        return Status::failure(message.str());
     }
   }
   OutlineLoops outline;
-  const Status found = findOutlineLoops(positions, polygons, idLists(polydata->GetLines()), outline);
+  const Status found = findOutlineLoops(positions, polygons, lines, outline);
   if (!found.ok)
   {
     message << found.message;
@@ -190,9 +211,9 @@ Status readShape(vtkPolyData* polydata, const char* name, Shape& shape, double& 
   }
   // Inner anchors: anchored points of vertex cells, and anchored interior points of a mesh.
   std::vector<long long> inner;
-  for (const std::vector<long long>& vertices : idLists(polydata->GetVerts()))
+  for (const std::vector<long long>& vertex : vertices)
   {
-    for (const long long p : vertices)
+    for (const long long p : vertex)
     {
       inner.push_back(outline.representative[static_cast<size_t>(p)]);
     }

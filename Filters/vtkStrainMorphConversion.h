@@ -34,13 +34,14 @@ struct VtkPlanarMesh
 /// quadrilaterals or pixels (polygons of 3 or 4 points count as such).
 Status readPlanarMesh(vtkPointSet* dataset, const char* name, VtkPlanarMesh& mesh);
 
-/// Reads the boundary loops of a shape from polydata (named name in messages): polygon cells
-/// (last point may repeat the first), and line or polyline cells that close or chain into closed
-/// loops; polygons and triangle strips that share edges are a mesh, whose boundary is read
-/// (findOutlineLoops), its anchored interior points inner anchors. The point array AnchorId, when present, gives the loops' anchors, and vertex cells
-/// whose points have an AnchorId >= 0 the inner anchors. Points must share one z, returned in z.
-/// Fails on open loops and non-planar points.
-Status readShape(vtkPolyData* polydata, const char* name, Shape& shape, double& z);
+/// Reads the boundary loops of a shape from dataset (polydata or an unstructured grid; named
+/// name in messages): polygons (last point may repeat the first), and lines or polylines that
+/// close or chain into closed loops; polygons (triangles, quads, pixels, triangle strips) that
+/// share edges are a mesh, whose boundary is read (findOutlineLoops), its anchored interior
+/// points inner anchors. The point array AnchorId, when present, gives the loops' anchors, and
+/// vertex cells whose points have an AnchorId >= 0 the inner anchors. Points must share one z,
+/// returned in z. Fails on open loops, non-planar points and cells of other types.
+Status readShape(vtkPointSet* dataset, const char* name, Shape& shape, double& z);
 
 /// Writes (x, y) rows of V at height z into points, resizing it.
 void writePoints(const Points& V, double z, vtkPoints* points);

@@ -18,6 +18,7 @@
         </ProxyGroupDomain>
         <DataTypeDomain name="input_type">
           <DataType value="vtkPolyData"/>
+          <DataType value="vtkUnstructuredGrid"/>
         </DataTypeDomain>
         <Documentation>The source shape: polydata whose polygons or closed polylines (or line pieces that chain into them) are its boundary loops, or a mesh of polygons whose boundary is.</Documentation>
       </InputProperty>
@@ -28,6 +29,7 @@
         </ProxyGroupDomain>
         <DataTypeDomain name="input_type">
           <DataType value="vtkPolyData"/>
+          <DataType value="vtkUnstructuredGrid"/>
         </DataTypeDomain>
         <Documentation>The target shape: polydata like the source; a hole of one shape only opens from a zero-width slit in the other.</Documentation>
       </InputProperty>

@@ -8,7 +8,8 @@ import argparse
 import sys
 from typing import List, Optional
 
-from vtkmodules.vtkCommonCore import vtkCommand, vtkLogger, vtkOutputWindow, vtkStringOutputWindow
+from vtkmodules.vtkCommonCore import vtkCommand, vtkIdList, vtkLogger, vtkOutputWindow, vtkStringOutputWindow
+from vtkmodules.vtkCommonDataModel import VTK_PIXEL, VTK_POLYGON, VTK_QUAD, VTK_TRIANGLE, VTK_TRIANGLE_STRIP
 
 from .curves import plot_strain_curves, strain_curves
 from .progress import ProgressBar
@@ -27,19 +28,36 @@ from .series import (
 )
 
 
+AREA_CELL_TYPES = (VTK_TRIANGLE, VTK_QUAD, VTK_PIXEL, VTK_POLYGON, VTK_TRIANGLE_STRIP)
+
+
+def _is_mesh(dataset) -> bool:
+    """Whether dataset is a mesh of a shape (cells with an area that share points) rather than
+    its outline (a polygon per loop)."""
+    ids = vtkIdList()
+    used = []
+    for c in range(dataset.GetNumberOfCells()):
+        if dataset.GetCellType(c) in AREA_CELL_TYPES:
+            dataset.GetCellPoints(c, ids)
+            used += {ids.GetId(k) for k in range(ids.GetNumberOfIds())}
+    return len(set(used)) < len(used)
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="strainmorph",
         description="Morph a source mesh into a target mesh (same points, same cells) by "
         "strain-field interpolation and write the frames as a .pvd + .vtu series. Two outlines "
-        "(polydata loops) are first meshed with identical connectivity.",
+        "(polydata loops), or two meshes that differ, are first meshed with identical connectivity "
+        "(a mesh by its boundary).",
     )
     parser.add_argument("source", help="source mesh or outline (.vtu, .vtp, .vtk; outlines also .csv or .svg)")
     parser.add_argument("target", help="target mesh with the same points and cells, or outline")
     parser.add_argument("--input", choices=["auto", "meshes", "outlines"], default="auto",
                         help="meshes: morph the inputs as they are; outlines: first mesh both shapes "
-                        "with identical connectivity; auto (default): outlines when both are polydata "
-                        "that are not already triangle/quad meshes with the same points and cells")
+                        "with identical connectivity (the boundaries of meshes); auto (default): "
+                        "meshes when both are triangle/quad meshes with the same points and cells, "
+                        "else outlines")
     parser.add_argument("--edge-length", type=float, default=0.0,
                         help="interior point spacing when meshing outlines (default 0 = automatic)")
     parser.add_argument("-o", "--output", required=True, help="the .pvd file to write")
@@ -93,9 +111,12 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         source = read_mesh(args.source)
         target = read_mesh(args.target)
-        both_polydata = all(mesh.IsA("vtkPolyData") for mesh in (source, target))
         as_outlines = args.input == "outlines" or (
-            args.input == "auto" and both_polydata and not is_isomorphic_pair(source, target))
+            args.input == "auto" and not is_isomorphic_pair(source, target))
+        if as_outlines and args.input == "auto" and not args.quiet and all(
+                _is_mesh(shape) for shape in (source, target)):
+            print("the two meshes differ in their points or cells: meshing their outlines "
+                  "(--input meshes refuses them instead)", flush=True)
         if as_outlines:
             mesh_bar = ProgressBar(100, "mesh ") if not args.quiet else None
             mesh_warnings: List[str] = []  # printed once the bar is done

@@ -97,7 +97,8 @@ def isomorphic_meshes(
     progress: Optional[Callable[[float], None]] = None,
     warn: Optional[Callable[[str], None]] = None,
 ) -> Tuple[vtkPolyData, vtkPolyData]:
-    """Meshes two outlines (polydata loops) with identical connectivity.
+    """Meshes two shapes with identical connectivity: outlines (polydata loops), or meshes of
+    the shapes (polydata or unstructured grids of polygons), whose boundaries are the outlines.
 
     ``edge_length``, ``merge_threshold``, ``optimize`` and ``threads`` are the filter's options
     (0 = automatic density; threads default to 0 = one per core, the meshes the same whatever
@@ -110,9 +111,9 @@ def isomorphic_meshes(
     if threads < 0:
         raise MorphError(f"threads must be 0 (one per core) or more, not {threads}")
     for name, shape in (("source", source), ("target", target)):
-        if not shape.IsA("vtkPolyData"):
-            raise MorphError(f"the {name} outline must be polydata (polygons or closed polylines), "
-                             f"not a {shape.GetClassName()}")
+        if not shape.IsA("vtkPointSet"):
+            raise MorphError(f"the {name} shape must be polydata or an unstructured grid (its "
+                             f"loops, or a mesh of it), not a {shape.GetClassName()}")
     alg = vtkIsomorphicMeshFilter()
     errors = _collect_messages(alg)
     warnings = _collect_messages(alg, vtkCommand.WarningEvent) if warn else []

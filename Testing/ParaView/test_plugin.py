@@ -17,6 +17,7 @@ from paraview.simple import (
     PolyLineSource,
     SaveData,
     XMLPolyDataReader,
+    XMLUnstructuredGridReader,
 )
 
 plugin, data, output = sys.argv[1:4]
@@ -101,5 +102,12 @@ for p in range(annulus_mesh.GetNumberOfPoints()):
     x, y, _ = annulus_mesh.GetPoint(p)
     rims += min(abs((x * x + y * y) ** 0.5 - r) for r in (0.4, 1.0)) < 1e-6
 assert rims >= 64, rims
+# An unstructured grid (the bar's triangles) is a shape too, by its boundary.
+bar = XMLUnstructuredGridReader(FileName=[os.path.join(data, "bar_source.vtu")])
+bar_meshes = IsomorphicMeshes(Source=bar, Target=annulus)  # noqa: F821
+bar_mesh = servermanager.Fetch(bar_meshes, arg1=None, arg2=None, idx=0)
+bar_input = servermanager.Fetch(bar)
+assert bar_mesh.GetNumberOfPoints() > 0
+assert bar_mesh.GetBounds() == bar_input.GetBounds(), (bar_mesh.GetBounds(), bar_input.GetBounds())
 
 print(f"plugin test passed: {len(times)} frames, {frame.GetNumberOfPoints()} points")

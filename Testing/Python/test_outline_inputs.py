@@ -1,7 +1,7 @@
 """vtkIsomorphicMeshFilter on shapes as VTK's and ParaView's own sources and filters give them: a
 regular polygon (the same loop as a polygon and a polyline), the contour of an image (two-point
 lines in no order, zero-length ones where it passes through a grid point), meshes of a shape
-(quads, triangles, triangle strips), whose boundary is the outline and whose anchored interior
+(quads, triangles, triangle strips, pixels of an unstructured grid), whose boundary is the outline and whose anchored interior
 points are inner anchors."""
 import math
 
@@ -9,11 +9,18 @@ import numpy as np
 import pytest
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkIntArray, vtkPoints
-from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkImageData, vtkPolyData
+from vtkmodules.vtkCommonDataModel import (
+    VTK_PIXEL,
+    VTK_QUADRATIC_TRIANGLE,
+    vtkCellArray,
+    vtkImageData,
+    vtkPolyData,
+    vtkUnstructuredGrid,
+)
 from vtkmodules.vtkFiltersCore import vtkContourFilter, vtkStripper, vtkTriangleFilter
 from vtkmodules.vtkFiltersSources import vtkDiskSource, vtkPlaneSource, vtkRegularPolygonSource
 
-from strainmorph import isomorphic_meshes, morph, time_steps
+from strainmorph import MorphError, isomorphic_meshes, morph, time_steps
 
 
 def triangle_areas(mesh):
@@ -178,3 +185,34 @@ def test_anchored_interior_point_of_a_mesh_is_an_inner_anchor():
     vertex = ids.index(5)
     assert tuple(vtk_to_numpy(source_mesh.GetPoints().GetData())[vertex, :2]) == tuple(xy[centre])
     assert tuple(vtk_to_numpy(target_mesh.GetPoints().GetData())[vertex, :2]) == (0.2, -0.1)
+
+
+def pixel_grid(cells_x, cells_y, extra_cell=None):
+    """An unstructured grid of cells_x by cells_y unit pixels (VTK_PIXEL: points in rows)."""
+    grid = vtkUnstructuredGrid()
+    points = vtkPoints()
+    points.SetDataTypeToDouble()
+    for j in range(cells_y + 1):
+        for i in range(cells_x + 1):
+            points.InsertNextPoint(i, j, 0.0)
+    grid.SetPoints(points)
+    for j in range(cells_y):
+        for i in range(cells_x):
+            a = j * (cells_x + 1) + i
+            grid.InsertNextCell(VTK_PIXEL, 4, [a, a + 1, a + cells_x + 1, a + cells_x + 2])
+    if extra_cell:
+        grid.InsertNextCell(*extra_cell)
+    return grid
+
+
+def test_unstructured_grid_of_pixels():
+    """Pixels number their points in rows, not round: read so, the 3 x 2 grid is a rectangle."""
+    grid = pixel_grid(3, 2)
+    rim = {(float(x), float(y)) for x in range(4) for y in range(3) if x in (0, 3) or y in (0, 2)}
+    check_pair(grid, square(), 6.0, rim)
+
+
+def test_cells_without_an_outline_are_refused():
+    grid = pixel_grid(2, 2, (VTK_QUADRATIC_TRIANGLE, 6, [0, 1, 3, 0, 1, 3]))
+    with pytest.raises(MorphError, match=r"has a non-linear or other cell \(cell 4\)"):
+        isomorphic_meshes(grid, square())

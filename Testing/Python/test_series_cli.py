@@ -96,12 +96,29 @@ def test_cli_meshes_and_morphs_two_outlines(data, tmp_path):
     assert first.GetNumberOfPoints() == last.GetNumberOfPoints() > 0
 
 
+def test_cli_remeshes_two_meshes_that_differ_from_their_outlines(data, tmp_path):
+    """The bar as triangles and the bent bar as quads: not one connectivity, so both are meshed
+    again from their boundaries (said so), the frames ending on the two shapes' outlines."""
+    result = run_cli(data / "bar_source.vtu", data / "bar_quad_target.vtu", "-o", tmp_path / "bar.pvd",
+                     "--frames", "3")
+    assert result.returncode == 0, result.stderr
+    assert "the two meshes differ" in result.stdout and "meshed both outlines" in result.stdout
+    entries = read_pvd(tmp_path / "bar.pvd")
+    last = vtk_to_numpy(read_mesh(entries[-1][1]).GetPoints().GetData())[:, :2]
+    corners = vtk_to_numpy(read_mesh(data / "bar_quad_target.vtu").GetPoints().GetData())[:, :2]
+    bounds = lambda xy: (xy.min(axis=0).tolist(), xy.max(axis=0).tolist())
+    assert bounds(last) == pytest.approx(bounds(corners), abs=1e-9)
+    result = run_cli(data / "letter_O.vtp", data / "letter_D.vtp", "-o", tmp_path / "od.pvd", "--frames", "3")
+    assert result.returncode == 0 and "differ" not in result.stdout, result.stdout
+
+
 def test_cli_rejects_bad_input(data, tmp_path):
     out = tmp_path / "x.pvd"
     cases = [
         ((data / "missing.vtu", data / "bar_target.vtu", "-o", out), "no such file"),
         ((data / "make_bar.py", data / "bar_target.vtu", "-o", out), "unknown format"),
-        ((data / "bar_source.vtu", data / "bar_quad_target.vtu", "-o", out), "identical connectivity"),
+        ((data / "bar_source.vtu", data / "bar_quad_target.vtu", "-o", out, "--input", "meshes"),
+         "identical connectivity"),
         ((data / "bar_source.vtu", data / "bar_target.vtu", "-o", out, "--frames", "1"),
          "NumberOfTimeSteps must be at least 2"),
         ((data / "bar_source.vtu", data / "bar_target.vtu", "-o", out, "--reference", "0", "0"),
@@ -115,9 +132,12 @@ def test_cli_rejects_bad_input(data, tmp_path):
         assert result.returncode != 0, args
         assert expected in result.stderr, result.stderr
         assert "Traceback" not in result.stderr
+    tetrahedron = tmp_path / "tetrahedron.vtk"  # flat, so that the cell type is what is wrong
+    tetrahedron.write_text("# vtk DataFile Version 3.0\ntetrahedron\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+                           "POINTS 4 double\n0 0 0\n1 0 0\n0 1 0\n1 1 0\nCELLS 1 5\n4 0 1 2 3\n"
+                           "CELL_TYPES 1\n10\n")
     outline_cases = [
-        ((data / "letter_O.vtp", data / "bar_target.vtu", "-o", out, "--input", "outlines"),
-         "outline must be polydata"),
+        ((data / "letter_O.vtp", tetrahedron, "-o", out), "has a 3D cell (cell 0)"),
         ((data / "letter_O.vtp", data / "letter_D.vtp", "-o", out, "--edge-length", "-1"),
          "target edge length must be 0 (automatic) or positive"),
     ]
