@@ -15,6 +15,7 @@
 #include "vtkPointData.h"
 #include "vtkPointSet.h"
 #include "vtkPoints.h"
+#include "vtkSmartPointer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkUnstructuredGrid.h"
 
@@ -91,6 +92,47 @@ strainmorph::MorphOptions coreOptions(vtkStrainInterpolationMorph* filter)
   options.blockStartStep = filter->GetBlockStartStep();
   options.threads = filter->GetNumberOfThreads();
   return options;
+}
+/// out gets the frame's attributes at t: each array that source and target both have (by name,
+/// with the same type, components and tuples) between the two, linearly for floating-point
+/// values and the nearer end's for integers (ids, labels), so that t = 1 has the target's; the
+/// source's other arrays as they are.
+void interpolateAttributes(
+  vtkDataSetAttributes* source, vtkDataSetAttributes* target, double t, vtkDataSetAttributes* out)
+{
+  out->PassData(source);
+  for (int i = 0; t > 0.0 && i < source->GetNumberOfArrays(); ++i)
+  {
+    vtkDataArray* from = source->GetArray(i); // null for string arrays
+    vtkDataArray* to = from && from->GetName() ? target->GetArray(from->GetName()) : nullptr;
+    if (!to || to->GetDataType() != from->GetDataType() ||
+      to->GetNumberOfComponents() != from->GetNumberOfComponents() ||
+      to->GetNumberOfTuples() != from->GetNumberOfTuples())
+    {
+      continue;
+    }
+    vtkSmartPointer<vtkDataArray> mixed = vtk::TakeSmartPointer(from->NewInstance());
+    const bool floating = from->GetDataType() == VTK_FLOAT || from->GetDataType() == VTK_DOUBLE;
+    if (t >= 1.0 || !floating)
+    {
+      mixed->DeepCopy(t < 0.5 ? from : to);
+    }
+    else
+    {
+      mixed->SetNumberOfComponents(from->GetNumberOfComponents());
+      mixed->SetNumberOfTuples(from->GetNumberOfTuples());
+      const vtkIdType values = from->GetNumberOfValues();
+      for (vtkIdType v = 0; v < values; ++v)
+      {
+        const int component = static_cast<int>(v % from->GetNumberOfComponents());
+        const vtkIdType tuple = v / from->GetNumberOfComponents();
+        mixed->SetComponent(tuple, component,
+          (1.0 - t) * from->GetComponent(tuple, component) + t * to->GetComponent(tuple, component));
+      }
+    }
+    mixed->SetName(from->GetName());
+    out->AddArray(mixed); // in the place of the source's, keeping its attribute role
+  }
 }
 } // namespace
 
@@ -263,7 +305,7 @@ int vtkStrainInterpolationMorph::RequestData(
                     << (this->Method == LINEAR_VERTEX ? " (LinearVertex does not prevent it)" : ""));
   }
 
-  // Topology and passed-through arrays come from the source.
+  // Topology comes from the source, arrays from both inputs.
   vtkNew<vtkUnstructuredGrid> result;
   vtkNew<vtkPoints> points;
   strainmorph::writePoints(frame.positions, (1.0 - t) * internal.SourceZ + t * internal.TargetZ,
@@ -277,8 +319,8 @@ int vtkStrainInterpolationMorph::RequestData(
     source->GetCellPoints(c, ids);
     result->InsertNextCell(source->GetCellType(c), ids);
   }
-  result->GetPointData()->PassData(source->GetPointData());
-  result->GetCellData()->PassData(source->GetCellData());
+  interpolateAttributes(source->GetPointData(), target->GetPointData(), t, result->GetPointData());
+  interpolateAttributes(source->GetCellData(), target->GetCellData(), t, result->GetCellData());
   addCellStrain(result->GetCellData(), frame.cellStrain);
   addCellValues(result->GetCellData(), "strain_mismatch", frame.strainMismatch);
   addCellValues(result->GetCellData(), "area_ratio", frame.areaRatio);

@@ -24,7 +24,9 @@
  *   A_c)): small where the strain field is matched, large where it is incompatible;
  * - cell `area_ratio`: the cell's area over its area in the source;
  * - point `Displacement`: frame position minus source position, in world axes;
- * - the source's point and cell arrays, passed through;
+ * - the point and cell arrays of both inputs (by name, with the same type and size) from the
+ *   source's values to the target's: linearly for floating-point values, the nearer end's for
+ *   integers; the source's other arrays passed through;
  * - field `Time`, `NewtonIterations`, `Factorizations`, `ConjugateGradientIterations`,
  *   `Residual` (W of Eq. 4, plus the corner-area barrier where active), `Converged`,
  *   `ReferencePointIds` (A, B as used).

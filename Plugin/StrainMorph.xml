@@ -71,7 +71,9 @@
         temporal: play it with the animation toolbar. Cell arrays epsilon_x, epsilon_y, gamma_xy
         (in the axes where A -> B runs along +x), strain_mismatch (how far that strain is from the
         interpolated one, as a strain: where the strain field is incompatible) and area_ratio (the
-        cell's area over its source area), point array Displacement.
+        cell's area over its source area), point array Displacement; arrays that both inputs
+        have go from the source's values to the target's (integers switch half-way), the
+        source's others are passed through.
       </Documentation>
       <InputProperty name="Source" port_index="0" command="SetInputConnection">
         <ProxyGroupDomain name="groups">

@@ -235,6 +235,40 @@ def test_polydata_inputs_and_passed_arrays(bar):
     assert list(labels) == [p * 3 for p in range(source.GetNumberOfPoints())]
 
 
+def test_arrays_of_both_inputs_go_from_one_to_the_other(bar):
+    """An array that both meshes have (by name, type and size) goes linearly from the source's
+    values to the target's, exactly each at its end, integers switching half-way; the source's
+    other arrays, and arrays whose shapes differ, are passed through; the active scalars stay."""
+    source, target = bar
+    rng = np.random.default_rng(5)
+    temperature = {mesh: rng.uniform(-5, 5, size=(mesh.GetNumberOfPoints(), 2)) for mesh in bar}
+    for mesh in bar:
+        array = numpy_to_vtk(temperature[mesh], deep=1)
+        array.SetName("Temperature")
+        mesh.GetPointData().AddArray(array)
+        mesh.GetPointData().SetActiveScalars("Temperature")
+    for mesh, (material, width) in ((source, (1, 1)), (target, (7, 3))):
+        labels = numpy_to_vtk(np.full(mesh.GetNumberOfCells(), material, dtype=np.int32), deep=1)
+        labels.SetName("Material")
+        mesh.GetCellData().AddArray(labels)
+        misfit = numpy_to_vtk(np.full((mesh.GetNumberOfCells(), width), float(material)), deep=1)
+        misfit.SetName("Thickness")  # one component in the source, three in the target
+        mesh.GetCellData().AddArray(misfit)
+    alg = morph(source, target, frames=5)
+    for t in (0.0, 0.25, 0.5, 0.8, 1.0):
+        out = frame(alg, t)
+        mixed = vtk_to_numpy(out.GetPointData().GetArray("Temperature"))
+        expected = (1 - t) * temperature[source] + t * temperature[target]
+        assert np.allclose(mixed, expected, rtol=0, atol=1e-12), t
+        assert out.GetPointData().GetScalars().GetName() == "Temperature"
+        material = vtk_to_numpy(out.GetCellData().GetArray("Material"))
+        assert set(material) == {1 if t < 0.5 else 7}, t
+        assert out.GetCellData().GetArray("Material").GetDataType() == source.GetCellData().GetArray("Material").GetDataType()
+        assert out.GetCellData().GetArray("Thickness").GetNumberOfComponents() == 1
+    assert np.array_equal(vtk_to_numpy(frame(alg, 0.0).GetPointData().GetArray("Temperature")), temperature[source])
+    assert np.array_equal(vtk_to_numpy(frame(alg, 1.0).GetPointData().GetArray("Temperature")), temperature[target])
+
+
 def test_quad_mesh_morphs(data):
     alg = morph(read_mesh(data / "bar_quad_source.vtu"), read_mesh(data / "bar_quad_target.vtu"))
     for t in time_steps(alg):
