@@ -22,12 +22,13 @@ vtkStandardNewMacro(vtkIsomorphicMeshFilter);
 namespace
 {
 vtkSmartPointer<vtkPolyData> makeMesh(const strainmorph::Points& V,
-  const strainmorph::IsomorphicMeshes& meshes, double z, int inputBoundaryPoints,
+  const strainmorph::IsomorphicMeshes& meshes, const strainmorph::CoordinatePlane& plane,
+  int inputBoundaryPoints,
   double minimumAngle)
 {
   auto mesh = vtkSmartPointer<vtkPolyData>::New();
   vtkNew<vtkPoints> points;
-  strainmorph::writePoints(V, z, points);
+  strainmorph::writePoints(V, plane, points);
   mesh->SetPoints(points);
   vtkNew<vtkCellArray> triangles;
   triangles->AllocateExact(meshes.triangles.rows(), 3 * meshes.triangles.rows());
@@ -107,12 +108,12 @@ int vtkIsomorphicMeshFilter::RequestData(
     return 0;
   }
   strainmorph::Shape shapes[2];
-  double z[2] = { 0.0, 0.0 };
+  strainmorph::CoordinatePlane planes[2];
   const char* names[2] = { "source", "target" };
   this->UpdateProgress(0.0);
   for (int s = 0; s < 2; ++s)
   {
-    const strainmorph::Status status = strainmorph::readShape(inputs[s], names[s], shapes[s], z[s]);
+    const strainmorph::Status status = strainmorph::readShape(inputs[s], names[s], shapes[s], planes[s]);
     if (!status.ok)
     {
       vtkErrorMacro(<< status.message);
@@ -154,9 +155,9 @@ int vtkIsomorphicMeshFilter::RequestData(
                     << meshes.sourceMinimumAngle << " and " << meshes.targetMinimumAngle
                     << " degrees); morphs of these meshes take longer");
   }
-  vtkPolyData::GetData(outputVector, 0)->ShallowCopy(makeMesh(meshes.source, meshes, z[0],
+  vtkPolyData::GetData(outputVector, 0)->ShallowCopy(makeMesh(meshes.source, meshes, planes[0],
     meshes.sourceBoundaryPoints, meshes.sourceMinimumAngle));
-  vtkPolyData::GetData(outputVector, 1)->ShallowCopy(makeMesh(meshes.target, meshes, z[1],
+  vtkPolyData::GetData(outputVector, 1)->ShallowCopy(makeMesh(meshes.target, meshes, planes[1],
     meshes.targetBoundaryPoints, meshes.targetMinimumAngle));
   this->UpdateProgress(1.0);
   return 1;

@@ -10,7 +10,8 @@
  * Inputs are vtkPolyData (or vtkUnstructuredGrid) whose closed boundary loops are polygon
  * cells, or polylines that close (their last point repeats the first, by id or position) or
  * chain into closed loops, in any order and direction (a contour's two-point lines): one outer
- * loop and any number of holes, in any orientation. Polygons (triangles, quads, pixels, triangle
+ * loop and any number of holes, in any orientation, in a plane of constant z (or y or x; each
+ * output mesh lies in its input's plane). Polygons (triangles, quads, pixels, triangle
  * strips) that share edges are a mesh of the shape: its boundary is the outline, and its
  * interior points with an AnchorId are inner anchors. Points at one position are one point, and
  * a loop given twice (as a polygon and a polyline) counts once. An optional integer point array

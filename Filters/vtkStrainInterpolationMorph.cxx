@@ -19,6 +19,7 @@
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkUnstructuredGrid.h"
 
+#include <string>
 #include <vector>
 
 VTK_ABI_NAMESPACE_BEGIN
@@ -28,8 +29,9 @@ struct vtkStrainInterpolationMorph::Internals
   /// When Morph was built; it is stale once the filter or an input is modified after this.
   vtkTimeStamp BuildTime;
   bool Built = false;
-  double SourceZ = 0.0;
-  double TargetZ = 0.0;
+  /// The coordinate planes of the inputs (the same constant axis, at two offsets).
+  strainmorph::CoordinatePlane SourcePlane;
+  strainmorph::CoordinatePlane TargetPlane;
 };
 
 vtkStandardNewMacro(vtkStrainInterpolationMorph);
@@ -234,6 +236,12 @@ int vtkStrainInterpolationMorph::RequestData(
         std::to_string(sourceMesh.cells.rows()) + " cells but target has " +
         std::to_string(targetMesh.cells.rows()) + ": the meshes must have identical connectivity");
     }
+    if (status.ok && sourceMesh.plane.normalAxis != targetMesh.plane.normalAxis)
+    {
+      status = strainmorph::Status::failure(std::string("the source mesh lies in a plane of constant ") +
+        sourceMesh.plane.normalName() + " but the target in one of constant " +
+        targetMesh.plane.normalName() + ": give both in planes of one kind");
+    }
     for (Eigen::Index c = 0; status.ok && c < sourceMesh.cells.rows(); ++c)
     {
       if (sourceMesh.cells.row(c) != targetMesh.cells.row(c))
@@ -267,8 +275,8 @@ int vtkStrainInterpolationMorph::RequestData(
       vtkErrorMacro(<< status.message);
       return 0;
     }
-    internal.SourceZ = sourceMesh.z;
-    internal.TargetZ = targetMesh.z;
+    internal.SourcePlane = sourceMesh.plane;
+    internal.TargetPlane = targetMesh.plane;
     internal.Built = true;
   }
 
@@ -308,8 +316,9 @@ int vtkStrainInterpolationMorph::RequestData(
   // Topology comes from the source, arrays from both inputs.
   vtkNew<vtkUnstructuredGrid> result;
   vtkNew<vtkPoints> points;
-  strainmorph::writePoints(frame.positions, (1.0 - t) * internal.SourceZ + t * internal.TargetZ,
-    points);
+  strainmorph::CoordinatePlane plane = internal.SourcePlane;
+  plane.offset = (1.0 - t) * internal.SourcePlane.offset + t * internal.TargetPlane.offset;
+  strainmorph::writePoints(frame.positions, plane, points);
   result->SetPoints(points);
   const vtkIdType cellCount = source->GetNumberOfCells();
   result->Allocate(cellCount);
@@ -330,10 +339,13 @@ int vtkStrainInterpolationMorph::RequestData(
   displacement->SetNumberOfComponents(3);
   displacement->SetNumberOfTuples(frame.positions.rows());
   const strainmorph::Points& start = internal.Morph.source;
+  double moved[3];
+  moved[plane.normalAxis] = t * (internal.TargetPlane.offset - internal.SourcePlane.offset);
   for (Eigen::Index p = 0; p < frame.positions.rows(); ++p)
   {
-    displacement->SetTuple3(p, frame.positions(p, 0) - start(p, 0),
-      frame.positions(p, 1) - start(p, 1), t * (internal.TargetZ - internal.SourceZ));
+    moved[plane.xAxis()] = frame.positions(p, 0) - start(p, 0);
+    moved[plane.yAxis()] = frame.positions(p, 1) - start(p, 1);
+    displacement->SetTuple(p, moved);
   }
   result->GetPointData()->AddArray(displacement);
 

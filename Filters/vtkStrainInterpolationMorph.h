@@ -11,7 +11,7 @@
  * and the interpolated rigid motion is put back.
  *
  * Inputs are vtkPolyData or vtkUnstructuredGrid of triangles and/or quadrilaterals lying in a
- * plane z = constant. The output is a temporal vtkUnstructuredGrid: it publishes
+ * plane z = constant (or both in planes of constant y, or of constant x). The output is a temporal vtkUnstructuredGrid: it publishes
  * NumberOfTimeSteps uniform times in [0, 1] (0 = source, 1 = target) and answers any requested
  * time in that range. Solved frames are cached, so requests in any order return exactly what a
  * sequential run does; the cache is dropped when an input or an option changes.

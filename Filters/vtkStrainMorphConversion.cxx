@@ -44,6 +44,56 @@ const char* cellTypeName(int type)
       return "non-linear or other cell";
   }
 }
+/// The coordinate plane of dataset's points (z = const first, as most 2D data comes, then y,
+/// then x: within 10^-9 of the points' extent), and their coordinates in it, #P by 2; fails
+/// when no axis is constant, the message starting with what. Points with a non-finite
+/// coordinate are left to the core's checks (z = const assumed).
+Status findCoordinatePlane(
+  vtkPointSet* dataset, const std::string& what, CoordinatePlane& plane, Points& coordinates)
+{
+  const vtkIdType pointCount = dataset->GetNumberOfPoints();
+  double low[3] = { 0.0, 0.0, 0.0 };
+  double high[3] = { 0.0, 0.0, 0.0 };
+  bool finite = true;
+  for (vtkIdType p = 0; p < pointCount; ++p)
+  {
+    const double* x = dataset->GetPoint(p);
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      finite = finite && std::isfinite(x[axis]);
+      low[axis] = p == 0 ? x[axis] : std::min(low[axis], x[axis]);
+      high[axis] = p == 0 ? x[axis] : std::max(high[axis], x[axis]);
+    }
+  }
+  plane = CoordinatePlane();
+  if (finite)
+  {
+    const double extent = std::sqrt((high[0] - low[0]) * (high[0] - low[0]) +
+      (high[1] - low[1]) * (high[1] - low[1]) + (high[2] - low[2]) * (high[2] - low[2]));
+    plane.normalAxis = -1;
+    for (const int axis : { 2, 1, 0 })
+    {
+      if (plane.normalAxis < 0 && high[axis] - low[axis] <= 1e-9 * extent)
+      {
+        plane.normalAxis = axis;
+      }
+    }
+    if (plane.normalAxis < 0)
+    {
+      return failureOf(what, " is not planar: its points span x [", low[0], ", ", high[0],
+        "], y [", low[1], ", ", high[1], "] and z [", low[2], ", ", high[2],
+        "]; give it in a plane of constant z (or x or y)");
+    }
+  }
+  plane.offset = low[plane.normalAxis];
+  coordinates.resize(pointCount, 2);
+  for (vtkIdType p = 0; p < pointCount; ++p)
+  {
+    const double* x = dataset->GetPoint(p);
+    coordinates.row(p) << x[plane.xAxis()], x[plane.yAxis()];
+  }
+  return Status::success();
+}
 } // namespace
 
 Status readPlanarMesh(vtkPointSet* dataset, const char* name, VtkPlanarMesh& mesh)
@@ -57,25 +107,12 @@ Status readPlanarMesh(vtkPointSet* dataset, const char* name, VtkPlanarMesh& mes
             << " cells)";
     return Status::failure(message.str());
   }
-  mesh.points.resize(pointCount, 2);
-  double zMin = 0.0;
-  double zMax = 0.0;
-  for (vtkIdType p = 0; p < pointCount; ++p)
+  const Status planar =
+    findCoordinatePlane(dataset, std::string("the ") + name + " mesh", mesh.plane, mesh.points);
+  if (!planar.ok)
   {
-    double x[3];
-    dataset->GetPoint(p, x);
-    mesh.points.row(p) << x[0], x[1];
-    zMin = p == 0 ? x[2] : std::min(zMin, x[2]);
-    zMax = p == 0 ? x[2] : std::max(zMax, x[2]);
+    return planar;
   }
-  const double extent = boundingBoxDiagonal(mesh.points);
-  if (std::isfinite(extent) && std::isfinite(zMax - zMin) && zMax - zMin > 1e-9 * extent)
-  {
-    message << "the " << name << " mesh is not planar: z ranges over [" << zMin << ", " << zMax
-            << "]; the morph works in a plane z = constant";
-    return Status::failure(message.str());
-  }
-  mesh.z = zMin;
 
   mesh.cells.resize(cellCount, 4);
   vtkNew<vtkIdList> ids;
@@ -103,7 +140,7 @@ Status readPlanarMesh(vtkPointSet* dataset, const char* name, VtkPlanarMesh& mes
   return Status::success();
 }
 
-Status readShape(vtkPointSet* dataset, const char* name, Shape& shape, double& z)
+Status readShape(vtkPointSet* dataset, const char* name, Shape& shape, CoordinatePlane& plane)
 {
   std::ostringstream message;
   message << "the " << name << " shape ";
@@ -113,29 +150,14 @@ Status readShape(vtkPointSet* dataset, const char* name, Shape& shape, double& z
     message << "is empty";
     return Status::failure(message.str());
   }
-  double zMin = 0.0, zMax = 0.0;
-  double bounds[6];
-  dataset->GetBounds(bounds);
-  for (vtkIdType p = 0; p < pointCount; ++p)
+  Points positions;
+  const Status planar =
+    findCoordinatePlane(dataset, std::string("the ") + name + " shape", plane, positions);
+  if (!planar.ok)
   {
-    const double zp = dataset->GetPoint(p)[2];
-    zMin = p == 0 ? zp : std::min(zMin, zp);
-    zMax = p == 0 ? zp : std::max(zMax, zp);
+    return planar;
   }
-  const double extent = std::hypot(bounds[1] - bounds[0], bounds[3] - bounds[2]);
-  if (std::isfinite(zMax - zMin) && zMax - zMin > 1e-9 * extent)
-  {
-    message << "is not planar: z ranges over [" << zMin << ", " << zMax << "]";
-    return Status::failure(message.str());
-  }
-  z = zMin;
   vtkDataArray* anchorArray = dataset->GetPointData()->GetArray("AnchorId");
-  Points positions(pointCount, 2);
-  for (vtkIdType p = 0; p < pointCount; ++p)
-  {
-    const double* x = dataset->GetPoint(p);
-    positions.row(p) << x[0], x[1];
-  }
   // Each cell by its kind: polygons (triangle strips as their triangles), polylines, vertices.
   PointIdLists polygons, lines, vertices;
   vtkNew<vtkIdList> cellPoints;
@@ -234,13 +256,17 @@ Status readShape(vtkPointSet* dataset, const char* name, Shape& shape, double& z
   return Status::success();
 }
 
-void writePoints(const Points& V, double z, vtkPoints* points)
+void writePoints(const Points& V, const CoordinatePlane& plane, vtkPoints* points)
 {
   points->SetDataTypeToDouble();
   points->SetNumberOfPoints(V.rows());
+  double x[3];
+  x[plane.normalAxis] = plane.offset;
   for (Eigen::Index p = 0; p < V.rows(); ++p)
   {
-    points->SetPoint(p, V(p, 0), V(p, 1), z);
+    x[plane.xAxis()] = V(p, 0);
+    x[plane.yAxis()] = V(p, 1);
+    points->SetPoint(p, x);
   }
 }
 } // namespace strainmorph

@@ -30,6 +30,16 @@ def colour_scale(component: str, frames: Sequence[Tuple[object, np.ndarray]]) ->
     return "coolwarm", centre - extreme, centre + extreme
 
 
+def _plane_axes(xyz: np.ndarray) -> Tuple[int, int]:
+    """The two world axes of the coordinate plane the points lie in, as the filters read them:
+    (x, y) for constant z, else (z, x) for constant y, (y, z) for constant x."""
+    extent = np.ptp(xyz, axis=0)
+    for normal in (2, 1, 0):
+        if extent[normal] <= 1e-9 * np.linalg.norm(extent):
+            return (normal + 1) % 3, (normal + 2) % 3
+    return 0, 1
+
+
 def _frame_polygons(alg: vtkAlgorithm, t: float, component: str):
     if not alg.UpdateTimeStep(t):
         raise MorphError(f"the morph failed at t = {t}")
@@ -37,7 +47,8 @@ def _frame_polygons(alg: vtkAlgorithm, t: float, component: str):
     values = frame.GetCellData().GetArray(component)
     if values is None:
         raise MorphError(f"the frames have no cell array {component!r}")
-    xy = vtk_to_numpy(frame.GetPoints().GetData())[:, :2].copy()
+    xyz = vtk_to_numpy(frame.GetPoints().GetData())
+    xy = xyz[:, list(_plane_axes(xyz))].copy()
     polygons = []
     for c in range(frame.GetNumberOfCells()):
         cell = frame.GetCell(c)

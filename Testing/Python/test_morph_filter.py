@@ -269,6 +269,37 @@ def test_arrays_of_both_inputs_go_from_one_to_the_other(bar):
     assert np.array_equal(vtk_to_numpy(frame(alg, 1.0).GetPointData().GetArray("Temperature")), temperature[target])
 
 
+def in_plane(mesh, normal, offset):
+    """A copy of an xy mesh in the plane of constant world axis normal (at offset), its x and y
+    along the axes the filters read there: (z, x) for constant y, (y, z) for constant x."""
+    copy = grid_copy(mesh)
+    xy = points_of(mesh)[:, :2].astype(float)
+    xyz = np.full((len(xy), 3), float(offset))
+    xyz[:, (normal + 1) % 3], xyz[:, (normal + 2) % 3] = xy[:, 0], xy[:, 1]
+    copy.GetPoints().SetData(numpy_to_vtk(xyz, deep=True))
+    return copy
+
+
+@pytest.mark.parametrize("normal", [0, 1])
+def test_meshes_in_other_coordinate_planes(bar, normal):
+    """The bar in a plane of constant x or y, moving from offset 5 to 7 across it: each frame is
+    the xy morph's frame in that plane's axes, bit for bit, at the interpolated offset, and the
+    Displacement says so."""
+    source, target = bar
+    flat = morph(source, target, frames=5)
+    turned = morph(in_plane(source, normal, 5.0), in_plane(target, normal, 7.0), frames=5)
+    axes = [(normal + 1) % 3, (normal + 2) % 3]
+    for t in time_steps(flat):
+        expected, got = points_of(frame(flat, t)), frame(turned, t)
+        xyz = points_of(got)
+        assert np.array_equal(xyz[:, axes], expected[:, :2]), t
+        assert np.all(xyz[:, normal] == (1 - t) * 5.0 + t * 7.0), t
+        displacement = vtk_to_numpy(got.GetPointData().GetArray("Displacement"))
+        assert np.allclose(displacement[:, normal], 2.0 * t, rtol=0, atol=1e-15)
+        strain = vtk_to_numpy(got.GetCellData().GetArray("epsilon_x"))
+        assert np.array_equal(strain, vtk_to_numpy(frame(flat, t).GetCellData().GetArray("epsilon_x")))
+
+
 def test_quad_mesh_morphs(data):
     alg = morph(read_mesh(data / "bar_quad_source.vtu"), read_mesh(data / "bar_quad_target.vtu"))
     for t in time_steps(alg):
@@ -372,6 +403,17 @@ def test_bad_non_planar(bar, messages):
     source = grid_copy(source)
     set_point(source, 3, (1.5, -0.5, 0.25))
     assert "source mesh is not planar" in error_of(source, target, messages)
+
+
+def test_bad_planes(bar, messages):
+    source, target = bar
+    error = error_of(in_plane(source, 1, 0.0), target, messages)
+    assert "source mesh lies in a plane of constant y but the target in one of constant z" in error
+    tilted = grid_copy(source)
+    xyz = points_of(source).astype(float)
+    xyz[:, 2] = 0.1 * xyz[:, 0]
+    tilted.GetPoints().SetData(numpy_to_vtk(xyz, deep=True))
+    assert "source mesh is not planar: its points span x [0, 8]" in error_of(tilted, target, messages)
 
 
 def test_bad_reference_ids(bar, messages):

@@ -216,3 +216,32 @@ def test_cells_without_an_outline_are_refused():
     grid = pixel_grid(2, 2, (VTK_QUADRATIC_TRIANGLE, 6, [0, 1, 3, 0, 1, 3]))
     with pytest.raises(MorphError, match=r"has a non-linear or other cell \(cell 4\)"):
         isomorphic_meshes(grid, square())
+
+
+@pytest.mark.parametrize("normal", [0, 1])
+def test_shapes_in_other_coordinate_planes(data, normal):
+    """Letters in a plane of constant x or y mesh as in the plane z = 0, read along that plane's
+    axes ((y, z) or (z, x)): the same triangles, each mesh in its own input's plane."""
+    from strainmorph import read_mesh
+
+    def in_plane(shape, offset):
+        copy = vtkPolyData()
+        copy.DeepCopy(shape)
+        xy = vtk_to_numpy(shape.GetPoints().GetData())[:, :2].astype(float)
+        xyz = np.full((len(xy), 3), offset)
+        xyz[:, (normal + 1) % 3], xyz[:, (normal + 2) % 3] = xy[:, 0], xy[:, 1]
+        points = vtkPoints()
+        points.SetData(numpy_to_vtk(xyz, deep=1))
+        copy.SetPoints(points)
+        return copy
+
+    source, target = read_mesh(data / "letter_A.vtp"), read_mesh(data / "letter_D.vtp")
+    flat = isomorphic_meshes(source, target, threads=1)
+    turned = isomorphic_meshes(in_plane(source, -2.0), in_plane(target, 3.0), threads=1)
+    axes = [(normal + 1) % 3, (normal + 2) % 3]
+    for mesh, expected, offset in zip(turned, flat, (-2.0, 3.0)):
+        xyz = vtk_to_numpy(mesh.GetPoints().GetData())
+        assert np.array_equal(xyz[:, axes], vtk_to_numpy(expected.GetPoints().GetData())[:, :2])
+        assert np.all(xyz[:, normal] == offset)
+        assert np.array_equal(vtk_to_numpy(mesh.GetPolys().GetConnectivityArray()),
+                              vtk_to_numpy(expected.GetPolys().GetConnectivityArray()))

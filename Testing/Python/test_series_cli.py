@@ -254,3 +254,24 @@ def test_picture_colour_scales_centre_each_array():
     assert colour_scale("area_ratio", ratios) == ("coolwarm", 0.5, 1.5)
     mismatch = [(None, np.array([0.0, 0.02])), (None, np.array([0.04]))]
     assert colour_scale("strain_mismatch", mismatch) == ("viridis", 0.0, 0.04)
+
+
+def test_pictures_of_a_morph_in_a_plane_of_constant_y(data):
+    """Frames in the plane y = const are drawn in that plane's axes (z, x): the same polygons as
+    the morph of the same mesh in the plane z = 0."""
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid
+
+    from strainmorph.render import _frame_polygons
+
+    def in_xz(mesh):
+        copy = vtkUnstructuredGrid()
+        copy.DeepCopy(mesh)
+        xy = vtk_to_numpy(mesh.GetPoints().GetData())[:, :2].astype(float)
+        copy.GetPoints().SetData(numpy_to_vtk(np.column_stack([xy[:, 1], np.full(len(xy), 2.0), xy[:, 0]]), deep=1))
+        return copy
+
+    source, target = read_mesh(data / "bar_source.vtu"), read_mesh(data / "bar_target.vtu")
+    flat, _ = _frame_polygons(morph(source, target, frames=3), 0.5, "epsilon_x")
+    turned, _ = _frame_polygons(morph(in_xz(source), in_xz(target), frames=3), 0.5, "epsilon_x")
+    assert all(np.array_equal(a, b) for a, b in zip(flat, turned))
