@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <set>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -62,8 +63,10 @@ int findRoot(std::vector<int>& parent, int i)
   return i;
 }
 
-Status checkConnected(const Cells& cells, Eigen::Index vertexCount)
+/// Whether the mesh on source positions V (#V by 2) is one edge-connected piece using every point.
+Status checkConnected(const Cells& cells, const Points& V)
 {
+  const Eigen::Index vertexCount = V.rows();
   std::vector<char> used(static_cast<size_t>(vertexCount), 0);
   std::vector<int> parent(static_cast<size_t>(cells.rows()));
   std::iota(parent.begin(), parent.end(), 0);
@@ -100,8 +103,23 @@ Status checkConnected(const Cells& cells, Eigen::Index vertexCount)
   }
   if (pieces > 1)
   {
+    // Cells that each have points of their own (a mesh written without merging them) fall
+    // apart too: say so, and what merges them.
+    std::set<std::pair<double, double>> positions;
+    Eigen::Index repeated = 0;
+    for (Eigen::Index v = 0; v < vertexCount; ++v)
+    {
+      repeated += positions.emplace(V(v, 0) + 0.0, V(v, 1) + 0.0).second ? 0 : 1;
+    }
+    std::ostringstream hint;
+    if (repeated > 0)
+    {
+      hint << " (" << repeated << " of its points lie where other points are: cells that do not "
+           << "share their points share no edge; merge them first, e.g. with vtkCleanPolyData or "
+           << "ParaView's Clean filter, in both meshes alike)";
+    }
     return failureOf("the mesh falls into ", pieces,
-      " pieces that share no edge; a morph needs one edge-connected mesh");
+      " pieces that share no edge; a morph needs one edge-connected mesh", hint.str());
   }
   return Status::success();
 }
@@ -146,7 +164,7 @@ Status validateMeshPair(
   Status status = checkIds(cells, source.rows());
   status = status.ok ? checkFinite(source, "source") : status;
   status = status.ok ? checkFinite(target, "target") : status;
-  status = status.ok ? checkConnected(cells, source.rows()) : status;
+  status = status.ok ? checkConnected(cells, source) : status;
   if (!status.ok)
   {
     return status;

@@ -108,6 +108,15 @@ TEST_CASE("unused points and pieces that share no edge", "[validation]")
   two.target = two.source;
   two.cells << 0, 1, 3, 2, 4, 5, 7, 6;
   CHECK_THAT(errorOf(two), Contains("falls into 2 pieces"));
+  CHECK_THAT(errorOf(two), !Contains("lie where other points are"));
+
+  // A square's two triangles, each with points of its own (as written without merging them).
+  MeshPair unmerged{ "unmerged", Points(6, 2), Points(6, 2), Cells(2, 4) };
+  unmerged.source << 0, 0, 1, 0, 1, 1, 0, 0, 1, 1, 0, 1;
+  unmerged.target = 2.0 * unmerged.source;
+  unmerged.cells << 0, 1, 2, -1, 3, 4, 5, -1;
+  CHECK_THAT(errorOf(unmerged),
+    Contains("falls into 2 pieces") && Contains("2 of its points lie where other points are"));
 }
 
 TEST_CASE("invalid or coincident reference points", "[validation]")
