@@ -60,6 +60,11 @@ def _parser() -> argparse.ArgumentParser:
                         "else outlines")
     parser.add_argument("--edge-length", type=float, default=0.0,
                         help="interior point spacing when meshing outlines (default 0 = automatic)")
+    parser.add_argument("--clean", type=float, default=0.0, metavar="FRACTION",
+                        help="when meshing outlines, first merge each shape's points closer than "
+                        "this fraction of its size (bounding-box diagonal), as ParaView's Clean does: "
+                        "for outlines whose points crowd, such as contours of images, where a tenth "
+                        "of a pixel is a good start (default 0 = keep every point)")
     parser.add_argument("-o", "--output", required=True, help="the .pvd file to write")
     parser.add_argument("--frames", type=int, default=31, help="frames including source and target (default 31)")
     parser.add_argument("--interpolation", choices=list(INTERPOLATIONS), default="principal-stretch",
@@ -123,7 +128,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             try:
                 source, target = isomorphic_meshes(
                     source, target, edge_length=args.edge_length,
-                    threads=mesh_threads,
+                    threads=mesh_threads, clean_tolerance=args.clean,
                     progress=(lambda f: mesh_bar.update(round(100 * f), "")) if mesh_bar else None,
                     warn=mesh_warnings.append)
             finally:

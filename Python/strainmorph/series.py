@@ -9,6 +9,8 @@ from xml.sax.saxutils import quoteattr
 from vtkmodules.vtkCommonCore import vtkCommand
 from vtkmodules.vtkCommonDataModel import vtkPointSet, vtkPolyData
 from vtkmodules.vtkCommonExecutionModel import vtkAlgorithm, vtkStreamingDemandDrivenPipeline
+from vtkmodules.vtkFiltersCore import vtkCleanPolyData
+from vtkmodules.vtkFiltersGeometry import vtkGeometryFilter
 from vtkmodules.vtkIOLegacy import vtkDataSetReader
 from vtkmodules.vtkIOXML import (
     vtkXMLPolyDataReader,
@@ -86,6 +88,23 @@ def is_isomorphic_pair(source: vtkPointSet, target: vtkPointSet) -> bool:
     return True
 
 
+def _cleaned(shape: vtkPointSet, tolerance: float) -> vtkPolyData:
+    """shape as polydata with its points closer than tolerance (a fraction of its bounding box's
+    diagonal) merged, and the cells that collapse dropped."""
+    if not shape.IsA("vtkPolyData"):
+        surface = vtkGeometryFilter()
+        surface.SetInputData(shape)
+        surface.Update()
+        shape = surface.GetOutput()
+    clean = vtkCleanPolyData()
+    clean.SetInputData(shape)
+    clean.SetTolerance(tolerance)
+    clean.ConvertLinesToPointsOff()
+    clean.ConvertPolysToLinesOff()
+    clean.Update()
+    return clean.GetOutput()
+
+
 def isomorphic_meshes(
     source: vtkPointSet,
     target: vtkPointSet,
@@ -94,6 +113,7 @@ def isomorphic_meshes(
     merge_threshold: float = 0.5,
     optimize: bool = True,
     threads: int = 0,
+    clean_tolerance: float = 0.0,
     progress: Optional[Callable[[float], None]] = None,
     warn: Optional[Callable[[str], None]] = None,
 ) -> Tuple[vtkPolyData, vtkPolyData]:
@@ -102,7 +122,10 @@ def isomorphic_meshes(
 
     ``edge_length``, ``merge_threshold``, ``optimize`` and ``threads`` are the filter's options
     (0 = automatic density; threads default to 0 = one per core, the meshes the same whatever
-    the threads);
+    the threads); ``clean_tolerance`` > 0 first merges each shape's points closer than that
+    fraction of its bounding box's diagonal (``vtkCleanPolyData``, as ParaView's Clean: each
+    point kept is an input point), for outlines whose points crowd, such as contours of images
+    (a tenth of a pixel is a good start); 0 keeps every point.
     ``progress(fraction)`` is called as the meshing advances, and ``warn(text)`` once
     for each warning of the filter when it is done (such as meshes over the point budget; without
     ``warn`` they go to VTK's output window). Returns the (source mesh, target mesh) pair of
@@ -110,10 +133,15 @@ def isomorphic_meshes(
     """
     if threads < 0:
         raise MorphError(f"threads must be 0 (one per core) or more, not {threads}")
+    if not 0.0 <= clean_tolerance < 1.0:
+        raise MorphError(f"the clean tolerance must be in [0, 1) (a fraction of the shape's size), "
+                         f"not {clean_tolerance}")
     for name, shape in (("source", source), ("target", target)):
         if not shape.IsA("vtkPointSet"):
             raise MorphError(f"the {name} shape must be polydata or an unstructured grid (its "
                              f"loops, or a mesh of it), not a {shape.GetClassName()}")
+    if clean_tolerance > 0.0:
+        source, target = _cleaned(source, clean_tolerance), _cleaned(target, clean_tolerance)
     alg = vtkIsomorphicMeshFilter()
     errors = _collect_messages(alg)
     warnings = _collect_messages(alg, vtkCommand.WarningEvent) if warn else []

@@ -84,10 +84,9 @@ def test_regular_polygon_source_as_it_comes(sides):
     check_pair(shape, square(), polygon_area(xy), positions(shape))
 
 
-@pytest.mark.parametrize("resolution", [40, 101, 160])
-def test_contour_of_an_image(resolution):
-    """A circle contoured on a grid: unordered two-point lines, and at grid points the contour
-    passes through, zero-length ones (two points at one position)."""
+def contour_circle(resolution):
+    """The circle of radius 0.3 round (0.5, 0.5) contoured on a resolution x resolution grid of
+    the unit square."""
     image = vtkImageData()
     image.SetDimensions(resolution, resolution, 1)
     image.SetSpacing(1.0 / (resolution - 1), 1.0 / (resolution - 1), 1.0)
@@ -99,7 +98,14 @@ def test_contour_of_an_image(resolution):
     contour.SetInputData(image)
     contour.SetValue(0, 0.0)
     contour.Update()
-    shape = contour.GetOutput()
+    return contour.GetOutput()
+
+
+@pytest.mark.parametrize("resolution", [40, 101, 160])
+def test_contour_of_an_image(resolution):
+    """A circle contoured on a grid: unordered two-point lines, and at grid points the contour
+    passes through, zero-length ones (two points at one position)."""
+    shape = contour_circle(resolution)
     xy = vtk_to_numpy(shape.GetPoints().GetData())[:, :2]
     distinct = positions(shape)
     if resolution == 101:
@@ -245,3 +251,22 @@ def test_shapes_in_other_coordinate_planes(data, normal):
         assert np.all(xyz[:, normal] == offset)
         assert np.array_equal(vtk_to_numpy(mesh.GetPolys().GetConnectivityArray()),
                               vtk_to_numpy(expected.GetPolys().GetConnectivityArray()))
+
+
+def test_clean_tolerance_merges_crowded_contour_points():
+    """A contour whose points crowd where it passes near grid points: merged within a tenth of a
+    pixel first, its mesh keeps only input points on its boundary, fewer of them, and no
+    sharper a smallest angle than when every point is kept."""
+    shape = contour_circle(120)
+    target = square()
+    kept, _ = isomorphic_meshes(shape, target)
+    diagonal = math.dist(shape.GetBounds()[0:4:2], shape.GetBounds()[1:4:2])
+    cleaned, _ = isomorphic_meshes(shape, target, clean_tolerance=0.1 / 119 / diagonal)
+    inputs = positions(shape)
+    boundary = field(cleaned, "InputBoundaryPoints")
+    assert boundary < len(inputs) == field(kept, "InputBoundaryPoints")
+    vertices = positions(cleaned)
+    assert sum(p in vertices for p in inputs) == boundary  # the points kept are input points
+    assert field(cleaned, "MinimumAngle") >= field(kept, "MinimumAngle")
+    with pytest.raises(MorphError, match="clean tolerance must be in"):
+        isomorphic_meshes(shape, target, clean_tolerance=-1.0)

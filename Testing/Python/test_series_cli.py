@@ -138,6 +138,8 @@ def test_cli_rejects_bad_input(data, tmp_path):
                            "CELL_TYPES 1\n10\n")
     outline_cases = [
         ((data / "letter_O.vtp", tetrahedron, "-o", out), "has a 3D cell (cell 0)"),
+        ((data / "letter_O.vtp", data / "letter_D.vtp", "-o", out, "--clean", "-0.1"),
+         "clean tolerance must be in [0, 1)"),
         ((data / "letter_O.vtp", data / "letter_D.vtp", "-o", out, "--edge-length", "-1"),
          "target edge length must be 0 (automatic) or positive"),
     ]
