@@ -109,7 +109,7 @@ public:
   ///@}
 
   ///@{
-  /// Newton steps allowed per solve before the time step is halved (default 500; up to 6
+  /// Newton steps allowed per solve before the time step is halved (default 3000; up to 6
   /// halvings).
   vtkSetMacro(MaximumNumberOfIterations, int);
   vtkGetMacro(MaximumNumberOfIterations, int);
@@ -164,7 +164,7 @@ protected:
   int Method = STRAIN_FIELD;
   vtkIdType ReferencePointIds[2] = { -1, -1 };
   double Tolerance = 1e-6;
-  int MaximumNumberOfIterations = 500;
+  int MaximumNumberOfIterations = 3000;
   int ContinuationSteps = 1;
   int BlockStartStep = 0;
   int NumberOfThreads = 1;

@@ -127,7 +127,7 @@
         <Documentation>Newton stops when its step, or the error it predicts a step leaves (from the quadratic convergence seen so far), is below this times the larger of the source's and the target's bounding-box diagonals.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="MaximumNumberOfIterations" command="SetMaximumNumberOfIterations"
-        number_of_elements="1" default_values="500">
+        number_of_elements="1" default_values="3000">
         <IntRangeDomain name="range" min="1"/>
         <Documentation>Newton steps per solve before the time step is halved (up to 6 halvings).</Documentation>
       </IntVectorProperty>

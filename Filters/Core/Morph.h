@@ -48,9 +48,10 @@ struct MorphOptions
   /// diagonals (the larger shape sets the accuracy a length can have).
   double tolerance = 1e-6;
   /// Newton steps allowed per solve before it is refined in time (halved, up to 6 times). Hard
-  /// pairs, whose steps are mostly projected and barrier-limited, need up to a few hundred; a
-  /// halving throws away a failed solve's progress, so a small budget costs more than it saves.
-  int maximumIterations = 500;
+  /// pairs, whose steps are mostly projected and barrier-limited, need hundreds, the hardest
+  /// (a spiral against a compact glyph) a few thousand; a halving throws away a failed solve's
+  /// progress, so a small budget costs more than it saves.
+  int maximumIterations = 3000;
   /// Newton may also stop on a predicted error below half the tolerance (see
   /// NewtonOptions::predictConvergence); false waits for a step below the tolerance.
   bool predictConvergence = true;

@@ -175,7 +175,7 @@ def morph(
     method: str = "strain-field",
     reference: Sequence[int] = (-1, -1),
     tolerance: float = 1e-6,
-    max_iterations: int = 500,
+    max_iterations: int = 3000,
     continuation_steps: int = 1,
     threads: int = 1,
 ) -> vtkStrainInterpolationMorph:
