@@ -57,6 +57,24 @@ bool sameLoops(const std::vector<std::vector<long long>>& found, const std::vect
   return a == b;
 }
 
+/// Calls check(shape, loops, random) for 30 random stars with a hole (3 to 80 points) at each of
+/// three scales.
+template <typename Check>
+void forRandomStarsWithHoles(unsigned seed, const Check& check)
+{
+  std::mt19937 random(seed);
+  for (int trial = 0; trial < 30; ++trial)
+  {
+    for (const double scale : { 1e-3, 1.0, 1e3 })
+    {
+      std::vector<std::vector<long long>> loops;
+      const int n = std::uniform_int_distribution<int>(3, 80)(random);
+      const Points shape = starWithHole(n, scale, random, loops);
+      check(shape, loops, random, scale);
+    }
+  }
+}
+
 std::string errorOf(const Points& positions, const PointIdLists& polygons, const PointIdLists& lines)
 {
   OutlineLoops outline;
@@ -67,93 +85,77 @@ std::string errorOf(const Points& positions, const PointIdLists& polygons, const
 
 TEST_CASE("contour segments in any order and direction chain into the shape's loops", "[outline]")
 {
-  std::mt19937 random(11);
-  for (int trial = 0; trial < 30; ++trial)
-  {
-    for (const double scale : { 1e-3, 1.0, 1e3 })
+  forRandomStarsWithHoles(11, [](const Points& shape, const auto& loops, std::mt19937& random, double) {
+    // As a contour of an image makes them: every point also a second time (a second id at
+    // the same position), two-point lines between either copy, a zero-length line from each
+    // point to its copy, all shuffled and each turned either way.
+    const Eigen::Index count = shape.rows();
+    Points positions(2 * count, 2);
+    positions << shape, shape;
+    PointIdLists lines;
+    std::bernoulli_distribution coin(0.5);
+    for (const auto& loop : loops)
     {
-      std::vector<std::vector<long long>> loops;
-      const int n = std::uniform_int_distribution<int>(3, 80)(random);
-      const Points shape = starWithHole(n, scale, random, loops);
-      // As a contour of an image makes them: every point also a second time (a second id at
-      // the same position), two-point lines between either copy, a zero-length line from each
-      // point to its copy, all shuffled and each turned either way.
-      const Eigen::Index count = shape.rows();
-      Points positions(2 * count, 2);
-      positions << shape, shape;
-      PointIdLists lines;
-      std::bernoulli_distribution coin(0.5);
-      for (const auto& loop : loops)
+      for (size_t k = 0; k < loop.size(); ++k)
       {
-        for (size_t k = 0; k < loop.size(); ++k)
-        {
-          const long long a = loop[k] + (coin(random) ? count : 0);
-          const long long b = loop[(k + 1) % loop.size()] + (coin(random) ? count : 0);
-          lines.push_back(coin(random) ? std::vector<long long>{ a, b } : std::vector<long long>{ b, a });
-          lines.push_back({ loop[k], loop[k] + count });
-        }
-      }
-      std::shuffle(lines.begin(), lines.end(), random);
-      OutlineLoops outline;
-      REQUIRE(findOutlineLoops(positions, {}, lines, outline).ok);
-      CHECK(sameLoops(outline.loops, loops));
-      CHECK(outline.interiorPoints.empty());
-      for (Eigen::Index p = 0; p < 2 * count; ++p)
-      {
-        CHECK(outline.representative[p] == p % count);
+        const long long a = loop[k] + (coin(random) ? count : 0);
+        const long long b = loop[(k + 1) % loop.size()] + (coin(random) ? count : 0);
+        lines.push_back(coin(random) ? std::vector<long long>{ a, b } : std::vector<long long>{ b, a });
+        lines.push_back({ loop[k], loop[k] + count });
       }
     }
-  }
+    std::shuffle(lines.begin(), lines.end(), random);
+    OutlineLoops outline;
+    REQUIRE(findOutlineLoops(positions, {}, lines, outline).ok);
+    CHECK(sameLoops(outline.loops, loops));
+    CHECK(outline.interiorPoints.empty());
+    for (Eigen::Index p = 0; p < 2 * count; ++p)
+    {
+      CHECK(outline.representative[p] == p % count);
+    }
+  });
 }
 
 TEST_CASE("a triangulated shape gives back its loops and its interior points", "[outline]")
 {
-  std::mt19937 random(12);
-  for (int trial = 0; trial < 30; ++trial)
-  {
-    for (const double scale : { 1e-3, 1.0, 1e3 })
+  forRandomStarsWithHoles(12, [](const Points& shape, const auto& loops, std::mt19937& random, double scale) {
+    // Interior points on a ring between the hole and the star.
+    const int inner = std::uniform_int_distribution<int>(0, 12)(random);
+    Points V(shape.rows() + inner, 2);
+    V << shape, scale * circle(inner, 0.5, Eigen::Vector2d::Zero());
+    std::vector<std::pair<int, int>> constraints;
+    for (const auto& loop : loops)
     {
-      std::vector<std::vector<long long>> loops;
-      const int n = std::uniform_int_distribution<int>(3, 80)(random);
-      const Points shape = starWithHole(n, scale, random, loops);
-      // Interior points on a ring between the hole and the star.
-      const int inner = std::uniform_int_distribution<int>(0, 12)(random);
-      Points V(shape.rows() + inner, 2);
-      V << shape, scale * circle(inner, 0.5, Eigen::Vector2d::Zero());
-      std::vector<std::pair<int, int>> constraints;
-      for (const auto& loop : loops)
+      for (size_t k = 0; k < loop.size(); ++k)
       {
-        for (size_t k = 0; k < loop.size(); ++k)
-        {
-          constraints.emplace_back(loop[k], loop[(k + 1) % loop.size()]);
-        }
+        constraints.emplace_back(loop[k], loop[(k + 1) % loop.size()]);
       }
-      const Triangles triangles = constrainedDelaunay(V, constraints);
-      REQUIRE(triangles.rows() > 0);
-      // Some triangles turned the other way round: orientation is not needed.
-      PointIdLists polygons;
-      std::bernoulli_distribution coin(0.2);
-      for (Eigen::Index t = 0; t < triangles.rows(); ++t)
-      {
-        polygons.push_back({ triangles(t, 0), triangles(t, 1), triangles(t, 2) });
-        if (coin(random))
-        {
-          std::reverse(polygons.back().begin(), polygons.back().end());
-        }
-      }
-      OutlineLoops outline;
-      REQUIRE(findOutlineLoops(V, polygons, {}, outline).ok);
-      CHECK(sameLoops(outline.loops, loops));
-      std::vector<long long> interior = outline.interiorPoints;
-      std::sort(interior.begin(), interior.end());
-      std::vector<long long> expected;
-      for (int k = 0; k < inner; ++k)
-      {
-        expected.push_back(shape.rows() + k);
-      }
-      CHECK(interior == expected);
     }
-  }
+    const Triangles triangles = constrainedDelaunay(V, constraints);
+    REQUIRE(triangles.rows() > 0);
+    // Some triangles turned the other way round: orientation is not needed.
+    PointIdLists polygons;
+    std::bernoulli_distribution coin(0.2);
+    for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+    {
+      polygons.push_back({ triangles(t, 0), triangles(t, 1), triangles(t, 2) });
+      if (coin(random))
+      {
+        std::reverse(polygons.back().begin(), polygons.back().end());
+      }
+    }
+    OutlineLoops outline;
+    REQUIRE(findOutlineLoops(V, polygons, {}, outline).ok);
+    CHECK(sameLoops(outline.loops, loops));
+    std::vector<long long> interior = outline.interiorPoints;
+    std::sort(interior.begin(), interior.end());
+    std::vector<long long> expected;
+    for (int k = 0; k < inner; ++k)
+    {
+      expected.push_back(shape.rows() + k);
+    }
+    CHECK(interior == expected);
+  });
 }
 
 TEST_CASE("polygons that are loops stay as given, and a repeated loop counts once", "[outline]")
