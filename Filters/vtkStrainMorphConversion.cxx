@@ -44,6 +44,7 @@ const char* cellTypeName(int type)
       return "non-linear or other cell";
   }
 }
+
 /// The coordinate plane of dataset's points (z = const first, as most 2D data comes, then y,
 /// then x: within 10^-9 of the points' extent), and their coordinates in it, #P by 2; fails
 /// when no axis is constant, the message starting with what. Points with a non-finite
