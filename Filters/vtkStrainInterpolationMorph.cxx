@@ -113,27 +113,28 @@ void interpolateAttributes(
     {
       continue;
     }
-    vtkSmartPointer<vtkDataArray> mixed = vtk::TakeSmartPointer(from->NewInstance());
     const bool floating = from->GetDataType() == VTK_FLOAT || from->GetDataType() == VTK_DOUBLE;
     if (t >= 1.0 || !floating)
     {
-      mixed->DeepCopy(t < 0.5 ? from : to);
+      // An end's own array, shared as PassData shares the source's; AddArray puts it in the
+      // place of the source's, keeping its attribute role.
+      out->AddArray(t < 0.5 ? from : to);
+      continue;
     }
-    else
+    vtkSmartPointer<vtkDataArray> mixed = vtk::TakeSmartPointer(from->NewInstance());
+    mixed->SetNumberOfComponents(from->GetNumberOfComponents());
+    mixed->SetNumberOfTuples(from->GetNumberOfTuples());
+    const int components = from->GetNumberOfComponents();
+    for (vtkIdType tuple = 0; tuple < from->GetNumberOfTuples(); ++tuple)
     {
-      mixed->SetNumberOfComponents(from->GetNumberOfComponents());
-      mixed->SetNumberOfTuples(from->GetNumberOfTuples());
-      const vtkIdType values = from->GetNumberOfValues();
-      for (vtkIdType v = 0; v < values; ++v)
+      for (int component = 0; component < components; ++component)
       {
-        const int component = static_cast<int>(v % from->GetNumberOfComponents());
-        const vtkIdType tuple = v / from->GetNumberOfComponents();
         mixed->SetComponent(tuple, component,
           (1.0 - t) * from->GetComponent(tuple, component) + t * to->GetComponent(tuple, component));
       }
     }
     mixed->SetName(from->GetName());
-    out->AddArray(mixed); // in the place of the source's, keeping its attribute role
+    out->AddArray(mixed);
   }
 }
 } // namespace
