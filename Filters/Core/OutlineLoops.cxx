@@ -158,11 +158,14 @@ Status findOutlineLoops(const Points& positions, const PointIdLists& polygons,
   }
   // Polygons are a mesh when two share an edge (a polygon that repeats another is one loop).
   std::set<std::vector<long long>> distinctPolygons;
+  std::vector<char> cell(cleanPolygons.size(), 0); // whether a polygon is a cell of a mesh
   std::unordered_map<Edge, int, PairHash> polygonsOfEdge;
   bool mesh = false;
-  for (const std::vector<long long>& polygon : cleanPolygons)
+  for (size_t c = 0; c < cleanPolygons.size(); ++c)
   {
-    if (polygon.size() < 3 || !distinctPolygons.insert(canonicalLoop(polygon)).second)
+    const std::vector<long long>& polygon = cleanPolygons[c];
+    cell[c] = polygon.size() >= 3 && distinctPolygons.insert(canonicalLoop(polygon)).second;
+    if (!cell[c])
     {
       continue;
     }
@@ -175,13 +178,13 @@ Status findOutlineLoops(const Points& positions, const PointIdLists& polygons,
   if (mesh)
   {
     std::vector<Edge> boundary;
-    std::set<std::vector<long long>> meshed;
-    for (const std::vector<long long>& polygon : cleanPolygons)
+    for (size_t c = 0; c < cleanPolygons.size(); ++c)
     {
-      if (polygon.size() < 3 || !meshed.insert(canonicalLoop(polygon)).second)
+      if (!cell[c])
       {
         continue;
       }
+      const std::vector<long long>& polygon = cleanPolygons[c];
       for (size_t k = 0; k < polygon.size(); ++k)
       {
         const Edge edge{ polygon[k], polygon[(k + 1) % polygon.size()] };
