@@ -496,6 +496,42 @@ LoopPair pairLoops(const Points& source, const Points& target, std::vector<Ancho
   return pair;
 }
 
+/// The turn that best fits the target's side of a loop pair onto its source's side, both
+/// normalized by their frames, for a correspondence that anchors make (not a shift): each pair
+/// of points weighs its share of the loops' arc length, and the corresponding points
+/// sourcePoints and targetPoints (#A by 2 each, normalized) a quarter as much together, as in
+/// bestShift.
+double pairedTurn(const LoopPair& pair, const Normalization& sourceFrame,
+  const Normalization& targetFrame, const Points& sourcePoints, const Points& targetPoints)
+{
+  const Points p = normalized(pair.source, sourceFrame);
+  const Points q = normalized(pair.target, targetFrame);
+  const Eigen::Index n = p.rows();
+  Eigen::VectorXd weights(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+  {
+    const Eigen::Index before = (i + n - 1) % n, after = (i + 1) % n;
+    weights(i) = (p.row(after) - p.row(i)).norm() + (p.row(i) - p.row(before)).norm() +
+      (q.row(after) - q.row(i)).norm() + (q.row(i) - q.row(before)).norm();
+  }
+  weights *= alignmentSamples / weights.sum();
+  double dot = 0.0, crossSum = 0.0;
+  const auto add = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, double weight) {
+    dot += weight * a.dot(b);
+    crossSum += weight * (b(0) * a(1) - b(1) * a(0));
+  };
+  for (Eigen::Index i = 0; i < n; ++i)
+  {
+    add(p.row(i), q.row(i), weights(i));
+  }
+  for (Eigen::Index i = 0; i < sourcePoints.rows(); ++i)
+  {
+    add(sourcePoints.row(i), targetPoints.row(i),
+      pointWeight * alignmentSamples / static_cast<double>(sourcePoints.rows()));
+  }
+  return std::atan2(crossSum, dot);
+}
+
 } // namespace
 
 void appendMergedPolyline(const Points& source, const Points& target, LoopPair& pair)
@@ -633,15 +669,38 @@ Status correspondBoundaries(const Shape& source, const Shape& target,
     {
       continue;
     }
-    if ((location.first == 0) != (other == 0) ||
-      (partner[location.first] >= 0 && partner[location.first] != other) ||
+    if ((location.first == 0) != (other == 0))
+    {
+      return failureOf("anchor id ", id, " is on the outer loop of the ",
+        location.first == 0 ? "source" : "target", " but on a hole of the ",
+        location.first == 0 ? "target" : "source");
+    }
+    if ((partner[location.first] >= 0 && partner[location.first] != other) ||
       (partner[location.first] < 0 && taken[other]))
     {
-      return failureOf("anchors of source loop ", location.first,
-        " lie on different loops of the target (anchor id ", id, ")");
+      return failureOf("the anchors of one hole of the source lie on different holes of the "
+                       "target, or those of two holes on one (anchor id ", id, ")");
     }
     partner[location.first] = other;
     taken[other] = true;
+  }
+  // Anchors on the outer loops make their correspondence: the holes are paired and slits placed
+  // by the turn that fits it, whatever the shift choice (the best shift's turn can be half a
+  // turn away from it, and holes then paired and slits placed as if the shapes were not turned
+  // cost up to ten times the point budget).
+  if (outerAnchored)
+  {
+    std::vector<AnchorPair> outer;
+    for (const auto& [id, location] : sourceAnchors)
+    {
+      if (location.first == 0)
+      {
+        outer.push_back({ location.second, targetAnchors[id].second, id });
+      }
+    }
+    angle = pairedTurn(pairLoops(source.loops[0], target.loops[0], outer), sourceFrame,
+      targetFrame, normalized(innerSource, sourceFrame), normalized(innerTarget, targetFrame));
+    correspondence.turn = angle;
   }
   // Maps from one shape's frame into the other's, by the alignment.
   const auto toSource = [&](const Points& loop) {

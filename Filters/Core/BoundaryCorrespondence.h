@@ -10,7 +10,8 @@
  * the loops by arc length is taken (inner anchor pairs weigh in the rotation and shift, a quarter
  * as much as the outline), or the shift that least distorts the map between the interiors,
  * optionally with the loops' corners matched as anchors; holes are paired by position after that
- * alignment.
+ * alignment. With anchors on the outer loops, the alignment's turn is the one that best fits the
+ * outer loops as the anchors pair them.
  * A hole left without a partner (the shapes have different numbers of holes) is paired with a
  * slit placed in the other shape (Slit.h), from which it opens during the morph.
  */

@@ -82,9 +82,16 @@ HelperThread::~HelperThread()
 void HelperThread::runBoth(const std::function<void()>& here, const std::function<void()>& there)
 {
   task = &there;
+  phase = Phase::Offered;
   notify(mutex, wake, helperAsleep);
   here();
-  const auto helperDone = [this] { return task == nullptr; };
+  Phase offered = Phase::Offered;
+  if (phase.compare_exchange_strong(offered, Phase::Idle))
+  {
+    there(); // taken back: the helper had not started it
+    return;
+  }
+  const auto helperDone = [this] { return phase == Phase::Idle; };
   if (!spinUntil(helperDone))
   {
     sleepUntil(mutex, finished, callerAsleep, helperDone);
@@ -93,7 +100,7 @@ void HelperThread::runBoth(const std::function<void()>& here, const std::functio
 
 void HelperThread::serve()
 {
-  const auto called = [this] { return task != nullptr || stopping; };
+  const auto called = [this] { return phase == Phase::Offered || stopping; };
   for (;;)
   {
     // Spin a while for the next task (the tasks of a factorization come close), then sleep.
@@ -101,14 +108,17 @@ void HelperThread::serve()
     {
       sleepUntil(mutex, wake, helperAsleep, called);
     }
-    const std::function<void()>* current = task;
-    if (current == nullptr)
+    Phase offered = Phase::Offered;
+    if (phase.compare_exchange_strong(offered, Phase::Running))
     {
-      return; // stopping, with no task left
+      (*task)();
+      phase = Phase::Idle;
+      notify(mutex, finished, callerAsleep);
     }
-    (*current)();
-    task = nullptr;
-    notify(mutex, finished, callerAsleep);
+    else if (stopping)
+    {
+      return; // with no task left
+    }
   }
 }
 } // namespace strainmorph

@@ -6,6 +6,11 @@
  * After each task the helper, and a caller waiting for it, spin for a while before they sleep:
  * the tasks of one factorization or solve follow each other within a millisecond, and waking a
  * sleeping thread took 25–65 µs here, against under 1 µs for a spinning one.
+ *
+ * A task the helper has not started by the time the caller's own part is done is taken back
+ * and run by the caller: on a machine busy with other work the helper may wait milliseconds for
+ * a core, and waiting for it made two threads five to ten times slower than one (the meshing of
+ * a 310-point pair beside two busy processes: 9.7 s against 1.7 s on one thread).
  */
 #ifndef strainmorph_HelperThread_h
 #define strainmorph_HelperThread_h
@@ -27,18 +32,28 @@ public:
   HelperThread(const HelperThread&) = delete;
   HelperThread& operator=(const HelperThread&) = delete;
 
-  /// Runs here on this thread and there on the helper at once, and returns when both are done.
-  /// Neither may throw; one caller at a time.
+  /// Runs here on this thread and there on the helper at once (or there after here, on this
+  /// thread, when the helper has not started it by then), and returns when both are done.
+  /// Neither may throw, nor wait for the other; one caller at a time.
   void runBoth(const std::function<void()>& here, const std::function<void()>& there);
   /// Whether the helper has no task: during runBoth's `here`, once `there` is done (the caller
   /// may then give it another with a nested runBoth).
-  bool idle() const { return task == nullptr; }
+  bool idle() const { return phase == Phase::Idle; }
 
 private:
   void serve();
 
-  /// The helper's task while it has one, else null.
-  std::atomic<const std::function<void()>*> task{ nullptr };
+  /// Idle: no task. Offered: task set, started by neither thread (the first to claim it runs
+  /// it). Running: the helper runs it.
+  enum class Phase
+  {
+    Idle,
+    Offered,
+    Running
+  };
+  std::atomic<Phase> phase{ Phase::Idle };
+  /// The task offered or running; written before phase becomes Offered.
+  const std::function<void()>* task = nullptr;
   std::atomic<bool> stopping{ false };
   /// Set by each side before it sleeps, so that the other knows to wake it.
   std::atomic<bool> helperAsleep{ false };

@@ -7,6 +7,7 @@ target_link_libraries(strainmorph_catch_main PUBLIC Catch2::Catch2)
 set(strainmorph_core_test_sources
   TestEnergy.cxx
   TestExtrapolation.cxx
+  TestHelperThread.cxx
   TestIsomorphicMesh.cxx
   TestMapRelaxation.cxx
   TestMeshes.cxx

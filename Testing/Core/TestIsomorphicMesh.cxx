@@ -717,6 +717,52 @@ TEST_CASE("anchors land on one vertex in both meshes", "[isomorphic]")
   checkAnchorsLand(source, target, { 0, 13, 27 }, { 2, 7, 12 });
 }
 
+TEST_CASE("anchors that turn the outline pair the holes by that turn", "[isomorphic]")
+{
+  // A 4 x 2 rectangle with a large and a small hole, and the same rectangle (the same points in
+  // the same order) with the holes turned by half a turn about its centre. Unanchored, the
+  // outlines fit best unturned; the anchors pair each point with its image under the half turn,
+  // and so must the holes: the large with the large.
+  const auto turned = [](const Points& loop) {
+    Points image(loop.rows(), 2);
+    image.col(0) = 4.0 - loop.col(0).array();
+    image.col(1) = 2.0 - loop.col(1).array();
+    return image;
+  };
+  const Points outer = rectangle(4.0, 2.0, 0.5);
+  const Points large = circle(16, 0.5, Eigen::Vector2d(1.0, 1.0));
+  const Points small = circle(12, 0.25, Eigen::Vector2d(3.0, 1.3));
+  Shape source = shapeOf(outer, { large, small });
+  Shape target = shapeOf(outer, { turned(large), turned(small) });
+  const Eigen::Index n = outer.rows();
+  REQUIRE(n % 2 == 0);
+  source.anchors = { std::vector<int>(static_cast<size_t>(n), -1) };
+  target.anchors = source.anchors;
+  for (const int a : { 0, 1, 2 })
+  {
+    const Eigen::Index p = a * n / 3;
+    REQUIRE((turned(outer.row(p)) - outer.row((p + n / 2) % n)).norm() < 1e-12);
+    source.anchors[0][static_cast<size_t>(p)] = a;
+    target.anchors[0][static_cast<size_t>((p + n / 2) % n)] = a;
+  }
+  const IsomorphicMeshes meshes = mesh(source, target);
+  checkMeshes(source, target, meshes);
+  // Every boundary point of the source meets its image under the half turn in the target.
+  for (const Points& loop : source.loops)
+  {
+    for (Eigen::Index p = 0; p < loop.rows(); ++p)
+    {
+      Eigen::Index v = 0;
+      while (v < meshes.source.rows() && meshes.source.row(v) != loop.row(p))
+      {
+        ++v;
+      }
+      REQUIRE(v < meshes.source.rows());
+      CHECK((meshes.target.row(v) - turned(loop.row(p))).norm() < 1e-9);
+    }
+  }
+}
+
 TEST_CASE("inner anchors land on one vertex at their exact positions in both meshes", "[isomorphic]")
 {
   std::mt19937 random(17);
@@ -855,6 +901,18 @@ TEST_CASE("bad shapes are refused with a message naming the problem", "[isomorph
   a.anchors[0][0] = 1, a.anchors[0][4] = 2, a.anchors[0][8] = 3, a.anchors[0][3] = -1;
   b.anchors[0][0] = 1, b.anchors[0][4] = 3, b.anchors[0][8] = 2;
   CHECK_THAT(errorOf(a, b), Contains("different order along the boundary"));
+  Shape ringA = shapeOf(circle(12, 2.0), { circle(8, 0.5, Eigen::Vector2d(-1.0, 0.0)),
+                                          circle(8, 0.5, Eigen::Vector2d(1.0, 0.0)) });
+  Shape ringB = ringA;
+  ringA.anchors = { std::vector<int>(12, -1), std::vector<int>(8, -1), std::vector<int>(8, -1) };
+  ringB.anchors = ringA.anchors;
+  ringA.anchors[0][0] = 7;
+  ringB.anchors[1][0] = 7;
+  CHECK_THAT(errorOf(ringA, ringB),
+    Contains("anchor id 7 is on the outer loop of the source but on a hole of the target"));
+  ringA.anchors[0][0] = -1, ringA.anchors[1][0] = 7, ringA.anchors[1][4] = 8;
+  ringB.anchors[2][4] = 8;
+  CHECK_THAT(errorOf(ringA, ringB), Contains("the anchors of one hole of the source lie on different holes of the target"));
 
   Shape inner = shapeOf(circle(12, 1.0)), boundary = shapeOf(circle(12, 1.0));
   inner.innerAnchors = Points(1, 2);

@@ -11,12 +11,10 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <random>
 #include <string>
-#include <thread>
 #include <vector>
 
 using namespace strainmorph;
@@ -309,32 +307,6 @@ TEST_CASE("a solve with the single-precision block factor is refined to double p
     largestSingleError = std::max(largestSingleError, singleError);
   }
   CHECK(largestSingleError > 0.5); // the regime where refinement alone fails was reached
-}
-
-TEST_CASE("the helper thread runs each task once, on its own thread, whatever the gaps",
-  "[cholesky]")
-{
-  // Calls close together (the helper spinning), and after gaps longer than its spin (asleep):
-  // a lost wake-up would hang here.
-  HelperThread helper;
-  const std::thread::id caller = std::this_thread::get_id();
-  int here = 0, there = 0;
-  bool elsewhere = true;
-  for (const int gapMicroseconds : { 0, 50, 5000 })
-  {
-    for (int call = 0; call < 40; ++call)
-    {
-      std::this_thread::sleep_for(std::chrono::microseconds(gapMicroseconds));
-      helper.runBoth([&] { ++here; },
-        [&] {
-          ++there;
-          elsewhere = elsewhere && std::this_thread::get_id() != caller;
-        });
-    }
-  }
-  CHECK(here == 120);
-  CHECK(there == 120);
-  CHECK(elsewhere);
 }
 
 TEST_CASE("on two threads, the 2 x 2 block factorization solves as on one", "[cholesky]")
