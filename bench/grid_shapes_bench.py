@@ -21,14 +21,13 @@ import math
 import random
 import statistics
 import sys
-import time
 
 import numpy as np
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkCommand, vtkIntArray, vtkPoints
+from vtkmodules.vtkCommonCore import vtkIntArray, vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 
-from strainmorph import MorphError, isomorphic_meshes, morph
+from pair_measure import measure_pair
+from strainmorph import MorphError
 
 FRAMES = 11
 STEPS = ((0, -1), (1, 0), (0, 1), (-1, 0))
@@ -145,12 +144,6 @@ def random_anchors(rng, source_loops, target_loops):
     return ({(0, k): a for a, k in enumerate(on_source)}, {(0, k): a for a, k in enumerate(on_target)})
 
 
-def signed_areas(mesh, triangles):
-    xy = vtk_to_numpy(mesh.GetPoints().GetData())[:, :2]
-    u, v = xy[triangles[:, 1]] - xy[triangles[:, 0]], xy[triangles[:, 2]] - xy[triangles[:, 0]]
-    return u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
-
-
 def main():
     arguments = [a for a in sys.argv[1:] if not a.startswith("--")]
     anchored = "--anchors" in sys.argv
@@ -167,36 +160,21 @@ def main():
         target = outline_polydata(target_loops, anchors[1])
         holes = f"{len(source_loops) - 1},{len(target_loops) - 1}"
         boundary = (source.GetNumberOfPoints(), target.GetNumberOfPoints())
-        start = time.perf_counter()
         try:
-            source_mesh, target_mesh = isomorphic_meshes(source, target, warn=lambda _text: None)
+            pair = measure_pair(source, target, FRAMES)
         except MorphError as error:
             refused.append(seed)
             print(f"{seed:5d} {kind:>11} {holes:>5} refused: {error}", flush=True)
             continue
-        mesh_times.append(time.perf_counter() - start)
-        points, budget = source_mesh.GetNumberOfPoints(), 2 * sum(boundary)
-        angle = min(m.GetFieldData().GetArray("MinimumAngle").GetValue(0) for m in (source_mesh, target_mesh))
-        triangles = vtk_to_numpy(source_mesh.GetPolys().GetConnectivityArray()).reshape(-1, 3)
-        valid = ((vtk_to_numpy(target_mesh.GetPolys().GetConnectivityArray()).reshape(-1, 3) == triangles).all()
-                 and all(signed_areas(m, triangles).min() > 0.0 for m in (source_mesh, target_mesh)))
-        alg = morph(source_mesh, target_mesh, frames=FRAMES)
-        alg.AddObserver(vtkCommand.WarningEvent, lambda *_: None)
-        start, left, inverted = time.perf_counter(), 0, 0
-        for k in range(FRAMES):
-            alg.UpdateTimeStep(k / (FRAMES - 1))
-            frame = alg.GetOutput()
-            left += 1 - frame.GetFieldData().GetArray("Converged").GetValue(0)
-            inverted += int((signed_areas(frame, triangles) <= 0.0).sum())
-        morph_time = time.perf_counter() - start
-        angles.append(angle)
-        over += [seed] if points > budget else []
-        invalid += [] if valid else [seed]
-        unconverged += [(seed, left)] if left else []
-        inverted_pairs += [seed] if inverted else []
-        print(f"{seed:5d} {kind:>11} {holes:>5} {boundary[0]:4d},{boundary[1]:<3d} {points:6d} {budget:6d} "
-              f"{angle:5.1f} {mesh_times[-1]:6.2f} {'yes' if valid else 'NO':>5} {morph_time:7.2f} {left:6d} "
-              f"{inverted:8d}", flush=True)
+        mesh_times.append(pair.mesh_time)
+        angles.append(pair.angle)
+        over += [seed] if pair.points > pair.budget else []
+        invalid += [] if pair.valid else [seed]
+        unconverged += [(seed, pair.unconverged)] if pair.unconverged else []
+        inverted_pairs += [seed] if pair.inverted else []
+        print(f"{seed:5d} {kind:>11} {holes:>5} {boundary[0]:4d},{boundary[1]:<3d} {pair.points:6d} {pair.budget:6d} "
+              f"{pair.angle:5.1f} {pair.mesh_time:6.2f} {'yes' if pair.valid else 'NO':>5} {pair.morph_time:7.2f} "
+              f"{pair.unconverged:6d} {pair.inverted:8d}", flush=True)
     print(f"summary over {count} pairs{' with anchors' if anchored else ''}: refused {len(refused)}, invalid "
           f"meshes {len(invalid)}, over the budget {len(over)} ({', '.join(map(str, over)) or 'none'}), smaller "
           f"minimum angle median {statistics.median(angles):.1f} worst {min(angles):.1f} deg "

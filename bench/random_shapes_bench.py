@@ -17,13 +17,12 @@ import math
 import random
 import statistics
 import sys
-import time
 
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkCommand, vtkPoints
+from vtkmodules.vtkCommonCore import vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 
-from strainmorph import MorphError, isomorphic_meshes, morph
+from pair_measure import measure_pair
+from strainmorph import MorphError
 
 FRAMES = 11
 
@@ -67,19 +66,6 @@ def random_shape(rng):
     return shape, len(holes)
 
 
-def valid_pair(source_mesh, target_mesh):
-    """Identical triangles, each counter-clockwise with positive area in both meshes."""
-    triangles = vtk_to_numpy(source_mesh.GetPolys().GetConnectivityArray()).reshape(-1, 3)
-    if (vtk_to_numpy(target_mesh.GetPolys().GetConnectivityArray()).reshape(-1, 3) != triangles).any():
-        return False
-    for mesh in (source_mesh, target_mesh):
-        xy = vtk_to_numpy(mesh.GetPoints().GetData())[:, :2]
-        u, v = xy[triangles[:, 1]] - xy[triangles[:, 0]], xy[triangles[:, 2]] - xy[triangles[:, 0]]
-        if (u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]).min() <= 0.0:
-            return False
-    return True
-
-
 def main():
     count = int(sys.argv[1]) if len(sys.argv) > 1 else 30
     first_seed = int(sys.argv[2]) if len(sys.argv) > 2 else 100
@@ -90,30 +76,20 @@ def main():
         rng = random.Random(seed)
         (source, holes_s), (target, holes_t) = random_shape(rng), random_shape(rng)
         boundary = (source.GetNumberOfPoints(), target.GetNumberOfPoints())
-        start = time.perf_counter()
         try:
-            source_mesh, target_mesh = isomorphic_meshes(source, target, warn=lambda _text: None)
+            pair = measure_pair(source, target, FRAMES)
         except MorphError as error:
             refused.append(seed)
             print(f"{seed:5d} {boundary[0]:4d},{boundary[1]:<3d} {holes_s},{holes_t}    refused: {error}", flush=True)
             continue
-        mesh_time = time.perf_counter() - start
-        points, budget = source_mesh.GetNumberOfPoints(), 2 * sum(boundary)
-        angle = min(m.GetFieldData().GetArray("MinimumAngle").GetValue(0) for m in (source_mesh, target_mesh))
-        valid = valid_pair(source_mesh, target_mesh)
-        alg = morph(source_mesh, target_mesh, frames=FRAMES)
-        alg.AddObserver(vtkCommand.WarningEvent, lambda *_: None)
-        start, left = time.perf_counter(), 0
-        for k in range(FRAMES):
-            alg.UpdateTimeStep(k / (FRAMES - 1))
-            left += 1 - alg.GetOutput().GetFieldData().GetArray("Converged").GetValue(0)
-        morph_times.append(time.perf_counter() - start)
-        angles.append(angle)
-        over += [seed] if points > budget else []
-        invalid += [] if valid else [seed]
-        unconverged += [(seed, left)] if left else []
-        print(f"{seed:5d} {boundary[0]:4d},{boundary[1]:<3d} {holes_s},{holes_t:<3d} {points:6d} {budget:6d} {angle:5.1f} "
-              f"{mesh_time:6.2f} {'yes' if valid else 'NO':>5} {morph_times[-1]:7.1f} {left:6d}", flush=True)
+        morph_times.append(pair.morph_time)
+        angles.append(pair.angle)
+        over += [seed] if pair.points > pair.budget else []
+        invalid += [] if pair.valid else [seed]
+        unconverged += [(seed, pair.unconverged)] if pair.unconverged else []
+        print(f"{seed:5d} {boundary[0]:4d},{boundary[1]:<3d} {holes_s},{holes_t:<3d} {pair.points:6d} {pair.budget:6d} "
+              f"{pair.angle:5.1f} {pair.mesh_time:6.2f} {'yes' if pair.valid else 'NO':>5} {pair.morph_time:7.1f} "
+              f"{pair.unconverged:6d}", flush=True)
     print(f"summary over {count} pairs: refused {len(refused)}, invalid meshes {len(invalid)}, over the budget "
           f"{len(over)}, smaller minimum angle median {statistics.median(angles):.1f} worst {min(angles):.1f} deg "
           f"({sum(a >= 15.0 for a in angles)} pairs >= 15), morphs median {statistics.median(morph_times):.1f} s at most "

@@ -1,0 +1,54 @@
+"""What the shape benchmarks measure of one outline pair: the meshing, the meshes' validity and
+a morph of its frames (imported by random_shapes_bench.py and grid_shapes_bench.py)."""
+import time
+from dataclasses import dataclass
+
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkCommand
+
+from strainmorph import isomorphic_meshes, morph
+
+
+@dataclass
+class PairFigures:
+    points: int  # mesh points
+    budget: int  # 2 x (source + target boundary points)
+    angle: float  # the smaller of the two meshes' minimum angles, degrees
+    mesh_time: float
+    valid: bool  # identical triangles, every one counter-clockwise in both meshes
+    morph_time: float
+    unconverged: int  # frames
+    inverted: int  # cells inverted, summed over the frames
+
+
+def signed_areas(mesh, triangles):
+    xy = vtk_to_numpy(mesh.GetPoints().GetData())[:, :2]
+    u, v = xy[triangles[:, 1]] - xy[triangles[:, 0]], xy[triangles[:, 2]] - xy[triangles[:, 0]]
+    return u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
+
+
+def measure_pair(source, target, frames):
+    """Meshes source and target (outline polydata) and morphs the meshes over frames time steps.
+    Raises MorphError when the meshing refuses the pair."""
+    start = time.perf_counter()
+    source_mesh, target_mesh = isomorphic_meshes(source, target, warn=lambda _text: None)
+    mesh_time = time.perf_counter() - start
+    triangles = vtk_to_numpy(source_mesh.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+    valid = bool((vtk_to_numpy(target_mesh.GetPolys().GetConnectivityArray()).reshape(-1, 3) == triangles).all()
+                 and all(signed_areas(m, triangles).min() > 0.0 for m in (source_mesh, target_mesh)))
+    alg = morph(source_mesh, target_mesh, frames=frames)
+    alg.AddObserver(vtkCommand.WarningEvent, lambda *_: None)
+    morph_time, unconverged, inverted = 0.0, 0, 0
+    for k in range(frames):
+        start = time.perf_counter()
+        alg.UpdateTimeStep(k / (frames - 1))
+        morph_time += time.perf_counter() - start
+        frame = alg.GetOutput()
+        unconverged += 1 - frame.GetFieldData().GetArray("Converged").GetValue(0)
+        inverted += int((signed_areas(frame, triangles) <= 0.0).sum())
+    return PairFigures(
+        points=source_mesh.GetNumberOfPoints(),
+        budget=2 * (source.GetNumberOfPoints() + target.GetNumberOfPoints()),
+        angle=min(m.GetFieldData().GetArray("MinimumAngle").GetValue(0) for m in (source_mesh, target_mesh)),
+        mesh_time=mesh_time, valid=valid, morph_time=morph_time,
+        unconverged=unconverged, inverted=inverted)
