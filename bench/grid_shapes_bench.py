@@ -151,7 +151,7 @@ def main():
     first_seed = int(arguments[1]) if len(arguments) > 1 else 1
     print(f"{'seed':>5} {'kind':>11} {'holes':>5} {'bdry':>8} {'points':>6} {'budget':>6} {'angle':>5} "
           f"{'mesh_s':>6} {'valid':>5} {'morph_s':>7} {'unconv':>6} {'inverted':>8}")
-    angles, over, invalid, refused, unconverged, inverted_pairs, mesh_times = [], [], [], [], [], [], []
+    figures, refused = {}, []
     for seed in range(first_seed, first_seed + count):
         rng = random.Random(seed)
         kind, source_loops, target_loops = shape_pair(rng, seed)
@@ -166,21 +166,21 @@ def main():
             refused.append(seed)
             print(f"{seed:5d} {kind:>11} {holes:>5} refused: {error}", flush=True)
             continue
-        mesh_times.append(pair.mesh_time)
-        angles.append(pair.angle)
-        over += [seed] if pair.points > pair.budget else []
-        invalid += [] if pair.valid else [seed]
-        unconverged += [(seed, pair.unconverged)] if pair.unconverged else []
-        inverted_pairs += [seed] if pair.inverted else []
+        figures[seed] = pair
         print(f"{seed:5d} {kind:>11} {holes:>5} {boundary[0]:4d},{boundary[1]:<3d} {pair.points:6d} {pair.budget:6d} "
               f"{pair.angle:5.1f} {pair.mesh_time:6.2f} {'yes' if pair.valid else 'NO':>5} {pair.morph_time:7.2f} "
               f"{pair.unconverged:6d} {pair.inverted:8d}", flush=True)
+    angles = [pair.angle for pair in figures.values()]
+    mesh_times = [pair.mesh_time for pair in figures.values()]
+    over = [seed for seed, pair in figures.items() if pair.points > pair.budget]
     print(f"summary over {count} pairs{' with anchors' if anchored else ''}: refused {len(refused)}, invalid "
-          f"meshes {len(invalid)}, over the budget {len(over)} ({', '.join(map(str, over)) or 'none'}), smaller "
-          f"minimum angle median {statistics.median(angles):.1f} worst {min(angles):.1f} deg "
-          f"({sum(a >= 15.0 for a in angles)} pairs >= 15), meshing median {statistics.median(mesh_times):.2f} s "
-          f"at most {max(mesh_times):.2f} s, unconverged frames {sum(n for _, n in unconverged)} in "
-          f"{len(unconverged)} pairs, pairs with an inverted cell {len(inverted_pairs)}")
+          f"meshes {sum(not pair.valid for pair in figures.values())}, over the budget {len(over)} "
+          f"({', '.join(map(str, over)) or 'none'}), smaller minimum angle median {statistics.median(angles):.1f} "
+          f"worst {min(angles):.1f} deg ({sum(a >= 15.0 for a in angles)} pairs >= 15), meshing median "
+          f"{statistics.median(mesh_times):.2f} s at most {max(mesh_times):.2f} s, unconverged frames "
+          f"{sum(pair.unconverged for pair in figures.values())} in "
+          f"{sum(pair.unconverged > 0 for pair in figures.values())} pairs, pairs with an inverted cell "
+          f"{sum(pair.inverted > 0 for pair in figures.values())}")
 
 
 if __name__ == "__main__":

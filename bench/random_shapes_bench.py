@@ -71,7 +71,7 @@ def main():
     first_seed = int(sys.argv[2]) if len(sys.argv) > 2 else 100
     print(f"{'seed':>5} {'bdry':>8} {'holes':>5} {'points':>6} {'budget':>6} {'angle':>5} {'mesh_s':>6} "
           f"{'valid':>5} {'morph_s':>7} {'unconv':>6}")
-    angles, over, invalid, refused, unconverged, morph_times = [], [], [], [], [], []
+    figures, refused = {}, []
     for seed in range(first_seed, first_seed + count):
         rng = random.Random(seed)
         (source, holes_s), (target, holes_t) = random_shape(rng), random_shape(rng)
@@ -82,16 +82,16 @@ def main():
             refused.append(seed)
             print(f"{seed:5d} {boundary[0]:4d},{boundary[1]:<3d} {holes_s},{holes_t}    refused: {error}", flush=True)
             continue
-        morph_times.append(pair.morph_time)
-        angles.append(pair.angle)
-        over += [seed] if pair.points > pair.budget else []
-        invalid += [] if pair.valid else [seed]
-        unconverged += [(seed, pair.unconverged)] if pair.unconverged else []
+        figures[seed] = pair
         print(f"{seed:5d} {boundary[0]:4d},{boundary[1]:<3d} {holes_s},{holes_t:<3d} {pair.points:6d} {pair.budget:6d} "
               f"{pair.angle:5.1f} {pair.mesh_time:6.2f} {'yes' if pair.valid else 'NO':>5} {pair.morph_time:7.1f} "
               f"{pair.unconverged:6d}", flush=True)
-    print(f"summary over {count} pairs: refused {len(refused)}, invalid meshes {len(invalid)}, over the budget "
-          f"{len(over)}, smaller minimum angle median {statistics.median(angles):.1f} worst {min(angles):.1f} deg "
+    angles = [pair.angle for pair in figures.values()]
+    morph_times = [pair.morph_time for pair in figures.values()]
+    unconverged = [(seed, pair.unconverged) for seed, pair in figures.items() if pair.unconverged]
+    print(f"summary over {count} pairs: refused {len(refused)}, invalid meshes "
+          f"{sum(not pair.valid for pair in figures.values())}, over the budget "
+          f"{sum(pair.points > pair.budget for pair in figures.values())}, smaller minimum angle median {statistics.median(angles):.1f} worst {min(angles):.1f} deg "
           f"({sum(a >= 15.0 for a in angles)} pairs >= 15), morphs median {statistics.median(morph_times):.1f} s at most "
           f"{max(morph_times):.1f} s, unconverged frames {sum(n for _, n in unconverged)} in {len(unconverged)} pairs "
           f"({', '.join(f'seed {s}: {n}' for s, n in unconverged) or 'none'})")
