@@ -57,8 +57,8 @@ bool sameLoops(const std::vector<std::vector<long long>>& found, const std::vect
   return a == b;
 }
 
-/// Calls check(shape, loops, random) for 30 random stars with a hole (3 to 80 points) at each of
-/// three scales.
+/// Calls check(shape, loops, random, scale) for 30 random stars with a hole (3 to 80 points)
+/// at each of three scales.
 template <typename Check>
 void forRandomStarsWithHoles(unsigned seed, const Check& check)
 {
