@@ -24,19 +24,21 @@ using Triangulation = CGAL::Constrained_Delaunay_triangulation_2<Kernel, DataStr
 using CrossingTriangulation =
   CGAL::Constrained_Delaunay_triangulation_2<Kernel, DataStructure, CGAL::Exact_predicates_tag>;
 
-/// Inserts the points V into triangulation in their order, each located from the last: the
-/// next point given is usually near it (boundaries are walked in order, lattices by rows).
-/// Returns each point's vertex; a point given twice keeps its first id as its info. (Located
+/// Inserts the points V from row first on into triangulation in their order, each located from
+/// the last: the next point given is usually near it (boundaries are walked in order, lattices
+/// by rows). handles (those of the rows before first given) receives each point's vertex; a
+/// point given twice keeps its first id as its info. (Located
 /// from the last, the 1,000-point stars mesh 3 % faster than located afresh. CGAL's spatial
 /// sort, which its range insertion uses, meshed them 14 % faster still, but it breaks the ties
 /// between cocircular points otherwise; on the letters, random shapes and other glyphs its
 /// meshes were no better and their morphs took about 20 % longer, so it is not used.)
 template <class T>
-std::vector<typename T::Vertex_handle> insertInOrder(T& triangulation, const Points& V)
+void insertInOrder(T& triangulation, const Points& V, Eigen::Index first,
+  std::vector<typename T::Vertex_handle>& handles)
 {
-  std::vector<typename T::Vertex_handle> handles(static_cast<size_t>(V.rows()));
-  typename T::Face_handle hint;
-  for (Eigen::Index v = 0; v < V.rows(); ++v)
+  handles.resize(static_cast<size_t>(V.rows()));
+  typename T::Face_handle hint = first > 0 ? handles[first - 1]->face() : typename T::Face_handle();
+  for (Eigen::Index v = first; v < V.rows(); ++v)
   {
     const auto before = triangulation.number_of_vertices();
     handles[v] = triangulation.insert(Kernel::Point_2(V(v, 0), V(v, 1)), hint);
@@ -46,7 +48,6 @@ std::vector<typename T::Vertex_handle> insertInOrder(T& triangulation, const Poi
     }
     hint = handles[v]->face();
   }
-  return handles;
 }
 
 /// Flood-fills nesting depths: faces reachable without crossing a bounding constraint (an
@@ -117,28 +118,52 @@ Triangles domainTriangles(Triangulation& triangulation, const std::set<std::pair
 }
 } // namespace
 
-Triangles constrainedDelaunay(
-  const Points& V, const std::vector<std::pair<int, int>>& constraints, size_t boundingCount)
+struct GrowingTriangulation::State
 {
   Triangulation triangulation;
-  const std::vector<Triangulation::Vertex_handle> handles = insertInOrder(triangulation, V);
+  std::vector<Triangulation::Vertex_handle> handles;
   std::set<std::pair<int, int>> bounding;
+};
+
+GrowingTriangulation::GrowingTriangulation(
+  const Points& V, const std::vector<std::pair<int, int>>& constraints, size_t boundingCount)
+  : state(std::make_unique<State>())
+{
+  insertInOrder(state->triangulation, V, 0, state->handles);
   for (size_t c = 0; c < constraints.size(); ++c)
   {
     const auto [a, b] = constraints[c];
-    triangulation.insert_constraint(handles[a], handles[b]);
+    state->triangulation.insert_constraint(state->handles[a], state->handles[b]);
     if (c < boundingCount)
     {
-      bounding.emplace(std::min(a, b), std::max(a, b));
+      state->bounding.emplace(std::min(a, b), std::max(a, b));
     }
   }
-  return domainTriangles(triangulation, bounding);
+}
+
+GrowingTriangulation::~GrowingTriangulation() = default;
+
+void GrowingTriangulation::insert(const Points& V)
+{
+  insertInOrder(state->triangulation, V, static_cast<Eigen::Index>(state->handles.size()), state->handles);
+}
+
+Triangles GrowingTriangulation::triangles()
+{
+  return domainTriangles(state->triangulation, state->bounding);
+}
+
+Triangles constrainedDelaunay(
+  const Points& V, const std::vector<std::pair<int, int>>& constraints, size_t boundingCount)
+{
+  return GrowingTriangulation(V, constraints, boundingCount).triangles();
 }
 
 Triangles overlayTriangulation(Points& V, const std::vector<std::pair<int, int>>& constraints)
 {
   CrossingTriangulation triangulation;
-  const std::vector<CrossingTriangulation::Vertex_handle> handles = insertInOrder(triangulation, V);
+  std::vector<CrossingTriangulation::Vertex_handle> handles;
+  insertInOrder(triangulation, V, 0, handles);
   const std::set<CrossingTriangulation::Vertex_handle> inserted(handles.begin(), handles.end());
   for (const auto& [a, b] : constraints)
   {

@@ -8,6 +8,7 @@
 #include "Mesh.h"
 
 #include <limits>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -22,6 +23,31 @@ using Triangles = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
 /// reaching it from outside crosses an odd number of bounding constraints.
 Triangles constrainedDelaunay(const Points& V, const std::vector<std::pair<int, int>>& constraints,
   size_t boundingCount = std::numeric_limits<size_t>::max());
+
+/// A constrained Delaunay triangulation that grows by points: those appended to the vertices
+/// are inserted into the triangulation made so far (a refinement that adds a few points per
+/// round then triangulates each point once, not once per round). The triangles are those
+/// constrainedDelaunay gives for the vertices inserted, in the order given, when no point lies on
+/// a bounding constraint (they may be listed in another order).
+class GrowingTriangulation
+{
+public:
+  /// Starts with the vertices V (#V by 2, distinct) and the constraints, as constrainedDelaunay.
+  GrowingTriangulation(const Points& V, const std::vector<std::pair<int, int>>& constraints,
+    size_t boundingCount = std::numeric_limits<size_t>::max());
+  ~GrowingTriangulation();
+  GrowingTriangulation(const GrowingTriangulation&) = delete;
+  GrowingTriangulation& operator=(const GrowingTriangulation&) = delete;
+
+  /// Inserts the rows of V after those inserted so far (V holds those first, unchanged).
+  void insert(const Points& V);
+  /// The triangles inside the domain over the vertices inserted, counter-clockwise.
+  Triangles triangles();
+
+private:
+  struct State;
+  std::unique_ptr<State> state;
+};
 
 /// Triangulates the convex hull of V with the segments constraints kept as edges, where the
 /// segments may cross each other: each crossing becomes a new vertex, appended to V (which grows

@@ -2155,6 +2155,8 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
   size_t previousInvalid = std::numeric_limits<size_t>::max();
   size_t fewestInvalid = previousInvalid;
   int stalledRounds = 0;
+  // Each round's points are those of the round before and more: they grow one triangulation.
+  std::optional<GrowingTriangulation> ngonTriangulation;
   for (int round = 0; round < maximumRefinementRounds; ++round)
   {
     Points disk(static_cast<Eigen::Index>(points.size()), 2);
@@ -2168,7 +2170,15 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
     }
     ngonMesh.sourceArea = areaScale[0];
     ngonMesh.targetArea = areaScale[1];
-    const Triangles triangles = constrainedDelaunay(disk, ngonEdges);
+    if (ngonTriangulation)
+    {
+      ngonTriangulation->insert(disk);
+    }
+    else
+    {
+      ngonTriangulation.emplace(disk, ngonEdges);
+    }
+    const Triangles triangles = ngonTriangulation->triangles();
     ngonMesh.triangles.clear();
     for (Eigen::Index t = 0; t < triangles.rows(); ++t)
     {

@@ -10,8 +10,11 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
+#include <optional>
+#include <random>
 #include <set>
 #include <thread>
 #include <tuple>
@@ -1202,6 +1205,95 @@ TEST_CASE("the overlay of two triangulations lies inside a triangle of each", "[
     }
     CHECK(area == Approx(1.0).epsilon(1e-12));
     CHECK(flat <= overlay.rows() / 100);
+  }
+}
+
+TEST_CASE("a triangulation grown round by round is the one made at once", "[isomorphic]")
+{
+  // Each triangle from its smallest id on (its orientation kept), the triangles sorted.
+  const auto canonical = [](const Triangles& triangles) {
+    std::vector<std::array<int, 3>> sorted;
+    for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+    {
+      Eigen::Index first;
+      triangles.row(t).minCoeff(&first);
+      sorted.push_back({ triangles(t, first), triangles(t, (first + 1) % 3), triangles(t, (first + 2) % 3) });
+    }
+    std::sort(sorted.begin(), sorted.end());
+    return sorted;
+  };
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  // Regular n-gons (their corners cocircular, as the patches' n-gons are) and an L, which is not
+  // convex; points strictly inside, added over a few rounds.
+  for (const int corners : { 3, 6, 17, 64, 0 })
+  {
+    for (const int rounds : { 1, 2, 5 })
+    {
+      INFO(corners << " corners (0: the L), " << rounds << " rounds");
+      Points boundary;
+      if (corners > 0)
+      {
+        boundary.resize(corners, 2);
+        for (int k = 0; k < corners; ++k)
+        {
+          boundary.row(k) << std::cos(2 * pi * k / corners), std::sin(2 * pi * k / corners);
+        }
+      }
+      else
+      {
+        boundary.resize(6, 2);
+        boundary << 0, 0, 2, 0, 2, 1, 1, 1, 1, 2, 0, 2;
+      }
+      std::vector<std::pair<int, int>> edges;
+      for (int k = 0; k < boundary.rows(); ++k)
+      {
+        edges.emplace_back(k, static_cast<int>((k + 1) % boundary.rows()));
+      }
+      // Inside: within 0.9 of the inradius (n-gon), or in one of the L's three unit squares.
+      const auto inside = [&]() -> Eigen::RowVector2d {
+        if (corners > 0)
+        {
+          const double r = 0.9 * std::cos(pi / corners) * std::sqrt(unit(random));
+          const double angle = 2 * pi * unit(random);
+          return { r * std::cos(angle), r * std::sin(angle) };
+        }
+        const int square = static_cast<int>(3 * unit(random)) % 3;
+        return { (square == 1 ? 1.0 : 0.0) + 0.05 + 0.9 * unit(random),
+          (square == 2 ? 1.0 : 0.0) + 0.05 + 0.9 * unit(random) };
+      };
+      Points V = boundary;
+      std::optional<GrowingTriangulation> grown;
+      for (int round = 0; round < rounds; ++round)
+      {
+        const Eigen::Index before = V.rows();
+        V.conservativeResize(before + 10 + 20 * round, 2);
+        for (Eigen::Index v = before; v < V.rows(); ++v)
+        {
+          V.row(v) = inside();
+        }
+        if (grown)
+        {
+          grown->insert(V);
+        }
+        else
+        {
+          grown.emplace(V, edges);
+        }
+        const Triangles triangles = grown->triangles();
+        REQUIRE(canonical(triangles) == canonical(constrainedDelaunay(V, edges)));
+        // Every point is a vertex; the triangles cover the domain.
+        double area = 0.0;
+        for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+        {
+          const Eigen::RowVector2d ab = V.row(triangles(t, 1)) - V.row(triangles(t, 0));
+          const Eigen::RowVector2d ac = V.row(triangles(t, 2)) - V.row(triangles(t, 0));
+          area += 0.5 * (ab(0) * ac(1) - ab(1) * ac(0));
+        }
+        CHECK(area == Approx(std::abs(polygonArea(boundary))).epsilon(1e-12));
+        CHECK(triangles.rows() == 2 * V.rows() - boundary.rows() - 2);
+      }
+    }
   }
 }
 
