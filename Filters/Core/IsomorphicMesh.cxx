@@ -1625,7 +1625,20 @@ int collapsePass(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
   std::vector<char>& settled, double maximumLength, std::vector<int>& survivors)
 {
   const int vertexCount = static_cast<int>(mesh.source.rows());
+  // Each list allocated once at its size (pushed to unsized, most took three allocations).
+  std::vector<int> degree(static_cast<size_t>(vertexCount), 0);
+  for (const Eigen::Vector3i& triangle : mesh.triangles)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      ++degree[triangle(k)];
+    }
+  }
   std::vector<std::vector<int>> incident(static_cast<size_t>(vertexCount));
+  for (int v = 0; v < vertexCount; ++v)
+  {
+    incident[v].reserve(static_cast<size_t>(degree[v]));
+  }
   for (size_t t = 0; t < mesh.triangles.size(); ++t)
   {
     for (int k = 0; k < 3; ++k)
