@@ -26,9 +26,9 @@ Triangles constrainedDelaunay(const Points& V, const std::vector<std::pair<int, 
 
 /// A constrained Delaunay triangulation that grows by points: those appended to the vertices
 /// are inserted into the triangulation made so far (a refinement that adds a few points per
-/// round then triangulates each point once, not once per round). The triangles are those
-/// constrainedDelaunay gives for the vertices inserted, in the order given, when no point lies on
-/// a bounding constraint (they may be listed in another order).
+/// round then triangulates each point once, not once per round). Its triangles are those that
+/// constrainedDelaunay makes of all the vertices at once, with the same constraints, when no
+/// point added lies on a bounding constraint (they may be listed in another order).
 class GrowingTriangulation
 {
 public:
