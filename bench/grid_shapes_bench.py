@@ -19,14 +19,13 @@ Run with /usr/bin/python3 and the build's package on PYTHONPATH.
 """
 import math
 import random
-import statistics
 import sys
 
 import numpy as np
 from vtkmodules.vtkCommonCore import vtkIntArray, vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 
-from pair_measure import measure_pair
+from pair_measure import measure_pair, summary
 from strainmorph import MorphError
 
 FRAMES = 11
@@ -170,17 +169,7 @@ def main():
         print(f"{seed:5d} {kind:>11} {holes:>5} {boundary[0]:4d},{boundary[1]:<3d} {pair.points:6d} {pair.budget:6d} "
               f"{pair.angle:5.1f} {pair.mesh_time:6.2f} {'yes' if pair.valid else 'NO':>5} {pair.morph_time:7.2f} "
               f"{pair.unconverged:6d} {pair.inverted:8d}", flush=True)
-    angles = [pair.angle for pair in figures.values()]
-    mesh_times = [pair.mesh_time for pair in figures.values()]
-    over = [seed for seed, pair in figures.items() if pair.points > pair.budget]
-    print(f"summary over {count} pairs{' with anchors' if anchored else ''}: refused {len(refused)}, invalid "
-          f"meshes {sum(not pair.valid for pair in figures.values())}, over the budget {len(over)} "
-          f"({', '.join(map(str, over)) or 'none'}), smaller minimum angle median {statistics.median(angles):.1f} "
-          f"worst {min(angles):.1f} deg ({sum(a >= 15.0 for a in angles)} pairs >= 15), meshing median "
-          f"{statistics.median(mesh_times):.2f} s at most {max(mesh_times):.2f} s, unconverged frames "
-          f"{sum(pair.unconverged for pair in figures.values())} in "
-          f"{sum(pair.unconverged > 0 for pair in figures.values())} pairs, pairs with an inverted cell "
-          f"{sum(pair.inverted > 0 for pair in figures.values())}")
+    print(f"summary over {count} pairs{' with anchors' if anchored else ''}: {summary(figures, refused)}")
 
 
 if __name__ == "__main__":

@@ -1,5 +1,6 @@
 """What the shape benchmarks measure of one outline pair: the meshing, the meshes' validity and
 a morph of its frames (imported by random_shapes_bench.py and grid_shapes_bench.py)."""
+import statistics
 import time
 from dataclasses import dataclass
 
@@ -52,3 +53,24 @@ def measure_pair(source, target, frames):
         angle=min(m.GetFieldData().GetArray("MinimumAngle").GetValue(0) for m in (source_mesh, target_mesh)),
         mesh_time=mesh_time, valid=valid, morph_time=morph_time,
         unconverged=unconverged, inverted=inverted)
+
+
+def summary(figures, refused):
+    """The summary the shape benchmarks print of their pairs' figures (seed -> PairFigures) and
+    of the seeds refused."""
+    pairs = figures.values()
+    angles = [pair.angle for pair in pairs]
+    over = [seed for seed, pair in figures.items() if pair.points > pair.budget]
+    unconverged = [(seed, pair.unconverged) for seed, pair in figures.items() if pair.unconverged]
+    text = (f"refused {len(refused)}, invalid meshes {sum(not pair.valid for pair in pairs)}, over the budget "
+            f"{len(over)} ({', '.join(map(str, over)) or 'none'})")
+    if not figures:
+        return text
+    mesh_times = [pair.mesh_time for pair in pairs]
+    morph_times = [pair.morph_time for pair in pairs]
+    return (f"{text}, smaller minimum angle median {statistics.median(angles):.1f} worst {min(angles):.1f} deg "
+            f"({sum(a >= 15.0 for a in angles)} pairs >= 15), meshing median {statistics.median(mesh_times):.2f} s "
+            f"at most {max(mesh_times):.2f} s, morphs median {statistics.median(morph_times):.1f} s at most "
+            f"{max(morph_times):.1f} s, unconverged frames {sum(n for _, n in unconverged)} in {len(unconverged)} "
+            f"pairs ({', '.join(f'seed {s}: {n}' for s, n in unconverged) or 'none'}), pairs with an inverted cell "
+            f"{sum(pair.inverted > 0 for pair in pairs)}")

@@ -15,13 +15,12 @@ Run with /usr/bin/python3 and the build's package on PYTHONPATH.
 """
 import math
 import random
-import statistics
 import sys
 
 from vtkmodules.vtkCommonCore import vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 
-from pair_measure import measure_pair
+from pair_measure import measure_pair, summary
 from strainmorph import MorphError
 
 FRAMES = 11
@@ -86,15 +85,7 @@ def main():
         print(f"{seed:5d} {boundary[0]:4d},{boundary[1]:<3d} {holes_s},{holes_t:<3d} {pair.points:6d} {pair.budget:6d} "
               f"{pair.angle:5.1f} {pair.mesh_time:6.2f} {'yes' if pair.valid else 'NO':>5} {pair.morph_time:7.1f} "
               f"{pair.unconverged:6d}", flush=True)
-    angles = [pair.angle for pair in figures.values()]
-    morph_times = [pair.morph_time for pair in figures.values()]
-    unconverged = [(seed, pair.unconverged) for seed, pair in figures.items() if pair.unconverged]
-    print(f"summary over {count} pairs: refused {len(refused)}, invalid meshes "
-          f"{sum(not pair.valid for pair in figures.values())}, over the budget "
-          f"{sum(pair.points > pair.budget for pair in figures.values())}, smaller minimum angle median {statistics.median(angles):.1f} worst {min(angles):.1f} deg "
-          f"({sum(a >= 15.0 for a in angles)} pairs >= 15), morphs median {statistics.median(morph_times):.1f} s at most "
-          f"{max(morph_times):.1f} s, unconverged frames {sum(n for _, n in unconverged)} in {len(unconverged)} pairs "
-          f"({', '.join(f'seed {s}: {n}' for s, n in unconverged) or 'none'})")
+    print(f"summary over {count} pairs: {summary(figures, refused)}")
 
 
 if __name__ == "__main__":
