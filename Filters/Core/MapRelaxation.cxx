@@ -1,7 +1,8 @@
 #include "MapRelaxation.h"
 
+#include "SparseCholesky.h"
+
 #include <Eigen/LU>
-#include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <cmath>
@@ -163,6 +164,55 @@ double symmetricDirichletTerms(
   return value;
 }
 
+namespace
+{
+/// Each unknown's slot for the 2 x 2 block factorization (BlockCholesky): a vertex's unknowns
+/// (firstUnknown, unknownCount) make one block, the blocks in a fill-reducing order of the graph
+/// of the moving vertices that share a triangle.
+std::vector<int> blockSlots(const std::vector<Eigen::Vector3i>& triangles,
+  const std::vector<int>& firstUnknown, const std::vector<int>& unknownCount, int unknowns)
+{
+  std::vector<int> blockOf(firstUnknown.size(), -1);
+  int blocks = 0;
+  for (size_t v = 0; v < firstUnknown.size(); ++v)
+  {
+    blockOf[v] = unknownCount[v] > 0 ? blocks++ : -1;
+  }
+  std::vector<Eigen::Triplet<double>> edges;
+  edges.reserve(triangles.size() * 6 + static_cast<size_t>(blocks));
+  for (int b = 0; b < blocks; ++b)
+  {
+    edges.emplace_back(b, b, 1.0);
+  }
+  for (const Eigen::Vector3i& t : triangles)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      for (int j = 0; j < 3; ++j)
+      {
+        const int a = blockOf[t(i)], b = blockOf[t(j)];
+        if (a >= 0 && b >= 0 && a > b)
+        {
+          edges.emplace_back(a, b, 1.0);
+        }
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> graph(blocks, blocks);
+  graph.setFromTriplets(edges.begin(), edges.end());
+  const std::vector<int> position = fillReducingOrder(graph);
+  std::vector<int> slots(static_cast<size_t>(unknowns));
+  for (size_t v = 0; v < firstUnknown.size(); ++v)
+  {
+    for (int k = 0; k < unknownCount[v]; ++k)
+    {
+      slots[firstUnknown[v] + k] = 2 * position[blockOf[v]] + k;
+    }
+  }
+  return slots;
+}
+} // namespace
+
 MapRelaxationResult relaxMap(const Points& R, Points& V, const std::vector<Eigen::Vector3i>& triangles,
   const std::vector<char>& pinned, const std::vector<Eigen::Vector2d>& slideDirection,
   double minimumArea, int maximumIterations, double tolerance)
@@ -205,13 +255,14 @@ MapRelaxationResult relaxMap(const Points& R, Points& V, const std::vector<Eigen
   const auto basis = [&](int v, int k) -> Eigen::Vector2d {
     return unknownCount[v] == 2 ? Eigen::Vector2d::Unit(k) : slideDirection[v];
   };
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
-  bool analysed = false;
+  // The Hessian's lower triangle, factorized in 2 x 2 blocks (its pattern analysed once).
+  SparseCholesky factorization(
+    blockSlots(triangles, firstUnknown, unknownCount, unknowns), nullptr, FactorPrecision::Double);
   for (result.iterations = 0; result.iterations < maximumIterations;)
   {
     Eigen::VectorXd gradient = Eigen::VectorXd::Zero(unknowns);
     std::vector<Eigen::Triplet<double>> entries;
-    entries.reserve(triangles.size() * 36);
+    entries.reserve(triangles.size() * 21);
     for (size_t t = 0; t < triangles.size(); ++t)
     {
       const Element& e = elements[t];
@@ -232,8 +283,11 @@ MapRelaxationResult relaxMap(const Points& R, Points& V, const std::vector<Eigen
             const int vb = triangles[t](b);
             for (int kb = 0; kb < unknownCount[vb]; ++kb)
             {
-              entries.emplace_back(firstUnknown[va] + ka, firstUnknown[vb] + kb,
-                ba.dot(localHessian.block<2, 2>(2 * a, 2 * b) * basis(vb, kb)));
+              if (firstUnknown[va] + ka >= firstUnknown[vb] + kb)
+              {
+                entries.emplace_back(firstUnknown[va] + ka, firstUnknown[vb] + kb,
+                  ba.dot(localHessian.block<2, 2>(2 * a, 2 * b) * basis(vb, kb)));
+              }
             }
           }
         }
@@ -251,17 +305,11 @@ MapRelaxationResult relaxMap(const Points& R, Points& V, const std::vector<Eigen
     {
       hessian.coeffRef(i, i) += 1e-9 * trace / unknowns;
     }
-    if (!analysed)
-    {
-      solver.analyzePattern(hessian);
-      analysed = true;
-    }
-    solver.factorize(hessian);
-    if (solver.info() != Eigen::Success)
+    if (!factorization.factorize(hessian))
     {
       break;
     }
-    const Eigen::VectorXd step = solver.solve(-gradient);
+    const Eigen::VectorXd step = factorization.solve(hessian, -gradient);
     Points dX = Points::Zero(vertexCount, 2);
     for (Eigen::Index v = 0; v < vertexCount; ++v)
     {
