@@ -351,9 +351,11 @@ std::vector<std::vector<int>> adjacency(Eigen::Index vertexCount, const Triangle
 }
 
 /// Shortest edge paths from start: boundary vertices (ids < boundaryCount) other than start
-/// are reached but not passed through; blocked vertices are never entered.
+/// are reached but not passed through; blocked vertices are never entered. Only the vertices
+/// within radius of start are settled (their distance and parent final); the others' distance
+/// is above radius (an upper bound, or infinite).
 void shortestPaths(const Points& V, const std::vector<std::vector<int>>& neighbours, int start,
-  int boundaryCount, const std::vector<char>& blocked, std::vector<double>& distance,
+  int boundaryCount, const std::vector<char>& blocked, double radius, std::vector<double>& distance,
   std::vector<int>& parent)
 {
   distance.assign(neighbours.size(), std::numeric_limits<double>::infinity());
@@ -365,6 +367,10 @@ void shortestPaths(const Points& V, const std::vector<std::vector<int>>& neighbo
   while (!queue.empty())
   {
     const auto [d, v] = queue.top();
+    if (d > radius)
+    {
+      break;
+    }
     queue.pop();
     if (d > distance[v] || (v != start && v < boundaryCount))
     {
@@ -429,18 +435,19 @@ bool chooseCut(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2],
   std::vector<double> distance[2];
   std::vector<int> parent[2];
   std::vector<int> bestParent[2];
+  const double scale[2] = { boundingBoxDiagonal(meshes[0]->vertices),
+    boundingBoxDiagonal(meshes[1]->vertices) };
   for (const int b : holeCandidates)
   {
     if ((*blocked[0])[b] || (*blocked[1])[b])
     {
       continue;
     }
+    // Each shape's term alone must stay below the best score.
     forBothShapes(helper, [&](int s) {
       shortestPaths(meshes[s]->vertices, neighbours[s], b, meshes[s]->boundaryCount, *blocked[s],
-        distance[s], parent[s]);
+        best * scale[s], distance[s], parent[s]);
     });
-    const double scale[2] = { boundingBoxDiagonal(meshes[0]->vertices),
-      boundingBoxDiagonal(meshes[1]->vertices) };
     for (int a = 0; a < static_cast<int>(ends.size()); ++a)
     {
       if (!ends[a])
@@ -515,9 +522,12 @@ bool chooseChord(const ShapeMesh* meshes[2], const std::vector<char>* blocked[2]
     {
       continue;
     }
+    // A chord that could win is shorter than the largest ratio that could win times the
+    // boundary it separates, at most half the perimeter.
+    const double winningRatio = best < maximumRatio ? best : oneSidedRatio > 0.0 ? 1.0 : maximumRatio;
     forBothShapes(helper, [&](int s) {
       shortestPaths(meshes[s]->vertices, neighbours[s], a, meshes[s]->boundaryCount, *blocked[s],
-        distance[s], parent[s]);
+        winningRatio * perimeter[s] / 2.0, distance[s], parent[s]);
     });
     for (int b = 0; b < n; ++b)
     {
