@@ -65,9 +65,9 @@ public:
   ///@{
   /// Spacing of the interior points; 0 (default) chooses it from the boundary so that the
   /// meshes have at most twice as many points as the two boundaries together. At a requested
-  /// spacing, longer boundary edges are split (both shapes alike); the automatic meshes with
-  /// every triangle split into four until as fine are taken instead when direct meshing fails
-  /// or makes clearly sharper triangles.
+  /// spacing finer than the automatic one, the automatic meshes with every triangle split into
+  /// four until as fine; at a coarser one, meshes made directly at it (longer boundary edges
+  /// split in both shapes alike) unless clearly sharper than the automatic meshes.
   vtkSetMacro(TargetEdgeLength, double);
   vtkGetMacro(TargetEdgeLength, double);
   ///@}

@@ -36,7 +36,7 @@
       <DoubleVectorProperty name="TargetEdgeLength" command="SetTargetEdgeLength"
         number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>Spacing of the interior points; 0 chooses it from the boundary (at most twice as many mesh points as boundary points). Boundary edges longer than a requested spacing are split in both shapes alike; the automatic meshes with every triangle split into four until as fine are taken instead when direct meshing fails or makes clearly sharper triangles.</Documentation>
+        <Documentation>Spacing of the interior points; 0 chooses it from the boundary (at most twice as many mesh points as boundary points). At a requested spacing finer than the automatic one, the automatic meshes with every triangle split into four until as fine; at a coarser one, meshes made directly at it (longer boundary edges split in both shapes alike) unless clearly sharper than the automatic meshes.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MergeThreshold" command="SetMergeThreshold"
         number_of_elements="1" default_values="0.5">

@@ -3207,6 +3207,42 @@ void optimizeFinished(IsomorphicMeshes& meshes)
   storePair(pair, meshes);
 }
 
+/// At a requested edge length (options.targetEdgeLength > 0): the automatic density's meshes with
+/// every triangle split into four (valid by construction, each triangle keeping its shape) until
+/// their mean edge is at most sqrt(2) times the length asked, at most maximumSubdivisions times,
+/// then optimized again (when options ask and they were split). subdivisions gets the number of
+/// splits: 0 when the automatic meshes are already about as fine as asked.
+Status subdividedMeshes(const Shape& sourceShape, const Shape& targetShape,
+  const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes, int& subdivisions,
+  const ProgressCallback& progress)
+{
+  constexpr int maximumSubdivisions = 6;
+  IsomorphicMeshOptions automaticDensity = options;
+  automaticDensity.targetEdgeLength = 0.0;
+  subdivisions = 0;
+  const Status status = buildIsomorphicMeshes(sourceShape, targetShape, automaticDensity, meshes, progress);
+  if (!status.ok)
+  {
+    return status;
+  }
+  const double spacing = std::max(
+    meanEdgeLength(meshes.source, meshes.triangles), meanEdgeLength(meshes.target, meshes.triangles));
+  for (; subdivisions < maximumSubdivisions &&
+       spacing / std::pow(2.0, subdivisions) > options.targetEdgeLength * std::sqrt(2.0);
+       ++subdivisions)
+  {
+    subdivide(meshes);
+  }
+  if (options.optimize && subdivisions > 0)
+  {
+    optimizeFinished(meshes);
+  }
+  meshes.sourceMinimumAngle = minimumAngle(meshes.source, meshes.triangles);
+  meshes.targetMinimumAngle = minimumAngle(meshes.target, meshes.triangles);
+  meshes.pointBudget = 0;
+  return status;
+}
+
 /// Meshes made with the source and target shapes' roles exchanged, turned back.
 void exchangeRoles(IsomorphicMeshes& meshes)
 {
@@ -3241,9 +3277,10 @@ std::unique_ptr<HelperThread> helperThreadFor(const IsomorphicMeshOptions& optio
 
 /// budgetMet: the caller has meshes within the point budget already, and keeps none over it.
 Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
-  const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes, const ProgressCallback& progress,
+  const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes, const ProgressCallback& callersProgress,
   bool exchanging, bool budgetMet)
 {
+  ProgressCallback progress = callersProgress;
   if (!(options.targetEdgeLength >= 0.0) || !std::isfinite(options.targetEdgeLength))
   {
     return failureOf("the target edge length must be 0 (automatic) or positive, not ",
@@ -3275,6 +3312,31 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   // (the attempts after the first report no further progress, only check for an abort). Over
   // the budget, the best candidate is meshed again with chords across bottlenecks of one shape.
   const bool automatic = options.targetEdgeLength == 0.0;
+  // At a requested edge length, the automatic density's meshes subdivided to it come first.
+  // When they had to be split, they are the meshes: meshed directly at the spacing, the 56 letter
+  // pairs at 2-5 % of their height were never clearly less sharp (at most 1.11 times the
+  // smaller smallest angle; often clearly sharper, up to 3.4 times) and had 1.1-4.7 times as
+  // many points, and at 0.25 % O -> D took 22 s against 0.16 s (94,040 points at 16.4 degrees
+  // against 38,400 at 27.4). When they are already about as fine as asked, the direct meshes at
+  // the (coarser) spacing are made too, and kept unless clearly sharper.
+  IsomorphicMeshes subdivided;
+  Status subdividedStatus = Status::failure("no subdivided meshes were made");
+  if (!automatic)
+  {
+    int subdivisions = 0;
+    subdividedStatus = subdividedMeshes(sourceShape, targetShape, options, subdivided, subdivisions,
+      [&](double fraction) { return !callersProgress || callersProgress(0.5 * fraction); });
+    if (subdividedStatus.message == meshingAborted)
+    {
+      return subdividedStatus;
+    }
+    if (subdividedStatus.ok && subdivisions > 0)
+    {
+      meshes = std::move(subdivided);
+      return callersProgress && !callersProgress(1.0) ? Status::failure(meshingAborted) : subdividedStatus;
+    }
+    progress = [&](double fraction) { return !callersProgress || callersProgress(0.5 + 0.5 * fraction); };
+  }
   // At the automatic density, coarsen the interior lattice until the meshes have at most twice
   // as many points as the two boundaries together (the paper's economy), keeping the smallest.
   int budget = 0;
@@ -3683,51 +3745,21 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   }
   if (!automatic)
   {
-    // The automatic density's meshes with every triangle split into four until the edges are
-    // as short as requested (valid by construction, each triangle keeping its shape), then
-    // optimized again: the meshes when the meshing does not manage the spacing directly, and
-    // in place of the direct ones when their smallest angle is clearly larger (direct meshes of
-    // stars and combs at 0.3 times the automatic spacing lost up to four fifths of it).
-    IsomorphicMeshOptions coarse = options;
-    coarse.targetEdgeLength = 0.0;
-    const double direct = reported; // the direct meshing's share of the progress
-    const ProgressCallback rest = [&](double fraction) {
-      return !progress || progress(direct + (1.0 - direct) * fraction);
-    };
-    IsomorphicMeshes subdivided;
-    const Status subdividedStatus = buildIsomorphicMeshes(sourceShape, targetShape, coarse, subdivided, rest);
-    if (subdividedStatus.ok)
+    // The direct meshes, and the automatic density's (about as fine as asked) in their place
+    // when there are no direct ones or these are clearly sharper.
+    if (subdividedStatus.ok && (!found || smallerAngle(subdivided) > clearAngleGain * smallerAngle(meshes)))
     {
-      const double spacing = std::max(meanEdgeLength(subdivided.source, subdivided.triangles),
-        meanEdgeLength(subdivided.target, subdivided.triangles));
-      constexpr int maximumSubdivisions = 6;
-      int level = 0;
-      for (; level < maximumSubdivisions &&
-           spacing / std::pow(2.0, level) > options.targetEdgeLength * std::sqrt(2.0);
-           ++level)
-      {
-        subdivide(subdivided);
-      }
-      if (options.optimize && level > 0)
-      {
-        optimizeFinished(subdivided);
-      }
-      subdivided.sourceMinimumAngle = minimumAngle(subdivided.source, subdivided.triangles);
-      subdivided.targetMinimumAngle = minimumAngle(subdivided.target, subdivided.triangles);
-      if (!found || smallerAngle(subdivided) > clearAngleGain * smallerAngle(meshes))
-      {
-        meshes = std::move(subdivided);
-        found = true;
-      }
-    }
-    else if (subdividedStatus.message == meshingAborted)
-    {
-      return subdividedStatus;
+      meshes = std::move(subdivided);
+      found = true;
     }
     meshes.pointBudget = 0;
+    if (found && progress && !progress(1.0))
+    {
+      return Status::failure(meshingAborted);
+    }
     return found ? Status::success() : subdividedStatus;
   }
-  meshes.pointBudget = automatic ? budget : 0;
+  meshes.pointBudget = budget;
   if (progress && !progress(1.0))
   {
     return Status::failure(meshingAborted);

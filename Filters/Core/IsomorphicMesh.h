@@ -31,12 +31,13 @@ struct IsomorphicMeshOptions
 {
   /// Spacing of the interior points in each shape; 0 picks it so that each shape gets about as
   /// many interior points as it has boundary points, and never finer than its boundary spacing.
-  /// At a requested spacing, boundary edges longer than it are split into equal pieces in both
-  /// shapes alike (the boundaries keep their shapes). The shapes are also meshed at the
-  /// automatic spacing with every triangle split into four (edge midpoints, both meshes alike)
-  /// until the edges are within a factor sqrt(2) of the requested one (at most 6 times), which
-  /// keeps each triangle's shape, then optimized again (with optimize): those meshes are taken
-  /// when the direct ones fail or their smallest angle is clearly (1.25 times) smaller.
+  /// At a requested spacing, the shapes are meshed at the automatic spacing and every triangle
+  /// split into four (edge midpoints, both meshes alike) until the mean edge is within a factor
+  /// sqrt(2) of the requested one (at most 6 times), which keeps each triangle's shape, then
+  /// optimized again (with optimize): those are the meshes when they were split at all. When
+  /// the automatic meshes are already about as fine, the shapes are also meshed directly at the
+  /// spacing (boundary edges longer than it split into equal pieces in both shapes alike), and
+  /// those meshes kept unless their smallest angle is clearly (1.25 times) smaller.
   double targetEdgeLength = 0.0;
   /// Interior points of the two shapes closer in the n-gon than this fraction of the local
   /// point spacing are merged into one.

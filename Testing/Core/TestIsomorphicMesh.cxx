@@ -1386,10 +1386,10 @@ TEST_CASE("a requested density finer than the input points splits long boundary 
 
 TEST_CASE("a finer requested density keeps the automatic density's angles", "[isomorphic][slow]")
 {
-  // Split into four, a triangle keeps its shape: the automatic meshes subdivided (then optimized
-  // again) are about as sharp as they were, and direct meshes at the spacing are kept only when
-  // not clearly sharper (the meshing's factor 1.25). Direct meshes of stars and combs at 0.3 times the automatic
-  // spacing had lost up to four fifths of their smallest angle (12.7 -> 2.4 degrees).
+  // Split into four, a triangle keeps its shape: at 0.3 times the automatic spacing the meshes
+  // are the automatic ones subdivided (then optimized again), about as sharp as they were.
+  // Direct meshes of stars and combs at that spacing had lost up to four fifths of their
+  // smallest angle (12.7 -> 2.4 degrees).
   const auto shapes = sampleShapes();
   for (size_t i = 2; i < shapes.size(); ++i)
   {
@@ -1402,6 +1402,13 @@ TEST_CASE("a finer requested density keeps the automatic density's angles", "[is
     REQUIRE(buildIsomorphicMeshes(shapes[i].second, shapes[j].second, options, fine).ok);
     checkMeshes(shapes[i].second, shapes[j].second, fine, false);
     CHECK(fine.source.rows() > 5 * automatic.source.rows());
+    // The automatic triangles split into four, level after level (flips keep the count).
+    Eigen::Index splitCount = automatic.triangles.rows();
+    while (splitCount < fine.triangles.rows())
+    {
+      splitCount *= 4;
+    }
+    CHECK(splitCount == fine.triangles.rows());
     CHECK(1.25 * std::min(fine.sourceMinimumAngle, fine.targetMinimumAngle) >=
       std::min(automatic.sourceMinimumAngle, automatic.targetMinimumAngle));
   }

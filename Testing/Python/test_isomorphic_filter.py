@@ -1,4 +1,6 @@
 """vtkIsomorphicMeshFilter from Python: letter outlines to isomorphic meshes, then a morph."""
+import math
+
 import numpy as np
 import pytest
 from vtkmodules.util.numpy_support import vtk_to_numpy
@@ -159,17 +161,22 @@ def boundary_loop_areas(mesh):
 @pytest.mark.parametrize("fraction", [0.04, 0.01, 0.005])
 def test_finer_requested_densities_are_reached(data, a, b, fraction):
     """A target edge length of a fraction of the letter height: valid isomorphic meshes whose
-    edges are that long on average (within a factor 2; or, when the automatic mesh is already
-    finer, no coarser than it), directly or by subdividing."""
+    edges are that long on average: the automatic meshes split into four until they are (their
+    mean edge then between 1/sqrt(2) and sqrt(2) times the length asked, which the optimization
+    afterwards shifts a little), or, when the automatic meshes are already about as fine, meshes
+    no coarser than the length asked or the automatic ones."""
     source, target, source_mesh, target_mesh = mesh_pair(data, a, b)
     bounds = source.GetBounds()
     requested = fraction * (bounds[3] - bounds[2])
     fine = mesh_pair(data, a, b, requested)
     check_isomorphic(*fine)
-    automatic = mean_edge_length(source_mesh)
-    assert mean_edge_length(fine[2]) <= max(2.0 * requested, automatic)
-    if automatic > 2.0 * requested:
+    automatic = max(mean_edge_length(source_mesh), mean_edge_length(target_mesh))
+    reached = max(mean_edge_length(fine[2]), mean_edge_length(fine[3]))
+    if automatic > math.sqrt(2.0) * requested:
+        assert 0.5 * requested < reached <= 1.5 * requested
         assert fine[2].GetNumberOfPoints() > source_mesh.GetNumberOfPoints()
+    else:
+        assert reached <= max(2.0 * requested, automatic)
 
 
 def test_frames_the_source_side_cannot_reach_are_reached_from_the_target(data):
