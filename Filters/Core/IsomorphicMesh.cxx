@@ -252,12 +252,29 @@ std::vector<Eigen::Vector2d> latticePoints(const Shape& shape, double h)
   std::vector<Eigen::Vector2d> points;
   const double rowStep = h * std::sqrt(3.0) / 2.0;
   int row = 0;
+  // Each row's crossings with the loops, sorted: a point is inside when an odd number of them
+  // lie to its right (insideShape's even-odd rule and arithmetic, one pass over the edges per
+  // row instead of per point).
+  std::vector<double> crossings;
   for (double y = lo(1) + 0.5 * rowStep; y < hi(1); y += rowStep, ++row)
   {
+    crossings.clear();
+    for (const Points& loop : shape.loops)
+    {
+      for (Eigen::Index i = 0, j = loop.rows() - 1; i < loop.rows(); j = i++)
+      {
+        const double yi = loop(i, 1), yj = loop(j, 1);
+        if ((yi > y) != (yj > y))
+        {
+          crossings.push_back(loop(j, 0) + (y - yj) * (loop(i, 0) - loop(j, 0)) / (yi - yj));
+        }
+      }
+    }
+    std::sort(crossings.begin(), crossings.end());
     for (double x = lo(0) + (row % 2 ? 0.5 * h : 0.0) + 0.25 * h; x < hi(0); x += h)
     {
       const Eigen::Vector2d p(x, y);
-      if (!insideShape(shape, p))
+      if ((crossings.end() - std::upper_bound(crossings.begin(), crossings.end(), x)) % 2 == 0)
       {
         continue;
       }
