@@ -3330,8 +3330,8 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   // the budget, the best candidate is meshed again with chords across bottlenecks of one shape.
   const bool automatic = options.targetEdgeLength == 0.0;
   // At a requested edge length, the automatic density's meshes subdivided to it come first.
-  // When they had to be split, they are the meshes: meshed directly at the spacing, the 56 letter
-  // pairs at 2-5 % of their height were never clearly less sharp (at most 1.11 times the
+  // When they had to be split, they are the meshes: meshed directly at the spacing, 14 of the
+  // letter pairs at 2-5 % of their height were never clearly less sharp (at most 1.11 times the
   // smaller smallest angle; often clearly sharper, up to 3.4 times) and had 1.1-4.7 times as
   // many points, and at 0.25 % O -> D took 22 s against 0.16 s (94,040 points at 16.4 degrees
   // against 38,400 at 27.4). When they are already about as fine as asked, the direct meshes at
