@@ -17,6 +17,10 @@ stars' times are the fastest of 3 runs (this machine's timings vary from run to 
 glyphs and random shapes of random_shapes_bench.py, and smooth wavy outlines sampled at 1,000
 points (as contours traced from images are: curves, not straight runs), the 1,000-point target
 on shapes less kind than the stars; then the fastest, median and slowest time and the angles.
+With --fine, the summary over the letter pairs at target edge lengths of 4 % and 1.4 % of the
+source letter's height (points and times too; no point budget at a requested spacing), rows for
+three pairs at 0.25 % (about 40,000 points), and rows for four letter pairs whose outlines are
+split to 5,000 points each, at the automatic density.
 Run with /usr/bin/python3 and the build's package on PYTHONPATH.
 """
 import itertools
@@ -43,6 +47,9 @@ DENSE_OTHER_SIZES = [("A", "B", 500), ("C", "S", 500), ("O", "D", 2000), ("S", "
 DENSE_GLYPHS = [("2 Serif", "8 Serif"), ("M Serif", "6 Sans"), ("o Serif", "3 Sans Mono"), ("H Sans", "T Serif")]
 DENSE_RANDOM_SEEDS = [3031, 3035, 3040, 3047]
 DENSE_WAVY_SEEDS = [1, 2, 3, 4, 5, 6]
+FINE_FRACTIONS = [0.04, 0.014]
+FINEST_PAIRS, FINEST_FRACTION = ["OD", "CS", "AB"], 0.0025
+LARGE_PAIRS, LARGE_POINTS = ["OD", "CS", "AB", "SZ"], 5000
 
 
 def star(n, seed):
@@ -79,12 +86,14 @@ def wavy(rng, n, amplitude):
     return shape
 
 
-def mesh(source, target):
-    """The meshing filter run on source and target, and its time in seconds."""
+def mesh(source, target, edge_length=0.0):
+    """The meshing filter run on source and target (at that target edge length, 0 = automatic),
+    and its time in seconds."""
     alg = vtkIsomorphicMeshFilter()
     alg.SetInputData(0, source)
     alg.SetInputData(1, target)
     alg.SetNumberOfThreads(THREADS)
+    alg.SetTargetEdgeLength(edge_length)
     start = time.perf_counter()
     alg.Update()
     return alg, time.perf_counter() - start
@@ -94,12 +103,12 @@ def smaller_minimum_angle(alg):
     return min(alg.GetOutput(k).GetFieldData().GetArray("MinimumAngle").GetValue(0) for k in (0, 1))
 
 
-def measure(name, source, target, runs=1):
+def measure(name, source, target, runs=1, edge_length=0.0):
     """Prints a pair's row (the fastest of runs); returns that time and the smaller minimum angle
-    (0 when the meshing failed)."""
-    alg, elapsed = mesh(source, target)
+    (0 when the meshing failed). At a requested edge length there is no point budget."""
+    alg, elapsed = mesh(source, target, edge_length)
     for _ in range(runs - 1):
-        elapsed = min(elapsed, mesh(source, target)[1])
+        elapsed = min(elapsed, mesh(source, target, edge_length)[1])
     mesh_s, mesh_t = alg.GetOutput(0), alg.GetOutput(1)
     ns, nt = source.GetNumberOfPoints(), target.GetNumberOfPoints()
     if mesh_s.GetNumberOfPoints() == 0:
@@ -201,28 +210,51 @@ def anchored_by_own_map(source, target, seed):
     return with_inner_anchors(source, places[0], 100), with_inner_anchors(target, places[1], 100)
 
 
-def summarize_letter_pairs(inner_anchors=False):
+def summarize_letter_pairs(inner_anchors=False, edge_fraction=0.0):
+    """The summary over all ordered pairs of the sample letters; with edge_fraction, at a target
+    edge length of that fraction of the source letter's height (no point budget there)."""
     letters = sorted(path.stem[-1] for path in DATA.glob("letter_?.vtp"))
-    angles, over, failed, times = {}, [], [], {}
+    angles, over, failed, times, points = {}, [], [], {}, {}
     for a, b in itertools.permutations(letters, 2):
         source, target = read_mesh(DATA / f"letter_{a}.vtp"), read_mesh(DATA / f"letter_{b}.vtp")
         budget = 2 * (source.GetNumberOfPoints() + target.GetNumberOfPoints())
         if inner_anchors:
             source, target = anchored_by_own_map(source, target, a + b)
-        alg, times[a + b] = mesh(source, target)
-        points = alg.GetOutput(0).GetNumberOfPoints()
-        if points == 0:
+        bounds = source.GetBounds()
+        alg, times[a + b] = mesh(source, target, edge_fraction * (bounds[3] - bounds[2]))
+        points[a + b] = alg.GetOutput(0).GetNumberOfPoints()
+        if points[a + b] == 0:
             failed.append(a + b)
             continue
         angles[a + b] = smaller_minimum_angle(alg)
-        if points > budget:
-            over.append(f"{a}->{b} {points}/{budget}")
+        if points[a + b] > budget:
+            over.append(f"{a}->{b} {points[a + b]}/{budget}")
     worst = min(angles, key=angles.get)
     slowest = max(times, key=times.get)
-    print(f"\nall {len(times)} ordered letter pairs{' with two inner anchors' if inner_anchors else ''}: smaller minimum angle median {statistics.median(angles.values()):.1f}, "
+    density = (f" at an edge of {100 * edge_fraction:g} % of the height" if edge_fraction
+               else " with two inner anchors" if inner_anchors else "")
+    sizes = (f"points median {statistics.median(points.values()):.0f}, at most {max(points.values())}"
+             if edge_fraction else f"over the point budget: {', '.join(over) or 'none'}")
+    print(f"\nall {len(times)} ordered letter pairs{density}: smaller minimum angle median {statistics.median(angles.values()):.1f}, "
           f"worst {angles[worst]:.1f} ({worst[0]} -> {worst[1]}), {sum(x >= 15.0 for x in angles.values())} pairs "
-          f">= 15; over the point budget: {', '.join(over) or 'none'}; failed: {', '.join(failed) or 'none'}; "
-          f"slowest {slowest[0]} -> {slowest[1]} {times[slowest]:.2f} s")
+          f">= 15; {sizes}; failed: {', '.join(failed) or 'none'}; "
+          f"{sum(times.values()):.1f} s in all, slowest {slowest[0]} -> {slowest[1]} {times[slowest]:.2f} s")
+
+
+def fine_and_large_pairs():
+    """Letter pairs at requested spacings finer than the automatic one, and pairs of outlines
+    split to 5,000 points each at the automatic density."""
+    for fraction in FINE_FRACTIONS:
+        summarize_letter_pairs(edge_fraction=fraction)
+    start_table()
+    for a, b in FINEST_PAIRS:
+        source, target = read_mesh(DATA / f"letter_{a}.vtp"), read_mesh(DATA / f"letter_{b}.vtp")
+        bounds = source.GetBounds()
+        measure(f"{a} -> {b} {100 * FINEST_FRACTION:g} %", source, target,
+                edge_length=FINEST_FRACTION * (bounds[3] - bounds[2]))
+    for a, b in LARGE_PAIRS:
+        measure(f"{a} -> {b} {LARGE_POINTS}", subdivided(read_mesh(DATA / f"letter_{a}.vtp"), LARGE_POINTS),
+                subdivided(read_mesh(DATA / f"letter_{b}.vtp"), LARGE_POINTS))
 
 
 if __name__ == "__main__":
@@ -234,5 +266,7 @@ if __name__ == "__main__":
         summarize_letter_pairs(inner_anchors=True)
     elif "--dense" in sys.argv[1:]:
         dense_pairs()
+    elif "--fine" in sys.argv[1:]:
+        fine_and_large_pairs()
     else:
         main()
