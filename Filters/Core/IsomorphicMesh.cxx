@@ -220,8 +220,11 @@ struct ShapeMesh
 /// Interior points of the source and the target shape.
 using InteriorLattices = std::array<std::vector<Eigen::Vector2d>, 2>;
 
-/// Hexagonal lattice points of spacing h inside shape, at least h/2 from its boundary.
-std::vector<Eigen::Vector2d> latticePoints(const Shape& shape, double h)
+/// Hexagonal lattice points of spacing h inside shape, at least h/2 from its boundary; with
+/// outerClearance finite, only those closer to it than that, and no corner points (a band along
+/// the boundary).
+std::vector<Eigen::Vector2d> latticePoints(const Shape& shape, double h,
+  double outerClearance = std::numeric_limits<double>::infinity())
 {
   Eigen::Vector2d lo = shape.loops[0].colwise().minCoeff();
   Eigen::Vector2d hi = shape.loops[0].colwise().maxCoeff();
@@ -279,14 +282,16 @@ std::vector<Eigen::Vector2d> latticePoints(const Shape& shape, double h)
         continue;
       }
       const Eigen::Array2i c = cellOf(p);
-      bool clear = true;
+      bool clear = true, near = !std::isfinite(outerClearance);
       for (int gx = std::max(0, c(0) - 1); gx <= std::min(nx - 1, c(0) + 1) && clear; ++gx)
       {
         for (int gy = std::max(0, c(1) - 1); gy <= std::min(ny - 1, c(1) + 1) && clear; ++gy)
         {
           for (const auto& [a, b] : grid[gx * ny + gy])
           {
-            if (segmentDistance(p, a, b) < 0.5 * h)
+            const double distance = segmentDistance(p, a, b);
+            near = near || distance < outerClearance;
+            if (distance < 0.5 * h)
             {
               clear = false;
               break;
@@ -294,7 +299,7 @@ std::vector<Eigen::Vector2d> latticePoints(const Shape& shape, double h)
           }
         }
       }
-      if (clear)
+      if (clear && near)
       {
         points.push_back(p);
       }
@@ -317,8 +322,9 @@ std::vector<Eigen::Vector2d> latticePoints(const Shape& shape, double h)
     }
     return nearest;
   };
-  for (const Points& loop : shape.loops)
+  for (size_t l = 0; l < shape.loops.size() && !std::isfinite(outerClearance); ++l)
   {
+    const Points& loop = shape.loops[l];
     const Eigen::Index n = loop.rows();
     for (Eigen::Index i = 0; i < n; ++i)
     {
@@ -1057,23 +1063,34 @@ int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve, int m
 
 /// Interior point spacing for a shape: the requested one, else about as many interior points
 /// as boundary points, never finer than the boundary spacing.
+/// The mean length of the shape's boundary edges.
+double boundarySpacing(const Shape& shape)
+{
+  double perimeter = 0.0;
+  Eigen::Index count = 0;
+  for (const Points& loop : shape.loops)
+  {
+    perimeter += polygonPerimeter(loop);
+    count += loop.rows();
+  }
+  return perimeter / static_cast<double>(count);
+}
+
 double interiorSpacing(const Shape& shape, double requested)
 {
   if (requested > 0.0)
   {
     return requested;
   }
-  double perimeter = 0.0, area = 0.0;
+  double area = 0.0;
   Eigen::Index count = 0;
   for (const Points& loop : shape.loops)
   {
-    perimeter += polygonPerimeter(loop);
     area += polygonArea(loop); // holes are clockwise: they subtract
     count += loop.rows();
   }
-  const double boundarySpacing = perimeter / static_cast<double>(count);
   // A hexagonal lattice of spacing h has one point per 0.866 h^2: aim at count points.
-  return std::max(boundarySpacing, std::sqrt(std::abs(area) / (0.866 * static_cast<double>(count))));
+  return std::max(boundarySpacing(shape), std::sqrt(std::abs(area) / (0.866 * static_cast<double>(count))));
 }
 
 /// Splits each boundary edge of the loop pairs longer than length in either shape into equal
@@ -4348,19 +4365,41 @@ int insertPoints(MeshPair& mesh, std::vector<int>& patchIds, std::vector<char>& 
   return static_cast<int>(count);
 }
 
-/// Meshes with boundary points put back (reinsertRemovedPoints) refined: the points of lattice
-/// (positions in the mesh of side, 0 the source, 1 the target) at least spacing / 2 from every
-/// vertex there inserted (insertPoints) and quality flips; then rounds in which the triangles
+/// Interior points of one spacing.
+struct LatticeLevel
+{
+  double spacing = 0.0;
+  std::vector<Eigen::Vector2d> points;
+};
+
+/// A shape's interior lattice at spacing, graded towards a finer boundary: bands along the
+/// boundary of lattices at half, a quarter, ... of it (each band from half its spacing to its
+/// spacing away from the boundary), down to twice the boundary's spacing. Coarsest first.
+std::vector<LatticeLevel> gradedLattice(const Shape& shape, double spacing)
+{
+  std::vector<LatticeLevel> levels{ { spacing, latticePoints(shape, spacing) } };
+  for (double h = 0.5 * spacing; h >= 2.0 * boundarySpacing(shape); h *= 0.5)
+  {
+    levels.push_back({ h, latticePoints(shape, h, h) });
+  }
+  return levels;
+}
+
+/// Meshes with boundary points put back (reinsertRemovedPoints) refined: the points of the
+/// lattice levels (positions in the mesh of side, 0 the source, 1 the target; coarsest first),
+/// each at least half its level's spacing from every vertex there and every point taken before,
+/// inserted (insertPoints) and quality flips; then rounds in which the triangles
 /// sharper than the angle target get their longest edge split (splitSharpTriangles), with a
 /// flip and a smoothing pass, up to pointBudget points; then the optimization's passes.
 void refineReinserted(IsomorphicMeshes& meshes, const std::vector<char> (&slidable)[2], int side,
-  const std::vector<Eigen::Vector2d>& lattice, double spacing, Eigen::Index pointBudget)
+  const std::vector<LatticeLevel>& levels, Eigen::Index pointBudget)
 {
   std::vector<char> pinned;
   std::set<EdgeKey> borders;
   MeshPair pair = finishedPair(meshes, pinned, borders);
   {
-    // Vertices bucketed by cells of the spacing, for the clearance test.
+    // Vertices and points taken bucketed by cells of the coarsest spacing, for the clearance test.
+    const double spacing = levels.front().spacing;
     std::map<std::pair<long, long>, std::vector<Eigen::Vector2d>> cells;
     const auto cellOf = [&](const Eigen::Vector2d& p) {
       return std::pair<long, long>(std::lround(std::floor(p.x() / spacing)), std::lround(std::floor(p.y() / spacing)));
@@ -4371,7 +4410,7 @@ void refineReinserted(IsomorphicMeshes& meshes, const std::vector<char> (&slidab
       const Eigen::Vector2d p = V.row(v).transpose();
       cells[cellOf(p)].push_back(p);
     }
-    const auto clear = [&](const Eigen::Vector2d& p) {
+    const auto clear = [&](const Eigen::Vector2d& p, double radius) {
       const auto [cx, cy] = cellOf(p);
       for (long x = cx - 1; x <= cx + 1; ++x)
       {
@@ -4379,7 +4418,7 @@ void refineReinserted(IsomorphicMeshes& meshes, const std::vector<char> (&slidab
         {
           const auto cell = cells.find({ x, y });
           if (cell != cells.end() && std::any_of(cell->second.begin(), cell->second.end(),
-                                       [&](const Eigen::Vector2d& q) { return (q - p).norm() < 0.5 * spacing; }))
+                                       [&](const Eigen::Vector2d& q) { return (q - p).norm() < radius; }))
           {
             return false;
           }
@@ -4388,11 +4427,15 @@ void refineReinserted(IsomorphicMeshes& meshes, const std::vector<char> (&slidab
       return true;
     };
     std::vector<SidedPoint> points;
-    for (const Eigen::Vector2d& p : lattice)
+    for (const LatticeLevel& level : levels)
     {
-      if (clear(p))
+      for (const Eigen::Vector2d& p : level.points)
       {
-        points.push_back({ side, p });
+        if (clear(p, 0.5 * level.spacing))
+        {
+          points.push_back({ side, p });
+          cells[cellOf(p)].push_back(p);
+        }
       }
     }
     insertPoints(pair, meshes.patchIds, pinned, points);
@@ -4500,7 +4543,7 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
       IsomorphicMeshes* const pair = &refined[refined.size() - 2];
       forBothShapes(helper.get(), [&](int side) {
         const double spacing = scale * interiorSpacing(shapes[side], 0.0);
-        refineReinserted(pair[side], slidable, side, latticePoints(shapes[side], spacing), spacing, 2 * boundary);
+        refineReinserted(pair[side], slidable, side, gradedLattice(shapes[side], spacing), 2 * boundary);
       });
     }
     IsomorphicMeshes& better = *std::max_element(refined.begin(), refined.end(), sharper);
