@@ -4378,7 +4378,8 @@ struct LatticeLevel
 std::vector<LatticeLevel> gradedLattice(const Shape& shape, double spacing)
 {
   std::vector<LatticeLevel> levels{ { spacing, latticePoints(shape, spacing) } };
-  for (double h = 0.5 * spacing; h >= 2.0 * boundarySpacing(shape); h *= 0.5)
+  const double finest = 2.0 * boundarySpacing(shape);
+  for (double h = 0.5 * spacing; h >= finest; h *= 0.5)
   {
     levels.push_back({ h, latticePoints(shape, h, h) });
   }
