@@ -63,6 +63,14 @@ constexpr int optimizationPasses = 4;
 /// the point budget to the splits next to a dense boundary, finer ones suit shapes whose
 /// interior uses the budget's points better.
 constexpr std::array<double, 3> reinsertedLatticeScales = { 1.0, 1.5, 2.0 };
+/// A shape with at least this share of its perimeter in edges much longer than its automatic
+/// interior spacing is a coarse polygon (coarsePolygon).
+constexpr double coarsePolygonShare = 0.25;
+/// A coarse polygon's meshes sharper than the angle target are made again with its long
+/// boundary edges split, and the lattice made, at this times the larger areaSpacing of the two
+/// shapes (one spacing: 1.4, 1.7 and 2.0 each gave 38-41 of 108 pairs at 15 degrees, all
+/// three in turn 42 for 1.7 times the time of one).
+constexpr double polygonSpacingScale = 1.7;
 /// Rounds of splitting triangles sharper than that.
 constexpr int maximumAngleRounds = 6;
 /// Collapse passes over the points of overlaid patch pairs (later passes remove few).
@@ -1061,8 +1069,6 @@ int flipPass(MeshPair& mesh, const std::set<EdgeKey>& fixed, bool improve, int m
 }
 
 
-/// Interior point spacing for a shape: the requested one, else about as many interior points
-/// as boundary points, never finer than the boundary spacing.
 /// The mean length of the shape's boundary edges.
 double boundarySpacing(const Shape& shape)
 {
@@ -1076,12 +1082,9 @@ double boundarySpacing(const Shape& shape)
   return perimeter / static_cast<double>(count);
 }
 
-double interiorSpacing(const Shape& shape, double requested)
+/// The spacing of a hexagonal lattice with as many points in the shape as its boundary has.
+double areaSpacing(const Shape& shape)
 {
-  if (requested > 0.0)
-  {
-    return requested;
-  }
   double area = 0.0;
   Eigen::Index count = 0;
   for (const Points& loop : shape.loops)
@@ -1089,8 +1092,35 @@ double interiorSpacing(const Shape& shape, double requested)
     area += polygonArea(loop); // holes are clockwise: they subtract
     count += loop.rows();
   }
-  // A hexagonal lattice of spacing h has one point per 0.866 h^2: aim at count points.
-  return std::max(boundarySpacing(shape), std::sqrt(std::abs(area) / (0.866 * static_cast<double>(count))));
+  // A hexagonal lattice of spacing h has one point per 0.866 h^2.
+  return std::sqrt(std::abs(area) / (0.866 * static_cast<double>(count)));
+}
+
+/// Interior point spacing for a shape: the requested one, else about as many interior points
+/// as boundary points, never finer than the boundary spacing.
+double interiorSpacing(const Shape& shape, double requested)
+{
+  return requested > 0.0 ? requested : std::max(boundarySpacing(shape), areaSpacing(shape));
+}
+
+/// Whether at least coarsePolygonShare of the shape's perimeter lies in edges longer than
+/// twice its areaSpacing: a polygon with few points (letters of straight strokes, CAD
+/// outlines), whose automatic lattice is as coarse as its edges are long.
+bool coarsePolygon(const Shape& shape)
+{
+  const double longEdge = 2.0 * areaSpacing(shape);
+  double perimeter = 0.0;
+  double inLongEdges = 0.0;
+  for (const Points& loop : shape.loops)
+  {
+    for (Eigen::Index i = 0; i < loop.rows(); ++i)
+    {
+      const double length = (loop.row((i + 1) % loop.rows()) - loop.row(i)).norm();
+      perimeter += length;
+      inLongEdges += length > longEdge ? length : 0.0;
+    }
+  }
+  return inLongEdges >= coarsePolygonShare * perimeter;
 }
 
 /// Splits each boundary edge of the loop pairs longer than length in either shape into equal
@@ -2361,13 +2391,12 @@ Status meshPatchPair(const Disk (&disks)[2], const IsomorphicMeshOptions& option
 
 /// The interior lattice points of both shapes (latticePoints) at spacingScale times the
 /// automatic (or requested) interior spacing.
-InteriorLattices interiorLattices(const Shape (&shapes)[2], const IsomorphicMeshOptions& options,
-  double spacingScale, HelperThread* helper)
+InteriorLattices interiorLattices(const Shape (&shapes)[2], double spacing, double spacingScale,
+  HelperThread* helper)
 {
   InteriorLattices lattice;
   forBothShapes(helper, [&](int s) {
-    lattice[s] = latticePoints(
-      shapes[s], spacingScale * interiorSpacing(shapes[s], options.targetEdgeLength));
+    lattice[s] = latticePoints(shapes[s], spacingScale * interiorSpacing(shapes[s], spacing));
   });
   return lattice;
 }
@@ -3310,9 +3339,11 @@ std::unique_ptr<HelperThread> helperThreadFor(const IsomorphicMeshOptions& optio
 }
 
 /// budgetMet: the caller has meshes within the point budget already, and keeps none over it.
+/// polygonSpacing (automatic density only; 0 = none): the boundary edges longer than it are
+/// split and the lattice made at it, as at a requested spacing, but within the point budget.
 Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes, const ProgressCallback& callersProgress,
-  bool exchanging, bool budgetMet)
+  bool exchanging, bool budgetMet, double polygonSpacing = 0.0)
 {
   ProgressCallback progress = callersProgress;
   if (!(options.targetEdgeLength >= 0.0) || !std::isfinite(options.targetEdgeLength))
@@ -3346,6 +3377,8 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   // (the attempts after the first report no further progress, only check for an abort). Over
   // the budget, the best candidate is meshed again with chords across bottlenecks of one shape.
   const bool automatic = options.targetEdgeLength == 0.0;
+  // The interior lattice's spacing and the length boundary edges are split to (0: automatic).
+  const double spacing = automatic ? polygonSpacing : options.targetEdgeLength;
   // At a requested edge length, the automatic density's meshes subdivided to it come first.
   // When they had to be split, they are the meshes: meshed directly at the spacing, 14 of the
   // letter pairs at 2-5 % of their height were never clearly less sharp (at most 1.11 times the
@@ -3454,9 +3487,9 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
       {
         break; // no corner matched: the same correspondence again
       }
-      if (!automatic)
+      if (spacing > 0.0)
       {
-        splitLongBoundaryEdges(correspondence, options.targetEdgeLength);
+        splitLongBoundaryEdges(correspondence, spacing);
       }
       slitsPlaced = !correspondence.slits.empty();
       // The same correspondence again (the roomiest place is the nearest roomy one, or the
@@ -3527,7 +3560,7 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
         break;
       }
       HelperThread* const attemptHelper = innerHelper();
-      InteriorLattices lattice = interiorLattices(candidate.meshedShapes, options, scale, attemptHelper);
+      InteriorLattices lattice = interiorLattices(candidate.meshedShapes, spacing, scale, attemptHelper);
       // At the automatic density a scale changes only the lattice: an attempt with the lattice
       // of the attempt before would mesh the same, and is skipped (small shapes run out of
       // lattice points early, leaving only those at their concave corners).
@@ -3761,7 +3794,7 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
     const double start = reported;
     const Status exchangedStatus = meshShapes(targetShape, sourceShape, options, exchanged,
       [&](double fraction) { return !progress || progress(start + (1.0 - start) * fraction); },
-      false, withinBudget(meshes));
+      false, withinBudget(meshes), polygonSpacing);
     aborted = exchangedStatus.message == meshingAborted;
     if (exchangedStatus.ok)
     {
@@ -4462,6 +4495,49 @@ void refineReinserted(IsomorphicMeshes& meshes, const std::vector<char> (&slidab
   meshes.pointBudget = pointBudget;
 }
 
+/// meshShapes at the options; at the automatic density, meshes of coarse polygons (either shape)
+/// sharper than the angle target are made again with the long boundary edges split and the
+/// lattice made at polygonSpacingScale times the larger areaSpacing of the two shapes, and kept
+/// within the point budget when sharper (clearly, with more points): the automatic lattice of
+/// H Sans Mono -> z Sans (12 and 10 points) leaves 24 points at 7.6 degrees, the split edges
+/// 34 at 15.3.
+Status meshWithPolygonSpacing(const Shape& sourceShape, const Shape& targetShape,
+  const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes, const ProgressCallback& progress)
+{
+  Shape shapes[2] = { sourceShape, targetShape };
+  const bool polygons = options.targetEdgeLength == 0.0 && normalizeShape(shapes[0], "source").ok &&
+    normalizeShape(shapes[1], "target").ok && (coarsePolygon(shapes[0]) || coarsePolygon(shapes[1]));
+  const double share = polygons ? 0.5 : 1.0;
+  const Status status = meshShapes(sourceShape, targetShape, options, meshes,
+    [&](double fraction) { return !progress || progress(share * fraction); }, true, false);
+  const auto smallerAngle = [](const IsomorphicMeshes& m) {
+    return std::min(m.sourceMinimumAngle, m.targetMinimumAngle);
+  };
+  const auto withinBudget = [](const IsomorphicMeshes& m) { return m.source.rows() <= m.pointBudget; };
+  if (!polygons || (!status.ok && status.message == meshingAborted) ||
+    (status.ok && withinBudget(meshes) && smallerAngle(meshes) >= targetMinimumAngle))
+  {
+    return status.ok && progress && !progress(1.0) ? Status::failure(meshingAborted) : status;
+  }
+  IsomorphicMeshes split;
+  const Status splitStatus = meshShapes(sourceShape, targetShape, options, split,
+    [&](double fraction) { return !progress || progress(share * (1.0 + fraction)); }, true, false,
+    polygonSpacingScale * std::max(areaSpacing(shapes[0]), areaSpacing(shapes[1])));
+  if (!splitStatus.ok && splitStatus.message == meshingAborted)
+  {
+    return splitStatus;
+  }
+  // Kept when sharper, and clearly so if it has more points (a morph's cost grows with them).
+  if (splitStatus.ok && withinBudget(split) &&
+    (!status.ok || !withinBudget(meshes) ||
+      smallerAngle(split) > (split.source.rows() > meshes.source.rows() ? clearAngleGain : 1.0) * smallerAngle(meshes)))
+  {
+    meshes = std::move(split);
+    return splitStatus;
+  }
+  return status;
+}
+
 } // namespace
 
 Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
@@ -4497,7 +4573,7 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   }
   if (simplifications.empty())
   {
-    return meshShapes(sourceShape, targetShape, options, meshes, progress, true, false);
+    return meshWithPolygonSpacing(sourceShape, targetShape, options, meshes, progress);
   }
   const auto smallerAngle = [](const IsomorphicMeshes& m) {
     return std::min(m.sourceMinimumAngle, m.targetMinimumAngle);

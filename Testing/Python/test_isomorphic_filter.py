@@ -503,6 +503,42 @@ def test_meshes_over_the_point_budget_one_way_are_made_the_other_way():
         assert np.array_equal(triangles_of(mesh), triangles_of(same))
 
 
+COARSE_POLYGONS = {
+    "square": [(0, 0), (1, 0), (1, 1), (0, 1)],
+    "L": [(0, 0), (2, 0), (2, 0.5), (0.5, 0.5), (0.5, 2), (0, 2)],
+    "U": [(0, 0), (2, 0), (2, 2), (1.6, 2), (1.6, 0.4), (0.4, 0.4), (0.4, 2), (0, 2)],
+    "T": [(0, 1.6), (0, 2), (2, 2), (2, 1.6), (1.2, 1.6), (1.2, 0), (0.8, 0), (0.8, 1.6)],
+    "bar": [(0, 0), (4, 0), (4, 1), (0, 1)],
+}
+
+
+@pytest.mark.parametrize("a,b", [("square", "L"), ("U", "T"), ("bar", "U"), ("H Sans Mono", "z Sans"),
+                                 ("W Sans", "W Serif")])
+def test_coarse_polygons_reach_the_angle_target(a, b):
+    """Polygons of few points, their edges much longer than the automatic interior spacing (the
+    automatic lattice is then about as coarse as the edges are long), are meshed again with
+    their long edges split: within the point budget, these reach 15 degrees in both meshes
+    (14.0, 9.0, 11.3, 7.6 and 8.7 before)."""
+    from strainmorph import glyph_polydata, outline_polydata
+
+    def shape(name):
+        if name in COARSE_POLYGONS:
+            return outline_polydata([COARSE_POLYGONS[name]])
+        character, family = name.split(" ", 1)
+        return glyph_polydata(character, "DejaVu " + family)
+
+    source, target = shape(a), shape(b)
+    alg = vtkIsomorphicMeshFilter()
+    alg.SetInputData(0, source)
+    alg.SetInputData(1, target)
+    alg.Update()
+    source_mesh, target_mesh = alg.GetOutput(0), alg.GetOutput(1)
+    check_isomorphic(source, target, source_mesh, target_mesh)
+    assert source_mesh.GetNumberOfPoints() <= 2 * (source.GetNumberOfPoints() + target.GetNumberOfPoints())
+    for mesh in (source_mesh, target_mesh):
+        assert mesh.GetFieldData().GetArray("MinimumAngle").GetValue(0) >= 15.0
+
+
 @pytest.mark.parametrize("a,b", [("A", "B"), ("S", "C")])
 def test_meshes_do_not_depend_on_the_threads(data, a, b):
     """A slit pair and a pair without holes: bit-identical meshes on 1 and 2 threads."""
