@@ -3338,6 +3338,12 @@ std::unique_ptr<HelperThread> helperThreadFor(const IsomorphicMeshOptions& optio
   return threads >= 2 ? std::make_unique<HelperThread>() : nullptr;
 }
 
+/// The smaller of the two meshes' smallest angles, in degrees.
+double smallerAngle(const IsomorphicMeshes& meshes)
+{
+  return std::min(meshes.sourceMinimumAngle, meshes.targetMinimumAngle);
+}
+
 /// budgetMet: the caller has meshes within the point budget already, and keeps none over it.
 /// polygonSpacing (automatic density only; 0 = none): the boundary edges longer than it are
 /// split and the lattice made at it, as at a requested spacing, but within the point budget.
@@ -3416,9 +3422,6 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   }
   const auto withinBudget = [&](const IsomorphicMeshes& m) {
     return !automatic || m.source.rows() <= budget;
-  };
-  const auto smallerAngle = [](const IsomorphicMeshes& m) {
-    return std::min(m.sourceMinimumAngle, m.targetMinimumAngle);
   };
   // Of two meshings: the less distorted, unless the other's smallest angle is clearly larger
   // and its distortion not clearly larger.
@@ -4510,9 +4513,6 @@ Status meshWithPolygonSpacing(const Shape& sourceShape, const Shape& targetShape
   const double share = polygons ? 0.5 : 1.0;
   const Status status = meshShapes(sourceShape, targetShape, options, meshes,
     [&](double fraction) { return !progress || progress(share * fraction); }, true, false);
-  const auto smallerAngle = [](const IsomorphicMeshes& m) {
-    return std::min(m.sourceMinimumAngle, m.targetMinimumAngle);
-  };
   const auto withinBudget = [](const IsomorphicMeshes& m) { return m.source.rows() <= m.pointBudget; };
   if (!polygons || (!status.ok && status.message == meshingAborted) ||
     (status.ok && withinBudget(meshes) && smallerAngle(meshes) >= targetMinimumAngle))
@@ -4575,9 +4575,6 @@ Status buildIsomorphicMeshes(const Shape& sourceShape, const Shape& targetShape,
   {
     return meshWithPolygonSpacing(sourceShape, targetShape, options, meshes, progress);
   }
-  const auto smallerAngle = [](const IsomorphicMeshes& m) {
-    return std::min(m.sourceMinimumAngle, m.targetMinimumAngle);
-  };
   // Each simplification in turn (until one reaches the angle target) meshed, its points put
   // back and the meshes refined, once with each shape's lattice (each suits the spacing of its
   // own shape) at each lattice scale until one reaches the angle target, on two threads when
