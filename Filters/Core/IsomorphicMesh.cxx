@@ -4503,7 +4503,7 @@ void refineReinserted(IsomorphicMeshes& meshes, const std::vector<char> (&slidab
 /// lattice made at polygonSpacingScale times the larger areaSpacing of the two shapes, and kept
 /// within the point budget when sharper (clearly, with more points): the automatic lattice of
 /// H Sans Mono -> z Sans (12 and 10 points) leaves 24 points at 7.6 degrees, the split edges
-/// 34 at 15.3.
+/// 33 at 20.4.
 Status meshWithPolygonSpacing(const Shape& sourceShape, const Shape& targetShape,
   const IsomorphicMeshOptions& options, IsomorphicMeshes& meshes, const ProgressCallback& progress)
 {
