@@ -86,6 +86,11 @@ def wavy(rng, n, amplitude):
     return shape
 
 
+def letter(c):
+    """The sample letter c's outline (Data/letter_c.vtp)."""
+    return read_mesh(DATA / f"letter_{c}.vtp")
+
+
 def mesh(source, target, edge_length=0.0):
     """The meshing filter run on source and target (at that target edge length, 0 = automatic),
     and its time in seconds."""
@@ -132,7 +137,7 @@ def start_table():
 def main():
     start_table()
     for pair in PAIRS:
-        measure(f"{pair[0]} -> {pair[1]}", read_mesh(DATA / f"letter_{pair[0]}.vtp"), read_mesh(DATA / f"letter_{pair[1]}.vtp"))
+        measure(f"{pair[0]} -> {pair[1]}", letter(pair[0]), letter(pair[1]))
     star_times = [measure(f"star1000 {seed}", star(1000, 2 * seed), star(1000, 2 * seed + 1), runs=3)[0]
                   for seed in range(STARS)]
     threads = "one thread per core" if THREADS == 0 else f"{THREADS} thread{'s' if THREADS > 1 else ''}"
@@ -163,14 +168,14 @@ def dense_pairs():
     """Pairs whose outlines are split evenly to about 1,000 points each (letters also to 500
     and 2,000): sample letters, glyphs and random shapes of random_shapes_bench.py; and smooth
     wavy pairs of 1,000 points."""
-    def letter(c, count):
-        return subdivided(read_mesh(DATA / f"letter_{c}.vtp"), count)
+    def dense_letter(c, count):
+        return subdivided(letter(c), count)
 
     def glyph(c, font):
         return subdivided(glyph_polydata(c, "DejaVu " + font), 1000)
 
-    cases = [(f"{a} -> {b}", lambda a=a, b=b: (letter(a, 1000), letter(b, 1000))) for a, b in DENSE_PAIRS]
-    cases += [(f"{a} -> {b} {count}", lambda a=a, b=b, count=count: (letter(a, count), letter(b, count)))
+    cases = [(f"{a} -> {b}", lambda a=a, b=b: (dense_letter(a, 1000), dense_letter(b, 1000))) for a, b in DENSE_PAIRS]
+    cases += [(f"{a} -> {b} {count}", lambda a=a, b=b, count=count: (dense_letter(a, count), dense_letter(b, count)))
               for a, b, count in DENSE_OTHER_SIZES]
     cases += [(f"{a} -> {b}", lambda a=a, b=b: (glyph(*a.split(" ", 1)), glyph(*b.split(" ", 1))))
               for a, b in DENSE_GLYPHS]
@@ -216,7 +221,7 @@ def summarize_letter_pairs(inner_anchors=False, edge_fraction=0.0):
     letters = sorted(path.stem[-1] for path in DATA.glob("letter_?.vtp"))
     angles, over, failed, times, points = {}, [], [], {}, {}
     for a, b in itertools.permutations(letters, 2):
-        source, target = read_mesh(DATA / f"letter_{a}.vtp"), read_mesh(DATA / f"letter_{b}.vtp")
+        source, target = letter(a), letter(b)
         budget = 2 * (source.GetNumberOfPoints() + target.GetNumberOfPoints())
         if inner_anchors:
             source, target = anchored_by_own_map(source, target, a + b)
@@ -248,13 +253,13 @@ def fine_and_large_pairs():
         summarize_letter_pairs(edge_fraction=fraction)
     start_table()
     for a, b in FINEST_PAIRS:
-        source, target = read_mesh(DATA / f"letter_{a}.vtp"), read_mesh(DATA / f"letter_{b}.vtp")
+        source, target = letter(a), letter(b)
         bounds = source.GetBounds()
         measure(f"{a} -> {b} {100 * FINEST_FRACTION:g} %", source, target,
                 edge_length=FINEST_FRACTION * (bounds[3] - bounds[2]))
     for a, b in LARGE_PAIRS:
-        measure(f"{a} -> {b} {LARGE_POINTS}", subdivided(read_mesh(DATA / f"letter_{a}.vtp"), LARGE_POINTS),
-                subdivided(read_mesh(DATA / f"letter_{b}.vtp"), LARGE_POINTS))
+        measure(f"{a} -> {b} {LARGE_POINTS}", subdivided(letter(a), LARGE_POINTS),
+                subdivided(letter(b), LARGE_POINTS))
 
 
 if __name__ == "__main__":
