@@ -7,9 +7,11 @@ set(strainmorph_core_sources
   ConjugateGradient.cxx
   Slit.cxx
   ConstrainedTriangulation.cxx
+  Dissection.cxx
   IsomorphicMesh.cxx
   MapRelaxation.cxx
   MeanValueEmbedding.cxx
+  MeshPairOptimization.cxx
   Shape.cxx
   Energy.cxx
   Extrapolation.cxx

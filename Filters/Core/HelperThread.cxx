@@ -121,4 +121,22 @@ void HelperThread::serve()
     }
   }
 }
+
+void inParallel(HelperThread* helper, const std::function<void()>& first, const std::function<void()>& second)
+{
+  if (helper)
+  {
+    helper->runBoth(first, second);
+  }
+  else
+  {
+    first();
+    second();
+  }
+}
+
+void forBothShapes(HelperThread* helper, const std::function<void(int)>& task)
+{
+  inParallel(helper, [&]() { task(0); }, [&]() { task(1); });
+}
 } // namespace strainmorph

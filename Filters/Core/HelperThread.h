@@ -63,6 +63,13 @@ private:
   std::condition_variable finished;
   std::thread thread;
 };
+
+/// Runs first and second: at once, on this thread and on helper, when there is a helper (as
+/// runBoth does); else one after the other.
+void inParallel(HelperThread* helper, const std::function<void()>& first, const std::function<void()>& second);
+
+/// Runs task(0) and task(1), for the source and the target shape, as inParallel does.
+void forBothShapes(HelperThread* helper, const std::function<void(int)>& task);
 } // namespace strainmorph
 
 #endif
