@@ -1914,24 +1914,32 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
     IsomorphicMeshes meshes;
     bool found = false;
     Status status = Status::failure("no meshing attempt was made");
+    // Set when the meshes are within the budget but sharp and coarser lattices were left for
+    // later (forAngle off): the attempt to go on from, and the lattice of the one before.
+    int nextAttempt = 0;
+    InteriorLattices lattice;
   };
   // Set once some attempt is within the budget: then no meshes over it are kept (keepBest).
   std::atomic<bool> budgetMetElsewhere{ budgetMet };
-  // One candidate meshed at the scales in turn; patchDone(attemptIndex, done, count) is told of
-  // each patch meshed and says whether to go on; innerHelper() gives each attempt its helper
-  // thread (or none).
+  // One candidate meshed at the scales in turn, from the attempt after placed's (a candidate's
+  // first placement: none); patchDone(attemptIndex, done, count) is told of each patch meshed
+  // and says whether to go on; innerHelper() gives each attempt its helper thread (or none).
+  // Without forAngle, the first meshes within the budget end it (their nextAttempt set when
+  // coarser lattices are left that might be less sharp).
   const auto meshCandidate = [&](const Candidate& candidate,
                                const std::function<HelperThread*()>& innerHelper,
-                               const std::function<bool(int, int, int)>& patchDone) {
-    Placed placed;
+                               const std::function<bool(int, int, int)>& patchDone, bool forAngle,
+                               Placed placed) {
+    const int firstAttempt = placed.nextAttempt;
+    placed.nextAttempt = 0;
     IsomorphicMeshes attempt;
-    InteriorLattices previousLattice;
+    InteriorLattices previousLattice = std::move(placed.lattice);
     // Meshes over the budget are kept only while none within it are known (keepBest), and in
     // place of this candidate's earlier ones only with fewer points.
     const std::function<bool(Eigen::Index)> keepable = [&](Eigen::Index points) {
       return !budgetMetElsewhere && (!placed.found || points < placed.meshes.source.rows());
     };
-    for (int attemptIndex = 0; attemptIndex < attempts; ++attemptIndex)
+    for (int attemptIndex = firstAttempt; attemptIndex < attempts; ++attemptIndex)
     {
       const double scale = scales[attemptIndex];
       if (placed.found && scale < 1.0)
@@ -1982,6 +1990,12 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
       {
         break;
       }
+      if (placed.found && withinBudget(placed.meshes) && !forAngle)
+      {
+        placed.nextAttempt = attemptIndex + 1;
+        placed.lattice = previousLattice;
+        break;
+      }
       if (!automatic && !placed.found && scale == 1.0)
       {
         break;
@@ -2007,8 +2021,11 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
       return goOn;
     };
   };
+  // Several candidates stop at their first meshes within the budget (the kept one goes on
+  // after keepBest); a single one goes on for the angle.
   const auto meshAll = [&](const std::vector<Candidate>& all) {
     std::vector<Placed> placements(all.size());
+    const bool forAngle = all.size() == 1;
     if (helper && all.size() > 1)
     {
       std::atomic<size_t> next{ 1 }; // the calling thread takes the first candidate
@@ -2028,8 +2045,9 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
         for (size_t c = reporting ? 0 : next++; c < all.size() && !aborted; c = next++)
         {
           placements[c] = reporting
-            ? meshCandidate(all[c], callersHelper, reportedPatchDone(all[c].retry))
-            : meshCandidate(all[c], helperThreadsHelper, [&](int, int, int) { return !aborted; });
+            ? meshCandidate(all[c], callersHelper, reportedPatchDone(all[c].retry), forAngle, Placed{})
+            : meshCandidate(all[c], helperThreadsHelper, [&](int, int, int) { return !aborted; },
+                forAngle, Placed{});
         }
         if (reporting)
         {
@@ -2043,7 +2061,8 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
       const std::function<HelperThread*()> ownHelper = [&]() { return helper.get(); };
       for (size_t c = 0; c < all.size() && !aborted; ++c)
       {
-        placements[c] = meshCandidate(all[c], ownHelper, reportedPatchDone(all[c].retry));
+        placements[c] =
+          meshCandidate(all[c], ownHelper, reportedPatchDone(all[c].retry), forAngle, Placed{});
       }
     }
     return placements;
@@ -2118,6 +2137,27 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   }
   // The candidate whose meshes are kept.
   Candidate kept = found ? candidates[bestPlacement] : Candidate{};
+  // The kept candidate goes on to the coarser lattices it left for the angle (the others' could
+  // not win: a coarser lattice replaces a mesh within the budget only when clearly less sharp).
+  const Placed* const keptPlacement = !found ? nullptr
+    : bestPlacement < firstUnturned                ? &placements[bestPlacement]
+                                                   : &unturned[bestPlacement - firstUnturned];
+  if (keptPlacement && keptPlacement->nextAttempt > 0 && !aborted)
+  {
+    Placed start;
+    start.meshes = meshes;
+    start.found = true;
+    start.status = Status::success();
+    start.nextAttempt = keptPlacement->nextAttempt;
+    start.lattice = keptPlacement->lattice;
+    Placed resumed = meshCandidate(
+      kept, [&]() { return helper.get(); }, reportedPatchDone(true), true, std::move(start));
+    aborted = aborted || resumed.status.message == meshingAborted;
+    if (resumed.found)
+    {
+      meshes = std::move(resumed.meshes);
+    }
+  }
   if (found && !withinBudget(meshes) && !aborted)
   {
     // Over the budget: a bottleneck of one shape that no chord of the other matches (a spiral's
