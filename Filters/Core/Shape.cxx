@@ -15,6 +15,23 @@ double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
 }
 
 /// Whether closed segments pq and rs share a point.
+/// Whether every point of loop lies on the line through its first point and the point farthest
+/// from it (within 1e-12 of the loop's size).
+bool collinear(const Points& loop)
+{
+  Eigen::Index farthest = 0;
+  (loop.rowwise() - loop.row(0)).rowwise().squaredNorm().maxCoeff(&farthest);
+  const Eigen::Vector2d origin = loop.row(0), direction = loop.row(farthest).transpose() - origin;
+  for (Eigen::Index i = 0; i < loop.rows(); ++i)
+  {
+    if (std::abs(cross(loop.row(i).transpose() - origin, direction)) > 1e-12 * direction.squaredNorm())
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
 bool segmentsIntersect(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r,
   const Eigen::Vector2d& s)
 {
@@ -197,6 +214,7 @@ Status normalizeShape(Shape& shape, const char* name)
     return Status::failure(message.str());
   }
   shape.anchors.resize(shape.loops.size());
+  int zeroArea = -1; // the first loop of zero area whose points do not lie on one line
   for (size_t l = 0; l < shape.loops.size(); ++l)
   {
     Points& loop = shape.loops[l];
@@ -226,8 +244,13 @@ Status normalizeShape(Shape& shape, const char* name)
     }
     if (std::abs(polygonArea(loop)) <= 1e-12 * scale * scale)
     {
-      message << "loop " << l << " has zero area (fewer than 3 distinct points in general position)";
-      return Status::failure(message.str());
+      if (collinear(loop))
+      {
+        message << "loop " << l << " has zero area (its points lie on one line)";
+        return Status::failure(message.str());
+      }
+      // Else it crosses itself (a bow tie), which the intersection check names.
+      zeroArea = zeroArea < 0 ? static_cast<int>(l) : zeroArea;
     }
   }
   int loopA = 0, edgeA = 0, loopB = 0, edgeB = 0;
@@ -236,6 +259,11 @@ Status normalizeShape(Shape& shape, const char* name)
     message << (loopA == loopB ? "boundary intersects itself" : "has loops that touch or cross")
             << ": edge " << edgeA << " of loop " << loopA << " meets edge " << edgeB << " of loop "
             << loopB;
+    return Status::failure(message.str());
+  }
+  if (zeroArea >= 0)
+  {
+    message << "loop " << zeroArea << " has zero area";
     return Status::failure(message.str());
   }
   // The outer loop is the one of largest area; the others must lie inside it, not in each other.
@@ -256,7 +284,9 @@ Status normalizeShape(Shape& shape, const char* name)
     const Eigen::Vector2d p = shape.loops[h].row(0);
     if (!insidePolygon(shape.loops[0], p))
     {
-      message << "has a hole outside its outer loop (loop " << inputLoop(h) << ")";
+      message << "has more than one piece: loop " << inputLoop(h)
+              << " lies outside its outer loop (loop " << inputLoop(0)
+              << ", the largest), not inside it as a hole (mesh each piece on its own)";
       return Status::failure(message.str());
     }
     for (size_t other = 1; other < shape.loops.size(); ++other)

@@ -883,8 +883,16 @@ TEST_CASE("bad shapes are refused with a message naming the problem", "[isomorph
   CHECK_THAT(errorOf(shapeOf(bowtie), good), Contains("source shape boundary intersects itself"));
   CHECK_THAT(errorOf(good, shapeOf(circle(12, 2.0), { circle(8, 0.5, Eigen::Vector2d(1.8, 0.0)) })),
     Contains("target shape has loops that touch or cross"));
+  // A bow tie whose two halves cancel: zero area, named by its crossing.
+  Points symmetricBowtie(4, 2);
+  symmetricBowtie << 0, 0, 1, 1, 1, 0, 0, 1;
+  CHECK_THAT(errorOf(shapeOf(symmetricBowtie), good),
+    Contains("source shape boundary intersects itself: edge 2 of loop 0 meets edge 0"));
+  Points onALine(4, 2);
+  onALine << 0, 0, 1, 1, 3, 3, 2, 2;
+  CHECK_THAT(errorOf(good, shapeOf(onALine)), Contains("target shape loop 0 has zero area (its points lie on one line)"));
   CHECK_THAT(errorOf(shapeOf(circle(12, 1.0), { circle(6, 0.2, Eigen::Vector2d(5.0, 0.0)) }), good),
-    Contains("hole outside its outer loop"));
+    Contains("source shape has more than one piece: loop 1 lies outside its outer loop (loop 0"));
   // An island in a hole, given first: the loops are named as the input numbers them.
   Shape island = shapeOf(circle(6, 0.2), { circle(12, 1.0), circle(12, 2.0) });
   CHECK_THAT(errorOf(island, good),

@@ -282,7 +282,8 @@ def test_bad_shapes(messages):
     cases = [
         (polygon([(0, 0), (2, 2), (2, 0), (0, 1.5)]), "boundary intersects itself"),
         (polygon(SQUARE, [(1.5, 1.0), (2.0, 1.5), (1.5, 1.5)]), "loops that touch or cross"),
-        (polygon(SQUARE, [(5, 5), (6, 5), (6, 6)]), "hole outside its outer loop"),
+        (polygon([(0, 0), (1, 1), (1, 0), (0, 1)]), "boundary intersects itself"),
+        (polygon(SQUARE, [(5, 5), (6, 5), (6, 6)]), "more than one piece: loop 1 lies outside its outer loop"),
         (polygon([(0, 0), (1, 0)]), "fewer than 3 distinct points"),
         (polygon([(0, 0), (float("nan"), 0), (1, 1)]), "non-finite coordinate"),
         (polygon(SQUARE, verts=[(5.0, 5.0)], anchors=[-1, -1, -1, -1, 3]), "inner anchor outside the shape"),
