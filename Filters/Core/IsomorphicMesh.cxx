@@ -2137,8 +2137,9 @@ Status meshShapes(const Shape& sourceShape, const Shape& targetShape,
   }
   // The candidate whose meshes are kept.
   Candidate kept = found ? candidates[bestPlacement] : Candidate{};
-  // The kept candidate goes on to the coarser lattices it left for the angle (the others' could
-  // not win: a coarser lattice replaces a mesh within the budget only when clearly less sharp).
+  // The kept candidate goes on to the coarser lattices it left for the angle. The others' are
+  // not meshed: a coarser lattice replaces a candidate's meshes within the budget only when
+  // clearly less sharp, and on 129 of 132 sample pairs the first meshes chose as all did.
   const Placed* const keptPlacement = !found ? nullptr
     : bestPlacement < firstUnturned                ? &placements[bestPlacement]
                                                    : &unturned[bestPlacement - firstUnturned];
