@@ -173,6 +173,7 @@ Status validateMeshPair(
   const double sourceScale = 1e-12 * std::pow(boundingBoxDiagonal(source), 2);
   const double targetScale = 1e-12 * std::pow(boundingBoxDiagonal(target), 2);
   int meshOrientation = 0;
+  Eigen::Index reversed = 0, firstReversed = -1;
   for (Eigen::Index c = 0; c < cells.rows(); ++c)
   {
     const int s = cellOrientation(source, cells, c, sourceScale);
@@ -196,8 +197,19 @@ Status validateMeshPair(
     }
     if (t != s)
     {
-      return failureOf("cell ", c, " is reversed (mirrored) between source and target");
+      firstReversed = firstReversed < 0 ? c : firstReversed;
+      ++reversed;
     }
+  }
+  if (reversed == cells.rows())
+  {
+    return failureOf("every cell is reversed (mirrored) between source and target: the target is "
+                     "a mirror image of the source (reflect it, e.g. negate one coordinate)");
+  }
+  if (reversed > 0)
+  {
+    return failureOf("cell ", firstReversed, " is reversed (mirrored) between source and target (",
+      reversed, " of ", cells.rows(), " cells): the target folds over itself there");
   }
   orientedCells = cells;
   if (meshOrientation < 0)

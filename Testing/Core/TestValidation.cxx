@@ -73,7 +73,15 @@ TEST_CASE("cells reversed between source and target", "[validation]")
 {
   MeshPair pair = square();
   pair.target.col(0) *= -1.0; // a mirror image
-  CHECK_THAT(errorOf(pair), Contains("reversed (mirrored) between source and target"));
+  CHECK_THAT(errorOf(pair), Contains("every cell is reversed (mirrored) between source and target: "
+                                     "the target is a mirror image"));
+  // Two unit squares of two triangles each; the target's corner (0, 0) pushed to (2, 0.5),
+  // across its square: the triangle through it and (1, 0) folds, the others stay positive.
+  const Grid grid = makeGrid(2, 1, 2.0, 1.0, CellKind::Triangles);
+  MeshPair folded{ "folded", grid.points, grid.points, grid.cells };
+  folded.target.row(0) << 2.0, 0.5;
+  CHECK_THAT(errorOf(folded), Contains("is reversed (mirrored) between source and target (1 of 4 "
+                                       "cells): the target folds over itself there"));
 }
 
 TEST_CASE("a folded or inconsistently ordered source", "[validation]")

@@ -388,7 +388,7 @@ def test_bad_mirrored_target(bar, messages):
     xyz = points_of(target)
     xyz[:, 0] *= -1
     target.GetPoints().SetData(numpy_to_vtk(xyz, deep=True))
-    assert "reversed (mirrored) between source and target" in error_of(source, target, messages)
+    assert "every cell is reversed (mirrored) between source and target" in error_of(source, target, messages)
 
 
 def test_bad_non_finite(bar, messages):
