@@ -32,7 +32,6 @@ namespace
 {
 using namespace meshing;
 
-constexpr double pi = 3.14159265358979323846;
 const std::string meshingAborted = "meshing was aborted";
 constexpr int maximumRefinementRounds = 40;
 /// Refinement gives up when the points outnumber the patch boundary this many times.

@@ -22,6 +22,8 @@ namespace strainmorph
 {
 namespace meshing
 {
+constexpr double pi = 3.14159265358979323846;
+
 inline double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
 {
   return a(0) * b(1) - a(1) * b(0);

@@ -18,8 +18,6 @@ namespace meshing
 {
 namespace
 {
-constexpr double pi = 3.14159265358979323846;
-
 /// Whether vertex o lies strictly inside the circumcircle of the counter-clockwise triangle tri
 /// at positions V (the in-circle determinant, relative to o).
 bool insideCircumcircle(const Points& V, const Eigen::Vector3i& tri, int o)

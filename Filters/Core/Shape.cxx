@@ -14,7 +14,6 @@ double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
   return a(0) * b(1) - a(1) * b(0);
 }
 
-/// Whether closed segments pq and rs share a point.
 /// Whether every point of loop lies on the line through its first point and the point farthest
 /// from it (within 1e-12 of the loop's size).
 bool collinear(const Points& loop)
@@ -32,6 +31,7 @@ bool collinear(const Points& loop)
   return true;
 }
 
+/// Whether closed segments pq and rs share a point.
 bool segmentsIntersect(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r,
   const Eigen::Vector2d& s)
 {
