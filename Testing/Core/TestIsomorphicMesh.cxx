@@ -957,29 +957,40 @@ TEST_CASE("meshing reports rising progress that ends at 1 and stops when told to
          std::pair{ splitEdges(star, 10), splitEdges(comb, 10) }, std::pair{ wavySource, wavyTarget } })
   {
     INFO(pointCount(source) << " -> " << pointCount(target) << " points");
-    std::vector<double> fractions;
-    IsomorphicMeshes meshes;
-    const Status status = buildIsomorphicMeshes(source, target, {}, meshes, [&](double fraction) {
-      fractions.push_back(fraction);
-      return true;
-    });
-    REQUIRE(status.ok);
-    REQUIRE(fractions.size() >= 2);
-    CHECK(std::is_sorted(fractions.begin(), fractions.end()));
-    CHECK(fractions.front() > 0.0);
-    CHECK(fractions.back() == 1.0);
-
-    for (const size_t stopAfter : { size_t(1), fractions.size() - 1, fractions.size() })
+    // On two threads the candidates the calling thread meshes, and so the number of reports,
+    // depend on timing: the exact count is checked on one thread.
+    for (const int threads : { 1, 2 })
     {
-      INFO("stop after " << stopAfter << " of " << fractions.size() << " reports");
-      size_t calls = 0;
-      IsomorphicMeshes stopped;
-      const Status aborted = buildIsomorphicMeshes(source, target, {}, stopped, [&](double) {
-        return ++calls < stopAfter;
+      INFO(threads << " thread(s)");
+      IsomorphicMeshOptions options;
+      options.threads = threads;
+      std::vector<double> fractions;
+      IsomorphicMeshes meshes;
+      const Status status = buildIsomorphicMeshes(source, target, options, meshes, [&](double fraction) {
+        fractions.push_back(fraction);
+        return true;
       });
-      CHECK_FALSE(aborted.ok);
-      CHECK(aborted.message == "meshing was aborted");
-      CHECK(calls == stopAfter);
+      REQUIRE(status.ok);
+      REQUIRE(fractions.size() >= 2);
+      CHECK(std::is_sorted(fractions.begin(), fractions.end()));
+      CHECK(fractions.front() > 0.0);
+      CHECK(fractions.back() == 1.0);
+
+      const std::vector<size_t> stops = threads == 1
+        ? std::vector<size_t>{ 1, fractions.size() - 1, fractions.size() }
+        : std::vector<size_t>{ 1 };
+      for (const size_t stopAfter : stops)
+      {
+        INFO("stop after " << stopAfter << " of " << fractions.size() << " reports");
+        size_t calls = 0;
+        IsomorphicMeshes stopped;
+        const Status aborted = buildIsomorphicMeshes(source, target, options, stopped, [&](double) {
+          return ++calls < stopAfter;
+        });
+        CHECK_FALSE(aborted.ok);
+        CHECK(aborted.message == "meshing was aborted");
+        CHECK(calls == stopAfter);
+      }
     }
   }
 }
